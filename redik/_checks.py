@@ -1,0 +1,109 @@
+"""Input validation shared by the public API.
+
+Each helper returns a clean float64 array or number, or raises
+:class:`~redik.errors.InvalidInput` naming the argument, what was expected and
+what was given.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .errors import InvalidInput
+
+
+def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
+    try:
+        array = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"{name} must be {expected}, got {value!r}") from exc
+    return array
+
+
+def vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
+    """A finite float vector of shape ``(size,)``, as a new array."""
+    array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
+    if array.shape != (size,):
+        raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")
+    # One dot product screens for NaN and inf; the exact check runs only if it fails.
+    if not math.isfinite(array @ array):
+        finite(array, name)
+    return array
+
+
+def matrix(value: ArrayLike, shape: tuple[int, int], name: str) -> np.ndarray:
+    """A finite float matrix of the given shape."""
+    expected = f"a finite array of shape {shape}"
+    array = _as_float_array(value, name, expected)
+    if array.shape != shape:
+        raise InvalidInput(f"{name} must be {expected}, got shape {array.shape}")
+    finite(array, name)
+    return array
+
+
+def finite(array: np.ndarray, name: str) -> None:
+    """Raise if ``array`` holds NaN or infinity, pointing at the first bad entry."""
+    bad = ~np.isfinite(array)
+    if bad.any():
+        index = tuple(int(i) for i in np.argwhere(bad)[0])
+        where = index[0] if len(index) == 1 else index
+        raise InvalidInput(f"{name} must be finite, but {name}[{where}] is {array[index]}")
+
+
+def number(value: object, name: str, *, minimum: float | None = None, positive: bool = False) -> float:
+    """A finite real number, optionally bounded below."""
+    if type(value) is not float and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+        raise InvalidInput(f"{name} must be a real number, got {value!r}")
+    result = float(value)
+    if not np.isfinite(result):
+        raise InvalidInput(f"{name} must be finite, got {result}")
+    if positive and not result > 0.0:
+        raise InvalidInput(f"{name} must be > 0, got {result}")
+    if minimum is not None and result < minimum:
+        raise InvalidInput(f"{name} must be >= {minimum}, got {result}")
+    return result
+
+
+def count(value: object, name: str, *, minimum: int = 0) -> int:
+    """A non-negative integer (an iteration count, a number of restarts)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InvalidInput(f"{name} must be an integer, got {value!r}")
+    if value < minimum:
+        raise InvalidInput(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
+def weights(value: ArrayLike | None, dim: int, name: str = "weight") -> np.ndarray:
+    """Positive diagonal task weights: ``None`` (all ones), a scalar, or ``(dim,)``."""
+    if value is None:
+        return np.ones(dim)
+    array = _as_float_array(value, name, f"a positive scalar or a vector of shape ({dim},)")
+    if array.ndim == 0:
+        array = np.full(dim, float(array))
+    if array.shape != (dim,):
+        raise InvalidInput(
+            f"{name} must be a positive scalar or a vector of shape ({dim},), got shape {array.shape}"
+        )
+    finite(array, name)
+    if np.any(array <= 0.0):
+        raise InvalidInput(f"{name} must be positive, got {array}")
+    return array
+
+
+def spd_matrix(value: ArrayLike, size: int, name: str) -> np.ndarray:
+    """A symmetric positive definite ``(size, size)`` matrix."""
+    array = matrix(value, (size, size), name)
+    scale = max(float(np.abs(array).max()), np.finfo(float).tiny)
+    if np.abs(array - array.T).max() > 1e-10 * scale:
+        raise InvalidInput(f"{name} must be symmetric positive definite; it is not symmetric")
+    try:
+        np.linalg.cholesky(array)
+    except np.linalg.LinAlgError as exc:
+        raise InvalidInput(
+            f"{name} must be symmetric positive definite; it is not positive definite"
+        ) from exc
+    return 0.5 * (array + array.T)

@@ -1,0 +1,54 @@
+"""The ``redik`` command line."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+from . import __version__
+
+
+def _info(arguments: argparse.Namespace) -> int:
+    from .robot import load
+
+    robot = load(arguments.robot, tip=arguments.tip, base=arguments.base)
+    print(robot)
+    print(f"  urdf: {robot.urdf_path}")
+    for name, joint in zip(robot.joint_names, robot.model.joints[1:], strict=True):
+        lower, upper = robot.lower[joint.idx_q], robot.upper[joint.idx_q]
+        print(f"  joint {name:<28} {joint.shortname():<16} [{lower:>9.4f}, {upper:>9.4f}]")
+    if arguments.frames:
+        print("  frames: " + ", ".join(robot.frame_names))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="redik",
+        description="Inverse kinematics of redundant manipulators with best null-space projection.",
+    )
+    parser.add_argument("--version", action="version", version=f"redik {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    info = commands.add_parser("info", help="describe a robot: its chain, joints and limits")
+    info.add_argument("robot", help="a URDF file or an example-robot-data name")
+    info.add_argument("--tip", help="frame that ends the chain")
+    info.add_argument("--base", help="frame that starts the chain")
+    info.add_argument("--frames", action="store_true", help="also list every frame")
+    info.set_defaults(run=_info)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    from .errors import RedikError
+
+    parser = build_parser()
+    arguments = parser.parse_args(argv)
+    if arguments.command is None:
+        parser.print_help()
+        return 0
+    try:
+        return int(arguments.run(arguments))
+    except RedikError as error:
+        parser.exit(2, f"redik {arguments.command}: error: {error}\n")

@@ -1,0 +1,99 @@
+"""The iterative solver of the paper's eq. (35): q^{r+1} = q^r (+) dq^r."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from . import _checks, methods
+from .step import Stack, stack_arguments
+from .tasks.base import Task
+from .weighting import WeightingLike
+
+
+@dataclass(frozen=True)
+class History:
+    """What the solver saw at every iterate q^0 .. q^r (r + 1 rows)."""
+
+    q: np.ndarray
+    """(r + 1, nq) the iterates."""
+    primary: np.ndarray
+    """(r + 1,) norm of the primary residual."""
+    level_costs: np.ndarray
+    """(r + 1, k - 1) cost 1/2 s^T W s of each lower level."""
+
+    @property
+    def cost(self) -> np.ndarray:
+        """(r + 1,) cost of the secondary task (zeros without one)."""
+        if self.level_costs.shape[1] == 0:
+            return np.zeros(self.level_costs.shape[0])
+        return self.level_costs[:, 0]
+
+
+@dataclass(frozen=True)
+class Result:
+    """The outcome of :func:`solve`."""
+
+    q: np.ndarray
+    """(nq,) the last iterate."""
+    converged: bool
+    """The primary residual and the step both fell to ``tol``."""
+    iterations: int
+    """Number of steps taken."""
+    history: History
+    """Every iterate with its residual and costs."""
+    method: str
+    """The null-space method used."""
+
+
+def solve(
+    primary: Task | Sequence[Task],
+    secondary: Task | ArrayLike | None = None,
+    q0: ArrayLike | None = None,
+    *,
+    method: str = "best",
+    kp: float = 0.5,
+    ks: float | Sequence[float] = 0.25,
+    weighting: WeightingLike = None,
+    damping: float = 0.0,
+    max_iter: int = 1000,
+    tol: float = 1e-10,
+    rtol: float = methods.RTOL,
+) -> Result:
+    """Iterate :func:`~redik.step` from q0 until it stops moving.
+
+    ``solve(P, S, q0)`` or, for a priority stack, ``solve([T1, T2, ...], q0)``;
+    the arguments are those of :func:`~redik.step`. Converged means that the
+    primary residual norm and the step norm are both at most ``tol``: q is a
+    fixed point of the iteration. An unreachable target never converges, and
+    the result still holds the (finite) last iterate.
+    """
+    tasks, q0 = stack_arguments(primary, secondary, q0)
+    stack = Stack(tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol)
+    max_iter = _checks.count(max_iter, "max_iter")
+    tol = _checks.number(tol, "tol", positive=True)
+    model = stack.robot.model
+    q = stack.robot.configuration(q0, "q0")
+    iterates = [q]
+    primary_norms = []
+    level_costs = []
+    converged = False
+    while True:
+        increments, summary = stack.iterate(q)
+        dq = increments[0]
+        primary_norms.append(summary[0, 0])
+        level_costs.append(summary[1, 1:].copy())
+        if summary[0, 0] <= tol and math.sqrt(dq @ dq) <= tol:
+            converged = True
+            break
+        if len(iterates) > max_iter:
+            break
+        q = pin.integrate(model, q, dq)
+        iterates.append(q)
+    history = History(np.array(iterates), np.array(primary_norms), np.array(level_costs))
+    return Result(q, converged, len(iterates) - 1, history, method)

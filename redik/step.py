@@ -1,0 +1,187 @@
+"""One step of redundancy resolution: tasks at q in, a joint increment out."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import cast
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import _checks, methods
+from .errors import InvalidInput, NumericalError
+from .kinematics import Kinematics
+from .robot import Robot
+from .tasks.base import Task
+from .weighting import Weighting, WeightingLike
+
+
+@dataclass(frozen=True)
+class Step:
+    """The joint increment of one step and how it splits between the levels."""
+
+    dq: np.ndarray
+    """(nv,) the whole increment, dq_primary + dq_secondary."""
+    levels: np.ndarray
+    """(k, nv) the increment of each level, primary first."""
+    redundancy: int
+    """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
+    ranks: tuple[int, ...]
+    """Numerical rank of each level's (projected) Jacobian."""
+
+    @property
+    def dq_primary(self) -> np.ndarray:
+        """(nv,) the particular solution J_PA^+ dp."""
+        return self.levels[0]
+
+    @property
+    def dq_secondary(self) -> np.ndarray:
+        """(nv,) everything the lower levels add, all in the null space of J_P."""
+        return self.levels[1:].sum(axis=0)
+
+
+def stack_arguments(
+    primary: Task | Sequence[Task], secondary: Task | ArrayLike | None, q: ArrayLike | None
+) -> tuple[list[Task], ArrayLike]:
+    """Accept both ``f(P, S, q)`` and the priority-stack form ``f([T1, T2, ...], q)``."""
+    candidates: list[object]
+    if isinstance(primary, Task):
+        candidates = [primary] if secondary is None else [primary, secondary]
+    elif isinstance(primary, Sequence) and not isinstance(primary, str):
+        if q is not None:
+            raise InvalidInput("with a list of tasks, pass the configuration as the second argument")
+        candidates = list(primary)
+        q = cast("ArrayLike | None", secondary)
+    else:
+        raise InvalidInput(f"expected a Task or a list of Tasks, got {type(primary).__name__}")
+    if not candidates:
+        raise InvalidInput("the task list is empty: give at least a primary task")
+    tasks: list[Task] = []
+    for position, task in enumerate(candidates):
+        if not isinstance(task, Task):
+            raise InvalidInput(f"task {position} must be a redik Task, got {type(task).__name__}")
+        tasks.append(task)
+    if q is None:
+        raise InvalidInput("a configuration q is required")
+    return tasks, q
+
+
+class Stack:
+    """A validated priority stack, built once and stepped at many configurations.
+
+    ``Stack([P, S], method="best")`` checks its arguments once; :meth:`step`
+    then costs one kinematics pass, one task evaluation each and one compiled
+    call, with every buffer allocated here. Use it in control loops;
+    :func:`step` and :func:`~redik.solve` build one per call.
+    """
+
+    def __init__(
+        self,
+        tasks: Sequence[Task],
+        *,
+        method: str = "best",
+        kp: float = 1.0,
+        ks: float | Sequence[float] = 1.0,
+        weighting: WeightingLike = None,
+        damping: float = 0.0,
+        rtol: float = methods.RTOL,
+    ) -> None:
+        self.tasks = list(tasks)
+        if not self.tasks or not all(isinstance(task, Task) for task in self.tasks):
+            raise InvalidInput("a Stack needs a non-empty list of redik Tasks, primary first")
+        self.robot: Robot = self.tasks[0].robot
+        for task in self.tasks[1:]:
+            if task.robot is not self.robot:
+                raise InvalidInput("all tasks must belong to the same Robot object")
+        if method not in methods.METHOD_CODES:
+            options = ", ".join(repr(m) for m in methods.METHODS)
+            raise InvalidInput(f"method must be one of {options}; got {method!r}")
+        self.method = method
+        self._code = methods.METHOD_CODES[method]
+        lower_levels = len(self.tasks) - 1
+        if np.ndim(ks) == 0:
+            secondary_gains = [_checks.number(ks, "ks", minimum=0.0)] * lower_levels
+        else:
+            secondary_gains = list(_checks.vector(ks, lower_levels, "ks"))
+            if min(secondary_gains, default=0.0) < 0.0:
+                raise InvalidInput(f"ks must be >= 0, got {secondary_gains}")
+        self.gains = np.array([_checks.number(kp, "kp", minimum=0.0), *secondary_gains])
+        self.weighting = Weighting(weighting, self.robot)
+        self.damping = _checks.number(damping, "damping", minimum=0.0)
+        self.rtol = _checks.number(rtol, "rtol", positive=True)
+        self.dims = np.array([task.dim for task in self.tasks], dtype=np.int64)
+        rows = int(self.dims.sum())
+        self.weights = np.concatenate([task.weight for task in self.tasks])
+        self._jacobians = np.empty((rows, self.robot.nv))
+        self._residuals = np.empty(rows)
+        self._increments = np.empty((len(self.tasks) + 1, self.robot.nv))
+        self._summary = np.empty((4, len(self.tasks)))
+        self._views = []
+        start = 0
+        for task in self.tasks:
+            stop = start + task.dim
+            self._views.append((task, self._residuals[start:stop], self._jacobians[start:stop]))
+            start = stop
+
+    def iterate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Evaluate every task at a validated q and resolve.
+
+        Returns views of this stack's buffers, overwritten by the next call:
+        ``increments`` (k + 1, nv), the total then each level, and ``summary``
+        (4, k), each level's residual norm, cost, rank and remaining nullity.
+        """
+        kinematics = Kinematics(self.robot, q)
+        for task, residual, jacobian in self._views:
+            task.write(kinematics, residual, jacobian)
+        matrix, weighted = self.weighting.at(kinematics)
+        finite = methods.iteration(
+            self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
+            matrix, weighted, self.damping, self.rtol, self._increments, self._summary,
+        )  # fmt: skip
+        if not finite:
+            raise NumericalError(
+                f"the {self.method!r} step is not finite at q={q.tolist()}; "
+                "the task residuals or Jacobians hold NaN or inf"
+            )
+        return self._increments, self._summary
+
+    def step(self, q: ArrayLike) -> Step:
+        """The :class:`Step` at configuration q."""
+        increments, summary = self.iterate(self.robot.configuration(q))
+        block = increments.copy()
+        ranks = tuple(int(rank) for rank in summary[2])
+        return Step(block[0], block[1:], int(summary[3, 0]), ranks)
+
+
+def step(
+    primary: Task | Sequence[Task],
+    secondary: Task | ArrayLike | None = None,
+    q: ArrayLike | None = None,
+    *,
+    method: str = "best",
+    kp: float = 1.0,
+    ks: float | Sequence[float] = 1.0,
+    weighting: WeightingLike = None,
+    damping: float = 0.0,
+    rtol: float = methods.RTOL,
+) -> Step:
+    """One joint increment that meets the primary and serves the secondary.
+
+    ``step(P, S, q)`` or, for a priority stack, ``step([T1, T2, ...], q)``.
+
+    Args:
+        primary: the primary task, or the whole stack highest first.
+        secondary: the secondary task (``None`` for none).
+        q: the configuration (nq,).
+        method: ``"best"`` (best projection, eqs. (25)/(29)), ``"gradient"``
+            (gradient projection, eq. (28)) or ``"priority"`` (eq. (16)).
+        kp: primary gain, dp = -kp r_P.
+        ks: secondary gain (or one per lower level), ds = -ks W s.
+        weighting: ``None`` (A = I), ``"inertia"`` (A = M(q)) or an SPD array.
+        damping: lambda of the damped least-squares pseudoinverses.
+        rtol: relative rank tolerance of every decomposition.
+    """
+    tasks, q = stack_arguments(primary, secondary, q)
+    stack = Stack(tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol)
+    return stack.step(q)

@@ -1,0 +1,70 @@
+"""The task interface: a residual and its Jacobian at a configuration."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import _checks
+from ..kinematics import Kinematics
+from ..robot import Robot
+
+
+class TaskValue(NamedTuple):
+    """A task evaluated at one configuration."""
+
+    residual: np.ndarray
+    """(dim,) the task coordinates to drive to zero."""
+    jacobian: np.ndarray
+    """(dim, nv) d residual / d q in the tangent space."""
+
+
+class Task(ABC):
+    """A function r(q) of dimension ``dim`` with its analytic Jacobian.
+
+    Any task can be the primary (its residual is driven to zero through the
+    weighted pseudoinverse) or a secondary level (its cost
+    ``c = 1/2 r^T W r`` is decreased in the null space of the levels above).
+    ``weight`` is the diagonal of W: a positive scalar or a ``(dim,)`` vector.
+    """
+
+    def __init__(self, robot: Robot, dim: int, weight: ArrayLike | None = None) -> None:
+        if not isinstance(robot, Robot):
+            raise TypeError(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
+        self.robot = robot
+        self.dim = dim
+        self.weight = _checks.weights(weight, dim)
+
+    @abstractmethod
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """Write r(q) into ``residual`` (dim,) and d r/d q into ``jacobian`` (dim, nv).
+
+        Reads only from ``kinematics``, already computed at q. Writing into
+        the caller's buffers lets a solver fill its stacked matrices in place.
+        """
+
+    def evaluate(self, kinematics: Kinematics) -> TaskValue:
+        """Residual and Jacobian from kinematics already computed at q."""
+        residual = np.empty(self.dim)
+        jacobian = np.empty((self.dim, self.robot.nv))
+        self.write(kinematics, residual, jacobian)
+        return TaskValue(residual, jacobian)
+
+    def residual(self, q: ArrayLike) -> np.ndarray:
+        """The residual r(q), shape (dim,)."""
+        return self.evaluate(self.robot.kinematics(q)).residual
+
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
+        """The Jacobian d r / d q in the tangent space, shape (dim, nv)."""
+        return self.evaluate(self.robot.kinematics(q)).jacobian
+
+    def cost(self, q: ArrayLike) -> float:
+        """The secondary cost c(q) = 1/2 r^T W r."""
+        residual = self.residual(q)
+        return 0.5 * float(residual @ (self.weight * residual))
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(dim={self.dim})"

@@ -1,0 +1,64 @@
+"""Full placement (position and orientation) of a frame."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from ..errors import InvalidInput
+from ..kinematics import LOCAL, Kinematics
+from ..robot import Robot
+from .base import Task
+
+
+class PoseTask(Task):
+    r"""``r(q) = log6(T^{-1} M(q))``: the twist from the target T to the frame M.
+
+    The residual (linear, angular) is expressed in the frame itself. Its
+    Jacobian is ``Jlog6(T^{-1} M) J_local(q)``, exact, since
+    d(T^{-1} M) = T^{-1} M [v_local]. It vanishes exactly when M = T.
+    """
+
+    def __init__(
+        self, robot: Robot, frame: str | int, target: pin.SE3, weight: ArrayLike | None = None
+    ) -> None:
+        self.frame_id = robot.frame_id(frame)
+        self.frame = robot.model.frames[self.frame_id].name
+        super().__init__(robot, 6, weight)
+        self.target = target
+
+    @property
+    def target(self) -> pin.SE3:
+        """The target placement in the world."""
+        return self._target
+
+    @target.setter
+    def target(self, value: pin.SE3) -> None:
+        if not isinstance(value, pin.SE3):
+            raise InvalidInput(f"target must be a pinocchio.SE3 placement, got {type(value).__name__}")
+        rotation = value.rotation
+        if not (
+            np.all(np.isfinite(value.homogeneous))
+            and np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-9)
+            and np.linalg.det(rotation) > 0.0
+        ):
+            raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
+        self._target = value.copy()
+        self._target_inverse = value.inverse()
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local."""
+        error = self._target_inverse * kinematics.placement(self.frame_id)
+        residual[:] = pin.log6(error).vector
+        np.matmul(pin.Jlog6(error), kinematics.jacobian(self.frame_id, LOCAL), out=jacobian)
+
+    def errors(self, kinematics: Kinematics) -> tuple[float, float]:
+        """Position error |p - p_target| and rotation angle error, in m and rad."""
+        placement = kinematics.placement(self.frame_id)
+        position = float(np.linalg.norm(placement.translation - self._target.translation))
+        angle = float(np.linalg.norm(pin.log3(self._target.rotation.T @ placement.rotation)))
+        return position, angle
+
+    def __repr__(self) -> str:
+        return f"PoseTask(frame={self.frame!r})"

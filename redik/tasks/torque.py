@@ -1,0 +1,95 @@
+"""Joint torques as task coordinates: a static load at a frame, and gravity."""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import _checks
+from ..errors import InvalidInput
+from ..kinematics import Kinematics
+from ..robot import Robot
+from .base import Task
+
+
+class StaticTorqueTask(Task):
+    r"""``s(q) = tau(q) = J(q)^T w``: joint torques of a load held at a frame.
+
+    ``force`` is a 3-force ``f`` or a 6-wrench ``(f, m)``, fixed in the world
+    frame and applied at the frame origin; ``J`` is the frame Jacobian with
+    world-aligned axes. This is the paper's secondary task (s = J_P^T f,
+    Section 6), and its Jacobian is eq. (32) for any chain:
+
+    .. math:: \frac{\partial \tau_i}{\partial q_k} = w^T \frac{\partial J_{:,i}}{\partial q_k},
+
+    taken analytically from Pinocchio's kinematic Hessian.
+    """
+
+    def __init__(
+        self, robot: Robot, frame: str | int, force: ArrayLike, weight: ArrayLike | None = None
+    ) -> None:
+        self.frame_id = robot.frame_id(frame)
+        self.frame = robot.model.frames[self.frame_id].name
+        super().__init__(robot, robot.nv, weight)
+        self.force = force
+
+    @property
+    def force(self) -> np.ndarray:
+        """The world wrench (f, m) at the frame origin, shape (6,)."""
+        return self._wrench
+
+    @force.setter
+    def force(self, value: ArrayLike) -> None:
+        array = np.asarray(value, dtype=float) if np.ndim(value) == 1 else None
+        if array is None or array.shape not in {(3,), (6,)}:
+            raise InvalidInput(
+                "force must be a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz), "
+                f"got {np.shape(value)}"
+            )
+        wrench = np.zeros(6)
+        wrench[: array.size] = _checks.vector(array, array.size, "force")
+        self._wrench = wrench
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """tau = J^T w; d tau / dq from the kinematic Hessian contracted with w."""
+        _contract(
+            kinematics.jacobian(self.frame_id),
+            kinematics.jacobian_derivative(self.frame_id),
+            self._wrench,
+            residual,
+            jacobian,
+        )
+
+    def __repr__(self) -> str:
+        return f"StaticTorqueTask(frame={self.frame!r}, force={self._wrench.tolist()})"
+
+
+class GravityTorqueTask(Task):
+    """``s(q) = g(q)``: the joint torques that hold the robot against gravity."""
+
+    def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
+        super().__init__(robot, robot.nv, weight)
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """g(q) and d g / d q from Pinocchio's gravity derivatives."""
+        residual[:] = kinematics.gravity()
+        jacobian[:] = kinematics.gravity_jacobian()
+
+
+@nb.njit(cache=True)
+def _contract(
+    jacobian: np.ndarray, derivative: np.ndarray, wrench: np.ndarray, torque: np.ndarray, out: np.ndarray
+) -> None:
+    """``torque = J^T w`` and ``out[i, k] = w . dJ[:, i]/dq_k``, from ``derivative[k, i, :]``."""
+    nv = jacobian.shape[1]
+    for i in range(nv):
+        acc = 0.0
+        for a in range(6):
+            acc += jacobian[a, i] * wrench[a]
+        torque[i] = acc
+        for k in range(nv):
+            acc = 0.0
+            for a in range(6):
+                acc += derivative[k, i, a] * wrench[a]
+            out[i, k] = acc

@@ -1,0 +1,225 @@
+"""Bad input gets a clear error of redik's own, never a Boost.Python error or a NaN."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import PAPER_FORCE, PAPER_Q0
+
+import redik
+
+
+def _raises(kind: type[Exception], call, *needles: str) -> redik.RedikError:
+    with pytest.raises(kind) as info:
+        call()
+    assert isinstance(info.value, redik.RedikError)
+    message = str(info.value)
+    for needle in needles:
+        assert needle in message, f"{needle!r} not in {message!r}"
+    return info.value
+
+
+# -- robots and files -------------------------------------------------------
+
+
+def test_unknown_robot_lists_the_valid_names() -> None:
+    error = _raises(redik.RobotNotFound, lambda: redik.load("pandaa"), "pandaa", "panda", "ur5", "kinova")
+    assert "panda" in error.valid
+
+
+def test_missing_urdf_file_names_it(tmp_path: Path) -> None:
+    missing = tmp_path / "nothing.urdf"
+    _raises(redik.URDFError, lambda: redik.load(missing), "nothing.urdf", "no such file")
+
+
+MALFORMED = {
+    "not_xml": ("<robot name='x'><link name='a'>", "not well-formed XML"),
+    "missing_link": (
+        "<robot name='x'><link name='a'/><joint name='j' type='revolute'><parent link='a'/>"
+        "<child link='ghost'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/>"
+        "</joint></robot>",
+        "ghost",
+    ),
+    "bad_joint_type": (
+        "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='telescopic'>"
+        "<parent link='a'/><child link='b'/></joint></robot>",
+        "allowed values",
+    ),
+    "not_a_robot": ("<html><body/></html>", "<robot>"),
+    "two_parents": (
+        "<robot name='x'><link name='a'/><link name='b'/><link name='c'/>"
+        "<joint name='j1' type='fixed'><parent link='a'/><child link='c'/></joint>"
+        "<joint name='j2' type='fixed'><parent link='b'/><child link='c'/></joint></robot>",
+        "child of two joints",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(MALFORMED))
+def test_malformed_urdf_is_reported_with_its_name_and_problem(tmp_path: Path, case: str) -> None:
+    text, problem = MALFORMED[case]
+    path = tmp_path / f"{case}.urdf"
+    path.write_text(text)
+    _raises(redik.URDFError, lambda: redik.load(path), f"{case}.urdf", problem)
+
+
+def test_unknown_tip_suggests_the_closest_frames() -> None:
+    error = _raises(redik.FrameNotFound, lambda: redik.load("panda", tip="panda_hand_tpc"), "panda_hand_tcp")
+    assert error.suggestions[0] == "panda_hand_tcp"
+
+
+def test_base_off_the_path_to_the_tip_is_not_a_serial_chain() -> None:
+    _raises(
+        redik.ChainError, lambda: redik.load("panda", tip="panda_link3", base="panda_link5"), "serial chain"
+    )
+    _raises(
+        redik.ChainError,
+        lambda: redik.load("baxter", tip="left_hand_link", base="right_upper_shoulder"),
+        "right_upper_shoulder",
+    )
+    _raises(
+        redik.ChainError,
+        lambda: redik.load("panda", tip="panda_link3", base="panda_link3"),
+        "no moving joint",
+    )
+    _raises(redik.ChainError, lambda: redik.load("panda", base="panda_link3"), "needs a tip")
+
+
+def test_unknown_task_frame_suggests_names(planar: redik.Robot) -> None:
+    _raises(redik.FrameNotFound, lambda: redik.PositionTask(planar, "e", [0.0, 0.0], axes="xy"), "ee")
+    _raises(redik.FrameNotFound, lambda: planar.frame_id(999), "999")
+
+
+# -- values ------------------------------------------------------------------
+
+
+@pytest.fixture
+def tasks(planar: redik.Robot):
+    return (
+        redik.PositionTask(planar, "ee", [1.2, 0.9], axes="xy"),
+        redik.StaticTorqueTask(planar, "ee", PAPER_FORCE),
+    )
+
+
+BAD_CONFIGURATIONS = {
+    "short": ([0.1, 0.2, 0.3], "shape (4,)"),
+    "matrix": (np.zeros((2, 2)), "shape (4,)"),
+    "nan": ([0.1, np.nan, 0.3, 0.4], "q[1] is nan"),
+    "inf": ([0.1, 0.2, np.inf, 0.4], "q[2] is inf"),
+    "text": ("abcd", "finite vector"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGURATIONS))
+def test_bad_configurations(tasks, case: str) -> None:
+    value, needle = BAD_CONFIGURATIONS[case]
+    primary, secondary = tasks
+    for call in (
+        lambda: redik.step(primary, secondary, value),
+        lambda: primary.residual(value),
+        lambda: secondary.jacobian(value),
+        lambda: primary.robot.frame_placement(value, "ee"),
+    ):
+        error = _raises(redik.InvalidInput, call, needle)
+        assert isinstance(error, ValueError)
+    _raises(redik.InvalidInput, lambda: redik.solve(primary, secondary, value), needle.replace("q[", "q0["))
+
+
+def test_unnormalised_continuous_joint_configuration(kinova: redik.Robot) -> None:
+    q = kinova.neutral()
+    q[0] = 3.0  # cos of a continuous joint
+    _raises(redik.InvalidInput, lambda: kinova.kinematics(q), "unit norm")
+
+
+def test_unknown_method_lists_the_methods(tasks) -> None:
+    _raises(redik.InvalidInput, lambda: redik.step(*tasks, PAPER_Q0, method="newton"), "newton", "'best'",
+            "'gradient'", "'priority'")  # fmt: skip
+
+
+BAD_WEIGHTINGS = {
+    "shape": (np.eye(3), "(4, 4)"),
+    "not_symmetric": (np.eye(4) + np.triu(np.ones((4, 4)), 1), "not symmetric"),
+    "not_positive": (np.diag([1.0, 1.0, -1.0, 1.0]), "not positive definite"),
+    "singular": (np.diag([1.0, 1.0, 0.0, 1.0]), "not positive definite"),
+    "nan": (np.full((4, 4), np.nan), "finite"),
+    "word": ("mass", "'inertia'"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_WEIGHTINGS))
+def test_bad_weightings(tasks, case: str) -> None:
+    value, needle = BAD_WEIGHTINGS[case]
+    _raises(redik.InvalidInput, lambda: redik.step(*tasks, PAPER_Q0, weighting=value), "weighting", needle)
+    _raises(redik.InvalidInput, lambda: redik.secondary_ellipsoid(*tasks, PAPER_Q0, weighting=value), needle)
+
+
+@pytest.mark.parametrize(
+    ("keyword", "value", "needle"),
+    [
+        ("kp", -1.0, ">= 0"),
+        ("kp", float("nan"), "finite"),
+        ("kp", "fast", "real number"),
+        ("ks", float("inf"), "finite"),
+        ("ks", [0.1, 0.2], "shape (1,)"),
+        ("damping", -0.1, ">= 0"),
+        ("rtol", 0.0, "> 0"),
+        ("max_iter", -1, ">= 0"),
+        ("max_iter", 2.5, "integer"),
+        ("tol", 0.0, "> 0"),
+    ],
+)
+def test_bad_solver_parameters(tasks, keyword: str, value: object, needle: str) -> None:
+    _raises(redik.InvalidInput, lambda: redik.solve(*tasks, PAPER_Q0, **{keyword: value}), keyword, needle)
+
+
+def test_bad_task_arguments(planar: redik.Robot) -> None:
+    _raises(
+        redik.InvalidInput, lambda: redik.PositionTask(planar, "ee", [1.0, 2.0, 3.0], axes="xy"), "shape (2,)"
+    )
+    _raises(
+        redik.InvalidInput, lambda: redik.PositionTask(planar, "ee", [1.0, np.nan], axes="xy"), "target[1]"
+    )
+    _raises(redik.InvalidInput, lambda: redik.PositionTask(planar, "ee", [1.0, 2.0], axes="xw"), "axes")
+    _raises(redik.InvalidInput, lambda: redik.PositionTask(planar, "ee", [1.0, 2.0], axes="xx"), "distinct")
+    _raises(
+        redik.InvalidInput, lambda: redik.StaticTorqueTask(planar, "ee", [0.0, 1.0]), "3-force", "6-wrench"
+    )
+    _raises(redik.InvalidInput, lambda: redik.StaticTorqueTask(planar, "ee", [0.0, np.inf, 0.0]), "force[1]")
+    _raises(redik.InvalidInput, lambda: redik.PoseTask(planar, "ee", np.eye(4)), "pinocchio.SE3")
+    skewed = pin.SE3(np.diag([1.0, 1.0, 2.0]), np.zeros(3))
+    _raises(redik.InvalidInput, lambda: redik.PoseTask(planar, "ee", skewed), "rotation")
+    _raises(redik.InvalidInput, lambda: redik.PostureTask(planar, [0.0, 0.0]), "q_ref", "shape (4,)")
+    _raises(redik.InvalidInput, lambda: redik.GravityTorqueTask(planar, weight=0.0), "positive")
+    _raises(redik.InvalidInput, lambda: redik.GravityTorqueTask(planar, weight=[1.0, 2.0]), "shape (4,)")
+
+
+def test_bad_stacks(tasks, panda: redik.Robot) -> None:
+    primary, secondary = tasks
+    other = redik.GravityTorqueTask(panda)
+    _raises(redik.InvalidInput, lambda: redik.step(primary, other, PAPER_Q0), "same Robot")
+    _raises(redik.InvalidInput, lambda: redik.step([], PAPER_Q0), "empty")
+    _raises(redik.InvalidInput, lambda: redik.step([primary, "posture"], PAPER_Q0), "task 1")
+    _raises(redik.InvalidInput, lambda: redik.step(primary, secondary), "configuration")
+    _raises(redik.InvalidInput, lambda: redik.step("primary", secondary, PAPER_Q0), "Task")
+
+
+def test_bad_configuration_arithmetic(planar: redik.Robot) -> None:
+    _raises(redik.InvalidInput, lambda: planar.integrate(PAPER_Q0, [0.0, 1.0]), "dq", "shape (4,)")
+    _raises(redik.InvalidInput, lambda: planar.difference(PAPER_Q0, [0.0, np.nan, 0, 0]), "q1[1]")
+
+
+def test_results_are_never_nan_at_singular_configurations(planar: redik.Robot) -> None:
+    """Stretched and folded arms: rank(J_P) drops and D grows, the step stays finite."""
+    primary = redik.PositionTask(planar, "ee", [3.4, 0.0], axes="xy")
+    secondary = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
+    for q in (np.zeros(4), np.array([0.0, np.pi, 0.0, 0.0]), np.array([0.3, 0.0, np.pi, np.pi])):
+        for method in redik.METHODS:
+            for weighting in (None, "inertia"):
+                st = redik.step(primary, secondary, q, method=method, weighting=weighting)
+                assert np.all(np.isfinite(st.dq))
+        assert redik.step(primary, secondary, q).redundancy == 3
+    ellipsoid = redik.secondary_ellipsoid(primary, secondary, np.zeros(4))
+    assert np.all(np.isfinite(ellipsoid.axes))

@@ -1,0 +1,85 @@
+"""Every task's analytic Jacobian against central finite differences of its residual.
+
+The torque tasks are the delicate ones: their Jacobians come from Pinocchio's
+kinematic Hessian and gravity derivatives, each with its own conventions, and
+the force of StaticTorqueTask is fixed in the world frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import PAPER_FORCE, PAPER_TARGET, finite_difference
+
+import redik
+
+TOLERANCE = 1e-6  # central differences with h = 1e-6 are good to ~1e-9 here
+
+
+def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
+    tip = robot.tip or "ee"
+    if robot.name == "planar_4r":
+        return [
+            redik.PositionTask(robot, "ee", PAPER_TARGET, axes="xy"),
+            redik.StaticTorqueTask(robot, "ee", PAPER_FORCE),
+            redik.StaticTorqueTask(robot, "link3", [0.3, -1.0, 0.2, 0.1, 0.5, -0.4]),
+            redik.PostureTask(robot, robot.random_configuration(rng)),
+            redik.PoseTask(robot, "ee", robot.frame_placement(robot.random_configuration(rng), "ee")),
+        ]
+    near = robot.random_configuration(rng)
+    # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
+    target = robot.frame_placement(near, tip) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
+    elbow = robot.model.names[robot.model.njoints // 2]
+    return [
+        redik.PoseTask(robot, tip, target),
+        redik.PositionTask(robot, tip, rng.standard_normal(3)),
+        redik.PositionTask(robot, elbow, rng.standard_normal(2), axes="zx", weight=[2.0, 0.5]),
+        redik.StaticTorqueTask(robot, tip, rng.standard_normal(3)),
+        redik.StaticTorqueTask(robot, tip, rng.standard_normal(6)),
+        redik.StaticTorqueTask(robot, elbow, rng.standard_normal(6)),
+        redik.GravityTorqueTask(robot),
+        redik.PostureTask(robot, robot.random_configuration(rng)),
+    ]
+
+
+@pytest.mark.parametrize("robot_name", ["planar", "panda", "ur5", "kinova"])
+def test_task_jacobians_match_finite_differences(robot_name: str, request: pytest.FixtureRequest) -> None:
+    robot = request.getfixturevalue(robot_name)
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(5):
+        for task in _tasks(robot, rng):
+            q = robot.random_configuration(rng)
+            analytic = task.jacobian(q)
+            numeric = finite_difference(task.residual, robot, q)
+            assert analytic.shape == (task.dim, robot.nv)
+            error = float(np.abs(analytic - numeric).max()) / max(1.0, float(np.abs(numeric).max()))
+            worst = max(worst, error)
+            assert error < TOLERANCE, f"{task!r} at q={q.tolist()}: relative error {error:.2e}"
+    print(f"{robot_name}: worst relative finite-difference error {worst:.2e}")
+
+
+def test_static_torque_jacobian_is_eq_32_on_the_paper_arm(planar: redik.Robot) -> None:
+    """Eq. (31)-(32) written out for the 4R: J_S = [dJ_P^T/dq_k f].
+
+    Every dJ_P/dq_k carries a minus sign; eq. (31) prints the one of dJ_P/dq_2
+    without it, a typo that this derivation (and finite differences) settle.
+    """
+    lengths = np.array([1.0, 0.9, 0.8, 0.7])
+    force = PAPER_FORCE[:2]
+    q = np.array([0.3, -0.8, 1.1, 0.4])
+    theta = np.cumsum(q)
+    # x_i, y_i: sums from link i to the tip, eq. (30).
+    x = np.cumsum((lengths * np.cos(theta))[::-1])[::-1]
+    y = np.cumsum((lengths * np.sin(theta))[::-1])[::-1]
+    jacobian_p = np.vstack([-y, x])
+    derivatives = []
+    for k in range(4):
+        # d x_i / d q_k = -y_max(i,k), d y_i / d q_k = x_max(i,k)
+        index = np.maximum(np.arange(4), k)
+        derivatives.append(np.vstack([-x[index], -y[index]]))
+    expected = np.stack([d.T @ force for d in derivatives], axis=1)
+    task = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
+    np.testing.assert_allclose(task.residual(q), jacobian_p.T @ force, atol=1e-12)
+    np.testing.assert_allclose(task.jacobian(q), expected, atol=1e-12)

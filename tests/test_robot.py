@@ -1,0 +1,71 @@
+"""Loading robots, cutting chains, limits and configuration arithmetic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from conftest import PLANAR_4R
+
+import redik
+
+
+def test_planar_4r_is_the_papers_arm(planar: redik.Robot) -> None:
+    assert (planar.nq, planar.nv) == (4, 4)
+    assert planar.joint_names == ["joint1", "joint2", "joint3", "joint4"]
+    assert planar.visual_model is not None and planar.visual_model.ngeoms >= 9
+    stretched = planar.frame_placement(np.zeros(4), "ee").translation
+    np.testing.assert_allclose(stretched, [3.4, 0.0, 0.0], atol=1e-12)
+
+
+def test_tip_cuts_the_panda_to_its_arm(panda: redik.Robot) -> None:
+    assert (panda.nq, panda.nv) == (7, 7)
+    assert panda.joint_names == [f"panda_joint{i}" for i in range(1, 8)]
+    assert panda.tip == "panda_hand_tcp"
+    assert panda.visual_model is not None and panda.visual_model.ngeoms > 0
+    full = redik.load("panda")
+    assert full.nq == 9
+
+
+def test_base_and_tip_select_a_sub_chain() -> None:
+    robot = redik.load("panda", tip="panda_link5", base="panda_link2")
+    assert robot.joint_names == ["panda_joint3", "panda_joint4", "panda_joint5"]
+
+
+def test_locked_joints_keep_the_reference_posture() -> None:
+    full = redik.load("panda")
+    arm = redik.load("panda", tip="panda_link7")
+    q = arm.random_configuration(0)
+    q_full = np.concatenate([q, np.zeros(2)])
+    expected = full.frame_placement(q_full, "panda_link7")
+    assert np.allclose(arm.frame_placement(q, "panda_link7").homogeneous, expected.homogeneous)
+
+
+def test_random_configurations_respect_the_limits(panda: redik.Robot) -> None:
+    rng = np.random.default_rng(0)
+    samples = np.array([panda.random_configuration(rng) for _ in range(500)])
+    assert np.all(samples >= panda.lower) and np.all(samples <= panda.upper)
+    # uniform: every joint explores most of its range
+    spread = (samples.max(axis=0) - samples.min(axis=0)) / (panda.upper - panda.lower)
+    assert np.all(spread > 0.9)
+    np.testing.assert_array_equal(panda.random_configuration(3), panda.random_configuration(3))
+
+
+def test_continuous_joints_have_no_position_limit(kinova: redik.Robot) -> None:
+    assert (kinova.nq, kinova.nv) == (9, 6)
+    assert np.isinf(kinova.lower).sum() == 6  # three (cos, sin) pairs
+    q = kinova.random_configuration(1)
+    assert pin.isNormalized(kinova.model, q)
+    dq = np.full(6, 0.3)
+    q1 = kinova.integrate(q, dq)
+    assert pin.isNormalized(kinova.model, q1)
+    np.testing.assert_allclose(kinova.difference(q, q1), dq, atol=1e-12)
+
+
+def test_frame_ids_accept_names_and_indices(planar: redik.Robot) -> None:
+    index = planar.frame_id("ee")
+    assert planar.frame_id(index) == index
+    assert planar.model.frames[index].name == "ee"
+
+
+def test_load_accepts_path_objects_and_strings() -> None:
+    assert redik.load(PLANAR_4R).nq == redik.load(str(PLANAR_4R)).nq == 4
