@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 from collections.abc import Sequence
 
 from . import __version__
@@ -22,6 +23,12 @@ def _info(arguments: argparse.Namespace) -> int:
     return 0
 
 
+# Subcommands that live next to what they run. Each module offers
+# ``add_parser(commands)`` that adds one subparser with ``set_defaults(run=...)``;
+# it must import nothing heavy at module level, so that ``redik --help`` stays fast.
+SUBCOMMAND_MODULES: tuple[str, ...] = ()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     parser = argparse.ArgumentParser(
@@ -36,6 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("--base", help="frame that starts the chain")
     info.add_argument("--frames", action="store_true", help="also list every frame")
     info.set_defaults(run=_info)
+    for module in SUBCOMMAND_MODULES:
+        importlib.import_module(module).add_parser(commands)
     return parser
 
 
