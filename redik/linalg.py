@@ -98,6 +98,18 @@ def _reflector(work: np.ndarray, j: int, v: np.ndarray) -> float:
 
 
 @nb.njit(cache=True)
+def _reflect(matrix: np.ndarray, j: int, v: np.ndarray, scale: float, first_col: int) -> None:
+    """Apply the reflector ``I - scale v v^T`` (acting on rows j:) to ``matrix[:, first_col:]``."""
+    for col in range(first_col, matrix.shape[1]):
+        dot = 0.0
+        for i in range(j, matrix.shape[0]):
+            dot += v[i] * matrix[i, col]
+        dot *= scale
+        for i in range(j, matrix.shape[0]):
+            matrix[i, col] -= dot * v[i]
+
+
+@nb.njit(cache=True)
 def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Householder QR with column pivoting, ``a[:, perm] = Q R``.
 
@@ -108,7 +120,7 @@ def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     rows, cols = a.shape
     work = a.copy()
-    q = np.eye(rows)
+    q_transposed = np.eye(rows)
     perm = np.arange(cols)
     v = np.empty(rows)
     for j in range(min(rows, cols)):
@@ -130,55 +142,32 @@ def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             perm[j] = perm[best_col]
             perm[best_col] = tmp_index
         scale = _reflector(work, j, v)
-        if scale == 0.0:
-            continue
-        for k in range(j, cols):
-            dot = 0.0
-            for i in range(j, rows):
-                dot += v[i] * work[i, k]
-            dot *= scale
-            for i in range(j, rows):
-                work[i, k] -= dot * v[i]
-        for row in range(rows):
-            dot = 0.0
-            for i in range(j, rows):
-                dot += q[row, i] * v[i]
-            dot *= scale
-            for i in range(j, rows):
-                q[row, i] -= dot * v[i]
+        if scale != 0.0:
+            _reflect(work, j, v, scale, j)
+            # Q^T = H_j ... H_0 accumulates by reflecting from the left as well.
+            _reflect(q_transposed, j, v, scale, 0)
     for j in range(cols):
         for i in range(j + 1, rows):
             work[i, j] = 0.0
-    return q, work, perm
+    return q_transposed.T.copy(), work, perm
 
 
 @nb.njit(cache=True)
 def _tall_lstsq(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Least-squares solution of ``a y = b`` for ``a`` (r, k) of full column rank."""
     rows, k = a.shape
-    work = a.copy()
-    rhs = b.copy()
+    # Carrying b as an extra column lets the same reflections reduce it.
+    work = np.empty((rows, k + 1))
+    work[:, :k] = a
+    work[:, k] = b
     v = np.empty(rows)
     for j in range(k):
         scale = _reflector(work, j, v)
-        if scale == 0.0:
-            continue
-        for col in range(j, k):
-            dot = 0.0
-            for i in range(j, rows):
-                dot += v[i] * work[i, col]
-            dot *= scale
-            for i in range(j, rows):
-                work[i, col] -= dot * v[i]
-        dot = 0.0
-        for i in range(j, rows):
-            dot += v[i] * rhs[i]
-        dot *= scale
-        for i in range(j, rows):
-            rhs[i] -= dot * v[i]
+        if scale != 0.0:
+            _reflect(work, j, v, scale, j)
     y = np.zeros(k)
     for i in range(k - 1, -1, -1):
-        acc = rhs[i]
+        acc = work[i, k]
         for p in range(i + 1, k):
             acc -= work[i, p] * y[p]
         y[i] = acc / work[i, i]
