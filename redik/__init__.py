@@ -15,9 +15,11 @@ from .errors import (
     InvalidInput,
     NumericalError,
     RedikError,
+    RedundancyWarning,
     RobotNotFound,
     URDFError,
 )
+from .ik import IKResult, ik
 from .kinematics import Kinematics
 from .methods import METHODS
 from .robot import Robot, load
@@ -25,6 +27,8 @@ from .solve import History, Result, solve
 from .step import Stack, Step, step
 from .tasks import (
     GravityTorqueTask,
+    JointLimitTask,
+    ManipulabilityTask,
     PoseTask,
     PositionTask,
     PostureTask,
@@ -45,13 +49,17 @@ __all__ = [
     "FrameNotFound",
     "GravityTorqueTask",
     "History",
+    "IKResult",
     "InvalidInput",
+    "JointLimitTask",
     "Kinematics",
+    "ManipulabilityTask",
     "NumericalError",
     "PoseTask",
     "PositionTask",
     "PostureTask",
     "RedikError",
+    "RedundancyWarning",
     "Result",
     "Robot",
     "RobotNotFound",
@@ -62,6 +70,7 @@ __all__ = [
     "TaskValue",
     "URDFError",
     "__version__",
+    "ik",
     "load",
     "secondary_ellipsoid",
     "solve",

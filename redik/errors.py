@@ -36,6 +36,10 @@ class NumericalError(RedikError, ArithmeticError):
     """A computation produced a non-finite value; raised instead of returning it."""
 
 
+class RedundancyWarning(UserWarning):
+    """A secondary task was given, but the primary leaves no redundancy to serve it."""
+
+
 def closest(name: str, candidates: Iterable[str], count: int = 5) -> list[str]:
     """The ``count`` candidates closest to ``name``, best first."""
     pool = list(candidates)

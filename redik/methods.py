@@ -52,6 +52,8 @@ every pseudoinverse into damped least squares,
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
@@ -166,6 +168,201 @@ def resolve(
 
 
 @nb.njit(cache=True)
+def most_critical(
+    total: np.ndarray, saturated: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> tuple[int, float]:
+    """The SNS choice: the free joint whose increment overshoots its bound the most.
+
+    The overshoot is relative to the increment (one minus the scale that would
+    bring the joint back to its bound), so a joint that cannot move at all
+    comes first. Returns its index and the bound to fix it at, or ``(-1, 0.0)``
+    when every free joint of ``total`` (n,) is within ``[lower, upper]``.
+    """
+    critical = -1
+    worst = 0.0
+    bound = 0.0
+    for i in range(total.shape[0]):
+        if saturated[i]:
+            continue
+        value = total[i]
+        if value > upper[i]:
+            excess, limit = value - upper[i], upper[i]
+        elif value < lower[i]:
+            excess, limit = lower[i] - value, lower[i]
+        else:
+            continue
+        relative = excess / max(abs(value), excess)
+        if relative > worst:
+            critical, worst, bound = i, relative, limit
+    return critical, bound
+
+
+@nb.njit(cache=True)
+def saturate(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    r""":func:`resolve` with the total increment kept within ``lower <= dq <= upper`` (n,).
+
+    Saturation in the null space (SNS; Flacco, De Luca and Khatib, ICRA 2012),
+    without its task scaling: resolve the whole stack; while the total
+    increment takes a joint out of its bounds, fix the most critical joint
+    (the largest excess relative to its increment) at its bound, remove its
+    column from every level and move its fixed motion into the wanted
+    increments, ``d <- d - J[:, i] dq_i``, then resolve again with the joints
+    left. At most n rounds; infinite bounds never saturate.
+
+    Every method then only moves the free joints: best projection, gradient
+    and task priority all return minimum-norm solutions, which vanish on the
+    zeroed columns. With a weighting A, the saturated joint's row and column
+    of A are replaced by those of I, so the A-projections do not couple it
+    back. The fixed motion is counted in the primary's increment (it is part
+    of the particular solution), so every lower level still moves only in the
+    null space of the levels above; ``nullities`` do not count the saturated
+    joints. Returns what :func:`resolve` returns.
+    """
+    n = jacobians.shape[1]
+    levels = dims.shape[0]
+    work = jacobians
+    target = wanted
+    matrix = weighting
+    fixed = np.zeros(n)
+    saturated = np.zeros(n, dtype=np.bool_)
+    count = 0
+    while True:
+        increments, ranks, nullities, finite = resolve(
+            work, target, dims, method, matrix, weighted, damping, rtol
+        )
+        if not finite or count == n:
+            break
+        total = np.zeros(n)
+        for level in range(levels):
+            total += increments[level]
+        critical, bound = most_critical(total, saturated, lower, upper)
+        if critical < 0:
+            break
+        if count == 0:
+            work = jacobians.copy()
+            target = wanted.copy()
+            if weighted:
+                matrix = weighting.copy()
+        for row in range(work.shape[0]):
+            target[row] -= work[row, critical] * bound
+            work[row, critical] = 0.0
+        if weighted:
+            matrix[critical, :] = 0.0
+            matrix[:, critical] = 0.0
+            matrix[critical, critical] = 1.0
+        fixed[critical] = bound
+        saturated[critical] = True
+        count += 1
+    if count:
+        for i in range(n):
+            if saturated[i]:
+                # Minimum-norm solutions leave only rounding on the zeroed columns.
+                for level in range(levels):
+                    increments[level, i] = 0.0
+                increments[0, i] = fixed[i]
+        for level in range(levels):
+            nullities[level] -= count
+    return increments, ranks, nullities, finite
+
+
+@nb.njit(cache=True)
+def damped_step(
+    jacobian: np.ndarray,
+    residual: np.ndarray,
+    damping: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    dq: np.ndarray,
+) -> None:
+    r"""Levenberg-Marquardt step of a single task, saturated at the bounds of dq.
+
+    Writes into ``dq`` (n,) the minimiser of ``|J dq + r|^2 + damping^2 |dq|^2``
+    for ``J`` (m, n) and ``r`` (m,), with the joints that would leave
+    ``[lower, upper]`` (n,) fixed at their bound one by one, as in :func:`saturate`.
+    This is the primary-only step of :func:`redik.ik`, where it runs at every
+    trial; it solves the normal equations of the free joints F,
+
+    .. math:: (J_F^T J_F + \lambda^2 I)\, dq_F = -J_F^T (r + J_S dq_S),
+
+    by Cholesky, from ``J^T J`` and ``J^T r`` formed once, so each saturation
+    costs one small factorisation. ``lambda^2`` is kept above ``1e-12`` times
+    the mean squared column norm of J, which makes the system positive
+    definite without changing any step that matters.
+    """
+    m, n = jacobian.shape
+    gram = np.zeros((n, n))
+    gradient = np.zeros(n)
+    trace = 0.0
+    for i in range(n):
+        for j in range(i, n):
+            acc = 0.0
+            for a in range(m):
+                acc += jacobian[a, i] * jacobian[a, j]
+            gram[i, j] = acc
+            gram[j, i] = acc
+        trace += gram[i, i]
+        acc = 0.0
+        for a in range(m):
+            acc += jacobian[a, i] * residual[a]
+        gradient[i] = acc
+    dq[:] = 0.0
+    if trace == 0.0:
+        return  # J = 0: no joint moves the task
+    shift = max(damping * damping, 1e-12 * trace / n)
+    saturated = np.zeros(n, dtype=np.bool_)
+    free = np.arange(n)
+    low = np.zeros((n, n))
+    rhs = np.zeros(n)
+    for _ in range(n + 1):
+        count = 0
+        for i in range(n):
+            if not saturated[i]:
+                free[count] = i
+                count += 1
+        # Cholesky of the free block, then the two triangular solves, in place.
+        for p in range(count):
+            i = free[p]
+            acc = -gradient[i]
+            for j in range(n):
+                if saturated[j]:
+                    acc -= gram[i, j] * dq[j]
+            rhs[p] = acc
+            for c in range(p + 1):
+                value = gram[i, free[c]] + (shift if c == p else 0.0)
+                for k in range(c):
+                    value -= low[p, k] * low[c, k]
+                low[p, c] = math.sqrt(value) if c == p else value / low[c, c]
+        for p in range(count):
+            acc = rhs[p]
+            for k in range(p):
+                acc -= low[p, k] * rhs[k]
+            rhs[p] = acc / low[p, p]
+        for p in range(count - 1, -1, -1):
+            acc = rhs[p]
+            for k in range(p + 1, count):
+                acc -= low[k, p] * rhs[k]
+            rhs[p] = acc / low[p, p]
+        for p in range(count):
+            dq[free[p]] = rhs[p]
+        critical, bound = most_critical(dq, saturated, lower, upper)
+        if critical < 0:
+            return
+        saturated[critical] = True
+        dq[critical] = bound
+
+
+@nb.njit(cache=True)
 def primary_decomposition(
     jacobian: np.ndarray, weighting: np.ndarray, weighted: bool, damping: float, rtol: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -201,6 +398,8 @@ def iteration(
     weighted: bool,
     damping: float,
     rtol: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
     increments: np.ndarray,
     summary: np.ndarray,
 ) -> bool:
@@ -208,7 +407,9 @@ def iteration(
 
     The wanted increments follow the paper's sign convention: the primary
     gets ``dp = -kp r_P`` and each lower level ``ds = -ks W s``, the negative
-    gradient of its cost ``c = 1/2 s^T W s``.
+    gradient of its cost ``c = 1/2 s^T W s``. The total increment stays within
+    ``lower <= dq <= upper`` (n,) by :func:`saturate`; infinite bounds leave
+    :func:`resolve`'s increments unchanged.
 
     Writes the total increment into ``increments[0]`` and level ``i``'s into
     ``increments[i + 1]`` (``increments`` is (k + 1, n)); ``summary`` (4, k)
@@ -232,8 +433,8 @@ def iteration(
         summary[0, level] = np.sqrt(norm2)
         summary[1, level] = cost
         start += dims[level]
-    levels_dq, ranks, nullities, finite = resolve(
-        jacobians, wanted, dims, method, weighting, weighted, damping, rtol
+    levels_dq, ranks, nullities, finite = saturate(
+        jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper
     )
     increments[0] = 0.0
     for level in range(levels):

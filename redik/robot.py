@@ -18,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks
+from . import _checks, limits
 from .errors import ChainError, FrameNotFound, InvalidInput, RobotNotFound, URDFError
 
 if TYPE_CHECKING:
@@ -42,6 +42,10 @@ class Robot:
         package_dirs: directories that resolve ``package://`` mesh paths.
         lower, upper: joint position limits (nq,); ``-inf``/``inf`` where a
             coordinate is unbounded (continuous joints, free-flyer rotations).
+        limit_index: (nv,) for each tangent coordinate, the q coordinate whose
+            limits bound it, ``-1`` where it is unbounded (see :mod:`redik.limits`).
+        periodic: (nq,) which coordinates are revolute joints whose range spans
+            a full turn, so that turning them by 2 pi changes no frame.
     """
 
     def __init__(
@@ -69,6 +73,9 @@ class Robot:
         self.urdf_path = urdf_path
         self.package_dirs = tuple(package_dirs)
         self.lower, self.upper = _position_limits(model)
+        self.limit_index = limits.limit_index(model, self.lower, self.upper)
+        self.periodic = limits.periodic_mask(model, self.lower, self.upper)
+        self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
         # The Kinematics object whose configuration ``data`` currently holds.
         self.current: Kinematics | None = None
 
@@ -103,9 +110,9 @@ class Robot:
             if 0 <= frame < self.model.nframes:
                 return int(frame)
             raise FrameNotFound(frame, self.frame_names)
-        if not isinstance(frame, str) or not self.model.existFrame(frame):
+        if not isinstance(frame, str):
             raise FrameNotFound(frame, self.frame_names)
-        return int(self.model.getFrameId(frame))
+        return _find_frame(self.model, frame)
 
     def configuration(self, q: ArrayLike, name: str = "q") -> np.ndarray:
         """Validate a configuration: shape (nq,), finite, unit norms where required."""
@@ -131,7 +138,7 @@ class Robot:
         generator = np.random.default_rng(rng)
         tangent = generator.uniform(-np.pi, np.pi, self.nv)
         q = np.array(pin.integrate(self.model, pin.neutral(self.model), tangent))
-        bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
+        bounded = self._bounded
         q[bounded] = generator.uniform(self.lower[bounded], self.upper[bounded])
         return q
 
@@ -336,10 +343,50 @@ def _from_example_robot_data(
     )
 
 
+# When a link and a joint share a name (common in URDFs), the name means the link.
+_FRAME_PREFERENCE = (
+    pin.FrameType.BODY,
+    pin.FrameType.OP_FRAME,
+    pin.FrameType.FIXED_JOINT,
+    pin.FrameType.JOINT,
+    pin.FrameType.SENSOR,
+)
+
+
+def _find_frame(model: pin.Model, name: str) -> int:
+    """Index of the frame called ``name``, the link's if several frames share the name."""
+    for kind in _FRAME_PREFERENCE:
+        if model.existFrame(name, kind):
+            return int(model.getFrameId(name, kind))
+    raise FrameNotFound(name, [f.name for f in model.frames])
+
+
+def _unique_joint_names(model: pin.Model) -> pin.Model:
+    """A copy of the model whose joints no longer share a name with a link.
+
+    Pinocchio 4.1's ``buildReducedModel`` looks frames up by name alone, and
+    a locked joint becomes a frame named after the joint, so it fails when a
+    joint and a link are both called, say, ``"gripper"`` (as in so100). Such a
+    joint, and its joint frame, become ``"gripper_joint"``; the link keeps its name.
+    """
+    links = {frame.name for frame in model.frames if frame.type != pin.FrameType.JOINT}
+    clashes = [j for j in range(1, model.njoints) if model.names[j] in links]
+    if not clashes:
+        return model
+    model = model.copy()
+    for joint in clashes:
+        name = model.names[joint]
+        for index, frame in enumerate(model.frames):
+            if frame.name == name and frame.type == pin.FrameType.JOINT:
+                renamed = frame.copy()
+                renamed.name = f"{name}_joint"
+                model.frames[index] = renamed
+        model.names[joint] = f"{name}_joint"
+    return model
+
+
 def _frame_joint(model: pin.Model, frame: str) -> int:
-    if not model.existFrame(frame):
-        raise FrameNotFound(frame, [f.name for f in model.frames])
-    return int(model.frames[model.getFrameId(frame)].parentJoint)
+    return int(model.frames[_find_frame(model, frame)].parentJoint)
 
 
 def _cut_chain(
@@ -372,10 +419,14 @@ def _cut_chain(
     locked = [j for j in range(1, model.njoints) if j not in keep]
     if not locked:
         return model, visual, collision
+    model = _unique_joint_names(model)
     geometries = [g for g in (visual, collision) if g is not None]
-    if not geometries:
-        return pin.buildReducedModel(model, locked, reference), None, None
-    reduced, reduced_geometries = pin.buildReducedModel(model, geometries, locked, reference)
+    try:
+        if not geometries:
+            return pin.buildReducedModel(model, locked, reference), None, None
+        reduced, reduced_geometries = pin.buildReducedModel(model, geometries, locked, reference)
+    except Exception as exc:  # Boost.Python raises plain ValueError/RuntimeError.
+        raise ChainError(f"Pinocchio cannot lock the joints outside the chain to {tip!r}: {exc}") from exc
     reduced_geometries = list(reduced_geometries)
     reduced_visual = reduced_geometries.pop(0) if visual is not None else None
     reduced_collision = reduced_geometries.pop(0) if collision is not None else None

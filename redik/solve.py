@@ -11,6 +11,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from . import _checks, methods
+from .limits import clamp
 from .step import Stack, stack_arguments
 from .tasks.base import Task
 from .weighting import WeightingLike
@@ -64,6 +65,7 @@ def solve(
     max_iter: int = 1000,
     tol: float = 1e-10,
     rtol: float = methods.RTOL,
+    limits: bool = False,
 ) -> Result:
     """Iterate :func:`~redik.step` from q0 until it stops moving.
 
@@ -71,14 +73,19 @@ def solve(
     the arguments are those of :func:`~redik.step`. Converged means that the
     primary residual norm and the step norm are both at most ``tol``: q is a
     fixed point of the iteration. An unreachable target never converges, and
-    the result still holds the (finite) last iterate.
+    the result still holds the (finite) last iterate. With ``limits=True``
+    every step is saturated at the joint position limits (see
+    :class:`~redik.Stack`), so every iterate after q0 lies within them.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
-    stack = Stack(tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol)
+    stack = Stack(
+        tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
+    )
+    robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
     tol = _checks.number(tol, "tol", positive=True)
-    model = stack.robot.model
-    q = stack.robot.configuration(q0, "q0")
+    model = robot.model
+    q = robot.configuration(q0, "q0")
     iterates = [q]
     primary_norms = []
     level_costs = []
@@ -94,6 +101,8 @@ def solve(
         if len(iterates) > max_iter:
             break
         q = pin.integrate(model, q, dq)
+        if limits:
+            clamp(q, robot.lower, robot.upper)
         iterates.append(q)
     history = History(np.array(iterates), np.array(primary_norms), np.array(level_costs))
     return Result(q, converged, len(iterates) - 1, history, method)

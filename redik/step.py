@@ -9,7 +9,7 @@ from typing import cast
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import _checks, methods
+from . import _checks, limits, methods
 from .errors import InvalidInput, NumericalError
 from .kinematics import Kinematics
 from .robot import Robot
@@ -74,6 +74,10 @@ class Stack:
     then costs one kinematics pass, one task evaluation each and one compiled
     call, with every buffer allocated here. Use it in control loops;
     :func:`step` and :func:`~redik.solve` build one per call.
+
+    With ``limits=True`` every step is saturated at the joint position limits
+    (:func:`redik.methods.saturate`), so that ``q (+) dq`` stays within
+    ``robot.lower`` and ``robot.upper`` whenever q does.
     """
 
     def __init__(
@@ -86,6 +90,7 @@ class Stack:
         weighting: WeightingLike = None,
         damping: float = 0.0,
         rtol: float = methods.RTOL,
+        limits: bool = False,
     ) -> None:
         self.tasks = list(tasks)
         if not self.tasks or not all(isinstance(task, Task) for task in self.tasks):
@@ -110,6 +115,12 @@ class Stack:
         self.weighting = Weighting(weighting, self.robot)
         self.damping = _checks.number(damping, "damping", minimum=0.0)
         self.rtol = _checks.number(rtol, "rtol", positive=True)
+        if not isinstance(limits, bool):
+            raise InvalidInput(f"limits must be True or False, got {limits!r}")
+        self.limits = limits
+        # Bounds on dq: recomputed at every q with limits, infinite without.
+        self._step_lower = np.full(self.robot.nv, -np.inf)
+        self._step_upper = np.full(self.robot.nv, np.inf)
         self.dims = np.array([task.dim for task in self.tasks], dtype=np.int64)
         rows = int(self.dims.sum())
         self.weights = np.concatenate([task.weight for task in self.tasks])
@@ -131,13 +142,19 @@ class Stack:
         ``increments`` (k + 1, nv), the total then each level, and ``summary``
         (4, k), each level's residual norm, cost, rank and remaining nullity.
         """
-        kinematics = Kinematics(self.robot, q)
+        robot = self.robot
+        kinematics = Kinematics(robot, q)
         for task, residual, jacobian in self._views:
             task.write(kinematics, residual, jacobian)
         matrix, weighted = self.weighting.at(kinematics)
+        if self.limits:
+            limits.tangent_bounds(
+                q, robot.lower, robot.upper, robot.limit_index, self._step_lower, self._step_upper
+            )
         finite = methods.iteration(
             self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
-            matrix, weighted, self.damping, self.rtol, self._increments, self._summary,
+            matrix, weighted, self.damping, self.rtol, self._step_lower, self._step_upper,
+            self._increments, self._summary,
         )  # fmt: skip
         if not finite:
             raise NumericalError(
@@ -165,6 +182,7 @@ def step(
     weighting: WeightingLike = None,
     damping: float = 0.0,
     rtol: float = methods.RTOL,
+    limits: bool = False,
 ) -> Step:
     """One joint increment that meets the primary and serves the secondary.
 
@@ -181,7 +199,10 @@ def step(
         weighting: ``None`` (A = I), ``"inertia"`` (A = M(q)) or an SPD array.
         damping: lambda of the damped least-squares pseudoinverses.
         rtol: relative rank tolerance of every decomposition.
+        limits: saturate the step at the joint position limits (see :class:`Stack`).
     """
     tasks, q = stack_arguments(primary, secondary, q)
-    stack = Stack(tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol)
+    stack = Stack(
+        tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
+    )
     return stack.step(q)

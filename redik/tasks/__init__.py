@@ -1,6 +1,8 @@
 """Tasks: functions of the configuration with analytic Jacobians."""
 
 from .base import Task, TaskValue
+from .joint_limits import JointLimitTask
+from .manipulability import ManipulabilityTask
 from .pose import PoseTask
 from .position import PositionTask
 from .posture import PostureTask
@@ -8,6 +10,8 @@ from .torque import GravityTorqueTask, StaticTorqueTask
 
 __all__ = [
     "GravityTorqueTask",
+    "JointLimitTask",
+    "ManipulabilityTask",
     "PoseTask",
     "PositionTask",
     "PostureTask",

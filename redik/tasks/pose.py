@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
@@ -10,6 +12,10 @@ from ..errors import InvalidInput
 from ..kinematics import LOCAL, Kinematics
 from ..robot import Robot
 from .base import Task
+
+_IDENTITY = np.eye(3)
+# np.allclose(R^T R, I, atol=1e-9) written out: it costs a fifth and IK builds a task per call.
+_ORTHONORMAL = 1e-9 + 1e-5 * _IDENTITY
 
 
 class PoseTask(Task):
@@ -37,10 +43,11 @@ class PoseTask(Task):
     def target(self, value: pin.SE3) -> None:
         if not isinstance(value, pin.SE3):
             raise InvalidInput(f"target must be a pinocchio.SE3 placement, got {type(value).__name__}")
-        rotation = value.rotation
+        homogeneous = value.homogeneous
+        rotation = homogeneous[:3, :3]
         if not (
-            np.all(np.isfinite(value.homogeneous))
-            and np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-9)
+            math.isfinite(homogeneous.sum())
+            and bool((np.abs(rotation.T @ rotation - _IDENTITY) <= _ORTHONORMAL).all())
             and np.linalg.det(rotation) > 0.0
         ):
             raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")

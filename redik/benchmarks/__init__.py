@@ -1,0 +1,1 @@
+"""Benchmarks that are commands, not tests: ``python -m redik.benchmarks.ik``."""

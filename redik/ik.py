@@ -1,0 +1,435 @@
+r"""Inverse kinematics of any serial arm: reach a pose inside the joint limits, then serve a secondary task.
+
+:func:`ik` runs in two phases.
+
+**Reach** (the primary alone). Levenberg-Marquardt on the residual of a
+:class:`~redik.PoseTask` (``log6`` of the pose error, with its exact
+Jacobian) or a :class:`~redik.PositionTask`. Each trial step is the damped
+least-squares increment
+
+.. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
+
+saturated at the joint limits (below). A trial is accepted when it lowers E;
+then ``lambda`` shrinks by 3, else it grows by 4 and the step is retried from
+the same point. The damping scales with E, so the iteration becomes
+Gauss-Newton, with its quadratic convergence, near the solution. An attempt
+is *stuck* when E has not halved over the last 5 trials (a local minimum,
+often with a joint pressed against its limit, or a slow crawl near a
+singularity); ``ik`` then restarts from a configuration drawn uniformly within
+the limits, up to ``restarts`` times.
+
+**Joint limits** are saturated in the null space (SNS, Flacco, De Luca and
+Khatib, ICRA 2012): when the increment would take a joint out of its range,
+the most critical joint is fixed at its limit, its column is removed and the
+others solve for what it no longer provides (:func:`redik.methods.saturate`).
+Every iterate, including the first (q0 is clipped into the limits), lies
+within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
+
+**Secondary** (only once the primary has converged). A predictor-corrector
+walk on the set of configurations that meet the primary: the predictor is the
+step of the stack ``[primary, *secondary]`` with the chosen ``method`` (best
+projection by default, eq. (29)), saturated at the limits and capped by a
+trust radius; the corrector is the reach phase (without restarts) from the
+predicted point. A step is accepted only if the corrected point meets the
+primary within ``tol`` and lowers the secondary costs (lexicographically,
+highest level first); the radius then doubles, else it shrinks by 4. The
+walk stops when the wanted step or the radius falls below ``tol``, or when
+the costs no longer change. Every accepted iterate meets the primary within
+``tol`` and the limits.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from . import _checks, methods
+from .errors import ChainError, InvalidInput, RedundancyWarning
+from .kinematics import Kinematics
+from .limits import clamp, tangent_bounds, wrap
+from .robot import Robot
+from .solve import History, Result
+from .step import Stack
+from .tasks import PoseTask, PositionTask, Task
+
+# Levenberg-Marquardt: damping^2 = lambda E; lambda adapts to the trial outcomes.
+_LAMBDA_START = 1e-2
+_LAMBDA_DOWN = 2.0
+_LAMBDA_UP = 8.0
+_LAMBDA_MIN = 1e-12
+# Stuck: E has not fallen below _STALL_RATIO times its value _STALL_WINDOW trials ago.
+_STALL_WINDOW = 5
+_STALL_RATIO = 0.5
+# Secondary phase: trust radius on max |dq_i|, and the corrector's iteration budget.
+_RADIUS_START = 0.25
+_RADIUS_MAX = 1.0
+_CORRECTOR_ITER = 10
+# Relative change of every secondary cost below which the walk has converged.
+_COST_RTOL = 1e-10
+
+
+@dataclass(frozen=True)
+class IKResult(Result):
+    """The outcome of :func:`ik`: a :class:`~redik.Result` with the IK's own verdict.
+
+    ``converged`` is ``success`` and, with a secondary task, the secondary
+    walk stopping by its own criterion rather than its iteration budget.
+    ``iterations`` counts every trial step (one kinematics pass each) over all
+    attempts and both phases; ``history`` holds the accepted iterates of the
+    attempt that produced ``q``, then those of the secondary walk.
+    """
+
+    success: bool
+    """The target is met within ``tol`` (position and rotation) with q inside the limits."""
+    restarts: int
+    """Random restarts used before the primary converged (or all of them)."""
+    position_error: float
+    """|p(q) - p_target| at the returned q, in metres."""
+    rotation_error: float | None
+    """Rotation angle between the frame and the target at q, in radians (None for a point)."""
+
+
+@dataclass(frozen=True)
+class _Attempt:
+    q: np.ndarray
+    energy: float
+    steps: int
+    converged: bool
+
+
+class _Reach:
+    """Levenberg-Marquardt on the primary alone, saturated at the joint limits.
+
+    Two buffer sets hold the residual and Jacobian of the current point and
+    of the trial point, so that a rejected trial costs one kinematics pass and
+    nothing else; the step is one compiled call (:func:`redik.methods.damped_step`).
+
+    The convergence test reads the residual: for a pose, ``r = log6 = (v, w)``
+    gives the rotation angle ``|w|`` exactly and bounds the position error,
+    ``|p - p_target| = |V(w) v| <= |v|`` (the singular values of the SO(3)
+    Jacobian V are 1 and ``sinc(|w|/2)``), so the test is conservative by a
+    factor ``1 - |w|^2/24`` at most. :meth:`errors` gives the exact errors.
+    """
+
+    def __init__(self, task: PoseTask | PositionTask, tol: float) -> None:
+        self.task = task
+        self.robot = task.robot
+        self.tol = tol
+        nv = self.robot.nv
+        linear = 3
+        self._buffers = []
+        for _ in range(2):
+            residual = np.empty(task.dim)
+            self._buffers.append((residual, np.empty((task.dim, nv)), residual[:linear], residual[linear:]))
+        self._step = np.empty(nv)
+        self._step_lower = np.empty(nv)
+        self._step_upper = np.empty(nv)
+        # Joints with a full turn of range are left free by the step and wrapped back into range.
+        index = self.robot.limit_index
+        self._index = np.where((index >= 0) & self.robot.periodic[np.maximum(index, 0)], -1, index)
+
+    def errors(self, q: np.ndarray) -> tuple[float, float]:
+        """The exact position error (m) and rotation angle error (rad) at q."""
+        placement = Kinematics(self.robot, q).placement(self.task.frame_id)
+        if isinstance(self.task, PoseTask):
+            target = self.task.target
+            offset = placement.translation - target.translation
+            rotation = pin.log3(target.rotation.T @ placement.rotation)
+            return math.sqrt(offset @ offset), math.sqrt(rotation @ rotation)
+        offset = placement.translation - self.task.target
+        return math.sqrt(offset @ offset), 0.0
+
+    def descend(self, q: np.ndarray, max_iter: int, iterates: list[tuple[np.ndarray, float]]) -> _Attempt:
+        """Iterate from q (within the limits) until converged, stuck or ``max_iter`` trials.
+
+        Appends every accepted iterate (q, |r|) to ``iterates``, starting with q.
+        """
+        robot, task = self.robot, self.task
+        tol2 = self.tol * self.tol
+        model, lower, upper, index, periodic = (
+            robot.model,
+            robot.lower,
+            robot.upper,
+            self._index,
+            robot.periodic,
+        )
+        step, step_lower, step_upper = self._step, self._step_lower, self._step_upper
+        current, trial = self._buffers
+        task.write(Kinematics(robot, q), current[0], current[1])
+        energy = 0.5 * float(current[0] @ current[0])
+        iterates.append((q, math.sqrt(2.0 * energy)))
+        converged = _within(current, tol2)
+        scale = _LAMBDA_START
+        energies = [energy]
+        steps = 0
+        while not converged and steps < max_iter:
+            _trial_step(current[1], current[0], math.sqrt(scale * energy), q, lower, upper, index,
+                        step_lower, step_upper, step)  # fmt: skip
+            candidate = pin.integrate(model, q, step)
+            wrap(candidate, lower, upper, periodic)
+            task.write(Kinematics(robot, candidate), trial[0], trial[1])
+            trial_energy = 0.5 * float(trial[0] @ trial[0])
+            steps += 1
+            if trial_energy < energy:
+                current, trial = trial, current
+                q, energy = candidate, trial_energy
+                converged = _within(current, tol2)
+                iterates.append((q, math.sqrt(2.0 * energy)))
+                scale = max(scale / _LAMBDA_DOWN, _LAMBDA_MIN)
+            else:
+                scale *= _LAMBDA_UP
+            energies.append(energy)
+            if len(energies) > _STALL_WINDOW and energy > _STALL_RATIO * energies[-1 - _STALL_WINDOW]:
+                break
+        return _Attempt(q, energy, steps, converged)
+
+
+def _within(buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tol2: float) -> bool:
+    """Both parts of the residual (linear, angular) are within tol."""
+    linear, angular = buffers[2], buffers[3]
+    return float(linear @ linear) <= tol2 and float(angular @ angular) <= tol2
+
+
+@nb.njit(cache=True)
+def _trial_step(
+    jacobian: np.ndarray,
+    residual: np.ndarray,
+    damping: float,
+    q: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    index: np.ndarray,
+    step_lower: np.ndarray,
+    step_upper: np.ndarray,
+    step: np.ndarray,
+) -> None:
+    """The saturated Levenberg-Marquardt step at q, in one compiled call."""
+    tangent_bounds(q, lower, upper, index, step_lower, step_upper)
+    methods.damped_step(jacobian, residual, damping, step_lower, step_upper, step)
+
+
+def ik(
+    robot: Robot,
+    frame: str | int,
+    target: pin.SE3 | ArrayLike,
+    q0: ArrayLike | None = None,
+    secondary: Task | Sequence[Task] | None = None,
+    method: str = "best",
+    tol: float = 1e-6,
+    max_iter: int = 100,
+    restarts: int = 200,
+    rng: np.random.Generator | int | None = None,
+    *,
+    ks: float = 1.0,
+) -> IKResult:
+    """Joint configuration that puts ``frame`` at ``target`` inside the joint limits.
+
+    See the module documentation for the algorithm. Never raises for an
+    unreachable target: the result then has ``success=False`` and the best q
+    found (lowest residual over all attempts).
+
+    Args:
+        robot: the robot (from :func:`redik.load`).
+        frame: the frame to place, by name or index.
+        target: a ``pinocchio.SE3`` pose (a 6-D task) or a 3-D point for the
+            frame's origin, in the world frame.
+        q0: the first seed (nq,); clipped into the limits. Default: the middle
+            of every joint range (neutral for unbounded joints).
+        secondary: a task, or a priority list of tasks, to serve with the
+            redundancy left once the target is met (see :mod:`redik.tasks`).
+        method: how the secondary uses the null space: ``"best"`` (best
+            projection), ``"gradient"`` or ``"priority"``.
+        tol: the target is met when the position error (m) and the rotation
+            angle error (rad) are both at most ``tol``.
+        max_iter: trial steps per attempt; also the budget of the secondary walk.
+        restarts: random restarts allowed when an attempt is stuck.
+        rng: seed or generator for the restarts (``None``: fresh entropy).
+        ks: secondary gain, ds = -ks W s; 1 is the Gauss-Newton step of the
+            secondary within the null space (the paper's best ks, Section 6).
+
+    Raises:
+        FrameNotFound: ``frame`` is not a frame of the robot.
+        ChainError: no joint of the robot moves ``frame``.
+        InvalidInput: a malformed target, seed, task list or parameter.
+
+    Warns:
+        RedundancyWarning: a secondary task was given, but the target uses
+            every degree of freedom (a 6-D pose on a 6-joint arm); it is skipped.
+    """
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
+    primary = _primary_task(robot, frame, target)
+    lower_levels = _secondary_tasks(robot, secondary)
+    if method not in methods.METHOD_CODES:
+        options = ", ".join(repr(m) for m in methods.METHODS)
+        raise InvalidInput(f"method must be one of {options}; got {method!r}")
+    tol = _checks.number(tol, "tol", positive=True)
+    max_iter = _checks.count(max_iter, "max_iter", minimum=1)
+    restarts = _checks.count(restarts, "restarts")
+    ks = _checks.number(ks, "ks", minimum=0.0)
+    start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
+    clamp(start, robot.lower, robot.upper)
+
+    reach = _Reach(primary, tol)
+    generator: np.random.Generator | None = None
+    best: tuple[_Attempt, list[tuple[np.ndarray, float]]] | None = None
+    iterations = 0
+    attempt = 0
+    while True:
+        if attempt == 0:
+            seed = start
+        else:
+            generator = np.random.default_rng(rng) if generator is None else generator
+            seed = robot.random_configuration(generator)
+        iterates: list[tuple[np.ndarray, float]] = []
+        outcome = reach.descend(seed, max_iter, iterates)
+        iterations += outcome.steps
+        if best is None or outcome.energy < best[0].energy:
+            best = (outcome, iterates)
+        if outcome.converged or attempt == restarts:
+            break
+        attempt += 1
+    outcome, iterates = best
+    qs = [row[0] for row in iterates]
+    norms = [row[1] for row in iterates]
+    costs = np.zeros((len(iterates), len(lower_levels)))
+    q, converged = outcome.q, outcome.converged
+
+    if outcome.converged and lower_levels:
+        redundancy = robot.nv - primary.dim
+        if redundancy <= 0:
+            warnings.warn(
+                f"the {primary.dim}-D target uses all {robot.nv} degrees of freedom of {robot.name!r}: "
+                "no redundancy is left, so the secondary task is skipped",
+                RedundancyWarning,
+                stacklevel=2,
+            )
+        else:
+            stack = Stack([primary, *lower_levels], method=method, kp=1.0, ks=ks, limits=True)
+            walk = _serve(reach, stack, outcome, max_iter)
+            iterations += walk.steps
+            q, converged = walk.q, walk.converged
+            costs[:] = [[task.cost(row) for task in lower_levels] for row in qs]
+            qs += [row[0] for row in walk.rows]
+            norms += [row[1] for row in walk.rows]
+            costs = np.vstack([costs, *[row[2] for row in walk.rows]])
+
+    errors = reach.errors(q)
+    return IKResult(
+        q=q,
+        converged=converged,
+        iterations=iterations,
+        history=History(np.array(qs), np.array(norms), costs),
+        method=method,
+        success=outcome.converged,
+        restarts=attempt,
+        position_error=errors[0],
+        rotation_error=errors[1] if isinstance(primary, PoseTask) else None,
+    )
+
+
+@dataclass(frozen=True)
+class _Walk:
+    q: np.ndarray
+    steps: int
+    converged: bool
+    rows: list[tuple[np.ndarray, float, np.ndarray]]
+
+
+def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk:
+    """The secondary phase: predictor-corrector steps that keep the primary within tol."""
+    robot = stack.robot
+    tol = reach.tol
+    q = start.q
+    increments, summary = stack.iterate(q)
+    direction = increments[0].copy()
+    costs = summary[1, 1:].copy()
+    radius = _RADIUS_START
+    rows: list[tuple[np.ndarray, float, np.ndarray]] = []
+    steps = 0
+    converged = False
+    while steps < max_iter:
+        largest = float(np.abs(direction).max())
+        if largest <= tol or radius <= tol:
+            converged = True
+            break
+        candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
+        clamp(candidate, robot.lower, robot.upper)
+        corrector: list[tuple[np.ndarray, float]] = []
+        corrected = reach.descend(candidate, _CORRECTOR_ITER, corrector)
+        steps += 1 + corrected.steps
+        if corrected.converged:
+            increments, summary = stack.iterate(corrected.q)
+            verdict = _compare(summary[1, 1:], costs)
+            if verdict < 0:
+                settled = bool(np.all(np.abs(summary[1, 1:] - costs) <= _COST_RTOL * np.abs(costs)))
+                q = corrected.q
+                direction = increments[0].copy()
+                costs = summary[1, 1:].copy()
+                rows.append((q, float(summary[0, 0]), costs))
+                if settled:
+                    converged = True
+                    break
+                radius = min(2.0 * radius, _RADIUS_MAX)
+                continue
+        radius /= 4.0
+    return _Walk(q, steps, converged, rows)
+
+
+def _compare(new: np.ndarray, old: np.ndarray) -> int:
+    """-1 if ``new`` costs are lexicographically lower than ``old`` (highest level first), else 1 or 0."""
+    for candidate, reference in zip(new, old, strict=True):
+        margin = 1e-12 * max(1.0, abs(reference))
+        if candidate < reference - margin:
+            return -1
+        if candidate > reference + margin:
+            return 1
+    return 0
+
+
+def _primary_task(robot: Robot, frame: str | int, target: pin.SE3 | ArrayLike) -> PoseTask | PositionTask:
+    frame_id = robot.frame_id(frame)
+    if robot.model.frames[frame_id].parentJoint == 0:
+        name = robot.model.frames[frame_id].name
+        raise ChainError(
+            f"no joint of {robot.name!r} moves frame {name!r}: it is fixed to the base, "
+            "so it cannot be placed; choose a frame on the chain"
+        )
+    if isinstance(target, pin.SE3):
+        return PoseTask(robot, frame_id, target)
+    if np.shape(target) != (3,):
+        raise InvalidInput(
+            f"target must be a pinocchio.SE3 pose or a 3-D point (x, y, z), got {type(target).__name__} "
+            f"of shape {np.shape(target)}"
+        )
+    return PositionTask(robot, frame_id, target)
+
+
+def _secondary_tasks(robot: Robot, secondary: Task | Sequence[Task] | None) -> list[Task]:
+    if secondary is None:
+        return []
+    candidates = [secondary] if isinstance(secondary, Task) else secondary
+    if isinstance(candidates, str) or not isinstance(candidates, Sequence):
+        raise InvalidInput(f"secondary must be a Task or a list of Tasks, got {type(secondary).__name__}")
+    tasks = list(candidates)
+    for position, task in enumerate(tasks):
+        if not isinstance(task, Task):
+            raise InvalidInput(f"secondary task {position} must be a redik Task, got {type(task).__name__}")
+        if task.robot is not robot:
+            raise InvalidInput(f"secondary task {position} belongs to another Robot object")
+    return tasks
+
+
+def _middle(robot: Robot) -> np.ndarray:
+    """The middle of every bounded joint range, neutral for the unbounded coordinates."""
+    q = robot.neutral()
+    bounded = np.isfinite(robot.lower) & np.isfinite(robot.upper)
+    q[bounded] = 0.5 * (robot.lower[bounded] + robot.upper[bounded])
+    return q

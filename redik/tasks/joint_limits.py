@@ -1,0 +1,52 @@
+"""Joint-limit avoidance: the distance of every bounded joint from the middle of its range."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import InvalidInput
+from ..kinematics import Kinematics
+from ..robot import Robot
+from .base import Task
+
+
+class JointLimitTask(Task):
+    r"""``s_i(q) = (q_i - a_i) / (q_i^max - q_i^min)``: each bounded joint's offset from mid-range.
+
+    One coordinate per joint with two finite limits (continuous joints have
+    none and are left out), ``a_i`` the middle of its range, so that ``s_i`` is
+    0 there and ``+-1/2`` at the limits. As a secondary task its cost is
+
+    .. math:: c = \tfrac12 s^T W s = \tfrac12 \sum_i w_i
+              \Big(\frac{q_i - a_i}{q_i^{max} - q_i^{min}}\Big)^2,
+
+    which for W = I is ``n/2`` times the classic criterion of Liégeois (1977),
+    ``H(q) = (1/n) sum_i ((q_i - a_i)/(q_i^max - q_i^min))^2``: minimising it
+    keeps every joint away from both of its limits, weighted by its range.
+    The Jacobian is constant: ``1 / (q_i^max - q_i^min)`` at the joint's
+    tangent coordinate.
+    """
+
+    def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
+        index = robot.limit_index
+        tangent = np.flatnonzero(
+            (index >= 0) & np.isfinite(robot.lower[index]) & np.isfinite(robot.upper[index])
+        )
+        if tangent.size == 0:
+            raise InvalidInput(
+                f"{robot.name!r} has no joint with two finite position limits to stay away from"
+            )
+        super().__init__(robot, int(tangent.size), weight)
+        self._coordinates = index[tangent]
+        lower, upper = robot.lower[self._coordinates], robot.upper[self._coordinates]
+        self.middle = 0.5 * (lower + upper)
+        """(dim,) the middle a_i of each bounded joint's range."""
+        self._inverse_range = 1.0 / (upper - lower)
+        self._jacobian = np.zeros((self.dim, robot.nv))
+        self._jacobian[np.arange(self.dim), tangent] = self._inverse_range
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """s = (q - a) / range on the bounded joints; J is constant."""
+        np.multiply(kinematics.q[self._coordinates] - self.middle, self._inverse_range, out=residual)
+        jacobian[:] = self._jacobian

@@ -1,0 +1,105 @@
+r"""Yoshikawa's manipulability of a frame, as a scalar criterion to maximise."""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import InvalidInput
+from ..kinematics import Kinematics
+from ..robot import Robot
+from .base import Task
+
+_ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
+
+#: Added to w in s = 1 / (w + EPSILON): s stays finite at a singular configuration.
+EPSILON = 1e-12
+
+
+class ManipulabilityTask(Task):
+    r"""``s(q) = 1 / (w(q) + eps)``, with the manipulability ``w = sqrt(det(J J^T))`` of a frame.
+
+    ``J`` holds the chosen rows of the frame Jacobian: ``"full"`` (6), or the
+    ``"linear"`` or ``"angular"`` velocity rows (3); with world-aligned axes,
+    although w does not depend on their orientation. With more rows than
+    joints, ``w = sqrt(det(J^T J))``. Either way w is the product of the
+    singular values of J: the volume of the manipulability ellipsoid.
+
+    **Maximising a scalar in redik's convention.** A secondary level has a
+    residual s whose cost ``c = 1/2 s^T W s`` is *minimised*, and asks for
+    ``ds = -ks W s`` per step. Manipulability is to be *maximised*, so the
+    residual is its inverse: ``c = 1/(2 w^2)`` falls as w grows, is smooth
+    wherever w > 0, and never vanishes. One step asks for ``ds = -ks s``,
+    that is, to first order, ``dw = ks w``: a *relative* gain of ks, whatever
+    the units of w. This scalar (l = 1) level works with every method: in
+    the null space of the primary, best projection and task priority move
+    along the projected gradient by exactly what the linearised request needs,
+    gradient projection by less. ``eps = 1e-12`` keeps s finite at a singular
+    configuration, where the level then asks for almost no motion.
+
+    **Analytic gradient.** With ``A = J J^T``, ``d det A = det A tr(A^-1 dA)``
+    and ``dA = dJ J^T + J dJ^T`` give
+
+    .. math:: \frac{\partial w}{\partial q_k}
+              = w \,\mathrm{tr}\!\Big((J J^T)^{-1} J \frac{\partial J}{\partial q_k}^T\Big)
+              = \Big\langle \frac{\partial J}{\partial q_k},\, C \Big\rangle_F,
+              \qquad C = w\, (J^+)^T = U \,\mathrm{diag}\Big(\prod_{j \ne i} \sigma_j\Big) V^T,
+
+    from the SVD ``J = U diag(sigma) V^T``. The last form is finite at a
+    singularity, where ``(J J^T)^-1`` is not. ``dJ/dq_k`` comes from
+    Pinocchio's kinematic Hessian (:meth:`Kinematics.jacobian_derivative`),
+    and ``ds/dq = -(dw/dq) / (w + eps)^2``.
+    """
+
+    def __init__(
+        self, robot: Robot, frame: str | int, rows: str = "full", weight: ArrayLike | None = None
+    ) -> None:
+        self.frame_id = robot.frame_id(frame)
+        self.frame = robot.model.frames[self.frame_id].name
+        if rows not in _ROWS:
+            raise InvalidInput(f"rows must be 'full', 'linear' or 'angular', got {rows!r}")
+        self.rows = rows
+        self._rows = _ROWS[rows]
+        super().__init__(robot, 1, weight)
+
+    def manipulability(self, kinematics: Kinematics) -> float:
+        """The manipulability w at the configuration of ``kinematics``."""
+        jacobian = kinematics.jacobian(self.frame_id)[self._rows]
+        return float(np.prod(np.linalg.svd(jacobian, compute_uv=False)))
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """s = 1 / (w + eps); ds/dq = -<dJ/dq_k, C>_F / (w + eps)^2."""
+        frame_jacobian = kinematics.jacobian(self.frame_id)[self._rows]
+        left, values, right = np.linalg.svd(frame_jacobian, full_matrices=False)
+        cofactor = left @ (_products_of_others(values)[:, None] * right)
+        derivative = kinematics.jacobian_derivative(self.frame_id)[:, :, self._rows]
+        gradient = _contract(derivative, cofactor)
+        denominator = float(np.prod(values)) + EPSILON
+        residual[0] = 1.0 / denominator
+        jacobian[0] = -gradient / (denominator * denominator)
+
+    def __repr__(self) -> str:
+        return f"ManipulabilityTask(frame={self.frame!r}, rows={self.rows!r})"
+
+
+def _products_of_others(values: np.ndarray) -> np.ndarray:
+    """``out[i] = prod_{j != i} values[j]``, without dividing (some values may be 0)."""
+    before = np.concatenate(([1.0], np.cumprod(values[:-1])))
+    after = np.concatenate((np.cumprod(values[::-1][:-1])[::-1], [1.0]))
+    return before * after
+
+
+@nb.njit(cache=True)
+def _contract(derivative: np.ndarray, cofactor: np.ndarray) -> np.ndarray:
+    """``out[k] = sum_{i, a} derivative[k, i, a] cofactor[a, i]``: <dJ/dq_k, C>_F."""
+    nv = derivative.shape[0]
+    rows = cofactor.shape[0]
+    out = np.zeros(nv)
+    for k in range(nv):
+        acc = 0.0
+        for i in range(derivative.shape[1]):
+            for a in range(rows):
+                acc += derivative[k, i, a] * cofactor[a, i]
+        out[k] = acc
+    return out
