@@ -275,36 +275,16 @@ def ik(
     restarts = _checks.count(restarts, "restarts")
     ks = _checks.number(ks, "ks", minimum=0.0)
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
-    clamp(start, robot.lower, robot.upper)
+    wrap(start, robot.lower, robot.upper, robot.periodic)
 
     reach = _Reach(primary, tol)
-    generator: np.random.Generator | None = None
-    best: tuple[_Attempt, list[tuple[np.ndarray, float]]] | None = None
-    iterations = 0
-    attempt = 0
-    while True:
-        if attempt == 0:
-            seed = start
-        else:
-            generator = np.random.default_rng(rng) if generator is None else generator
-            seed = robot.random_configuration(generator)
-        iterates: list[tuple[np.ndarray, float]] = []
-        outcome = reach.descend(seed, max_iter, iterates)
-        iterations += outcome.steps
-        if best is None or outcome.energy < best[0].energy:
-            best = (outcome, iterates)
-        if outcome.converged or attempt == restarts:
-            break
-        attempt += 1
-    outcome, iterates = best
+    outcome, iterates, iterations, used = _reach_with_restarts(reach, start, max_iter, restarts, rng)
     qs = [row[0] for row in iterates]
     norms = [row[1] for row in iterates]
-    costs = np.zeros((len(iterates), len(lower_levels)))
     q, converged = outcome.q, outcome.converged
-
+    walk_rows: list[tuple[np.ndarray, float, np.ndarray]] = []
     if outcome.converged and lower_levels:
-        redundancy = robot.nv - primary.dim
-        if redundancy <= 0:
+        if robot.nv <= primary.dim:
             warnings.warn(
                 f"the {primary.dim}-D target uses all {robot.nv} degrees of freedom of {robot.name!r}: "
                 "no redundancy is left, so the secondary task is skipped",
@@ -316,11 +296,12 @@ def ik(
             walk = _serve(reach, stack, outcome, max_iter)
             iterations += walk.steps
             q, converged = walk.q, walk.converged
-            costs[:] = [[task.cost(row) for task in lower_levels] for row in qs]
-            qs += [row[0] for row in walk.rows]
-            norms += [row[1] for row in walk.rows]
-            costs = np.vstack([costs, *[row[2] for row in walk.rows]])
-
+            walk_rows = walk.rows
+    costs = np.array([[task.cost(row) for task in lower_levels] for row in qs]).reshape(len(qs), -1)
+    if walk_rows:
+        qs += [row[0] for row in walk_rows]
+        norms += [row[1] for row in walk_rows]
+        costs = np.vstack([costs, *[row[2] for row in walk_rows]])
     errors = reach.errors(q)
     return IKResult(
         q=q,
@@ -329,10 +310,42 @@ def ik(
         history=History(np.array(qs), np.array(norms), costs),
         method=method,
         success=outcome.converged,
-        restarts=attempt,
+        restarts=used,
         position_error=errors[0],
         rotation_error=errors[1] if isinstance(primary, PoseTask) else None,
     )
+
+
+def _reach_with_restarts(
+    reach: _Reach, start: np.ndarray, max_iter: int, restarts: int, rng: np.random.Generator | int | None
+) -> tuple[_Attempt, list[tuple[np.ndarray, float]], int, int]:
+    """Descend from ``start``, then from random configurations until one converges.
+
+    Returns the converged attempt (or the one with the lowest residual) with
+    its iterates, the trial steps of all attempts and the restarts used.
+    """
+    robot = reach.robot
+    generator: np.random.Generator | None = None
+    best: tuple[_Attempt, list[tuple[np.ndarray, float]]] | None = None
+    iterations = 0
+    attempt = 0
+    while True:
+        if attempt == 0:
+            seed = start
+        else:
+            # Built only when needed: default_rng costs as much as a few trial steps.
+            generator = np.random.default_rng(rng) if generator is None else generator
+            seed = robot.random_configuration(generator)
+        iterates: list[tuple[np.ndarray, float]] = []
+        outcome = reach.descend(seed, max_iter, iterates)
+        iterations += outcome.steps
+        if outcome.converged:
+            return outcome, iterates, iterations, attempt
+        if best is None or outcome.energy < best[0].energy:
+            best = (outcome, iterates)
+        if attempt == restarts:
+            return best[0], best[1], iterations, attempt
+        attempt += 1
 
 
 @dataclass(frozen=True)

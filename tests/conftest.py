@@ -39,6 +39,12 @@ def kinova() -> redik.Robot:
     return redik.load("kinova", tip="j2s6s200_end_effector")
 
 
+@pytest.fixture(scope="session")
+def so100() -> redik.Robot:
+    """A 5-joint arm whose joint 'gripper' shares its name with a link."""
+    return redik.load("so100", tip="gripper", base="base")
+
+
 def finite_difference(function, robot: redik.Robot, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
     """Central differences of ``function`` along each tangent direction, on the manifold."""
     columns = []

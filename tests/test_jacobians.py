@@ -26,6 +26,7 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
             redik.StaticTorqueTask(robot, "link3", [0.3, -1.0, 0.2, 0.1, 0.5, -0.4]),
             redik.PostureTask(robot, robot.random_configuration(rng)),
             redik.PoseTask(robot, "ee", robot.frame_placement(robot.random_configuration(rng), "ee")),
+            redik.JointLimitTask(robot),
         ]
     near = robot.random_configuration(rng)
     # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
@@ -40,10 +41,15 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
         redik.StaticTorqueTask(robot, elbow, rng.standard_normal(6)),
         redik.GravityTorqueTask(robot),
         redik.PostureTask(robot, robot.random_configuration(rng)),
+        redik.JointLimitTask(robot, weight=rng.uniform(0.5, 2.0)),
+        # s = 1 / w: the analytic gradient of sqrt(det(J J^T)) from the kinematic Hessian
+        redik.ManipulabilityTask(robot, tip),
+        redik.ManipulabilityTask(robot, tip, rows="linear"),
+        redik.ManipulabilityTask(robot, tip, rows="angular", weight=3.0),
     ]
 
 
-@pytest.mark.parametrize("robot_name", ["planar", "panda", "ur5", "kinova"])
+@pytest.mark.parametrize("robot_name", ["planar", "panda", "ur5", "kinova", "so100"])
 def test_task_jacobians_match_finite_differences(robot_name: str, request: pytest.FixtureRequest) -> None:
     robot = request.getfixturevalue(robot_name)
     rng = np.random.default_rng(7)
@@ -83,3 +89,18 @@ def test_static_torque_jacobian_is_eq_32_on_the_paper_arm(planar: redik.Robot) -
     task = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
     np.testing.assert_allclose(task.residual(q), jacobian_p.T @ force, atol=1e-12)
     np.testing.assert_allclose(task.jacobian(q), expected, atol=1e-12)
+
+
+def test_manipulability_is_the_product_of_singular_values_and_its_gradient_is_finite_at_a_singularity(
+    panda: redik.Robot,
+) -> None:
+    task = redik.ManipulabilityTask(panda, "panda_hand_tcp")
+    q = panda.random_configuration(3)
+    jacobian = panda.kinematics(q).jacobian(panda.frame_id("panda_hand_tcp"))
+    w = np.sqrt(np.linalg.det(jacobian @ jacobian.T))
+    assert task.manipulability(panda.kinematics(q)) == pytest.approx(w, rel=1e-10)
+    assert task.residual(q)[0] == pytest.approx(1.0 / (w + 1e-12), rel=1e-10)
+    # q = 0 aligns joints 1, 3, 5 and 7 of the Panda: J loses rank, w = 0, s and ds/dq stay finite.
+    singular = np.zeros(7)
+    assert task.manipulability(panda.kinematics(singular)) < 1e-12
+    assert np.all(np.isfinite(task.jacobian(singular)))

@@ -69,3 +69,18 @@ def test_frame_ids_accept_names_and_indices(planar: redik.Robot) -> None:
 
 def test_load_accepts_path_objects_and_strings() -> None:
     assert redik.load(PLANAR_4R).nq == redik.load(str(PLANAR_4R)).nq == 4
+
+
+def test_a_name_shared_by_a_joint_and_a_link_means_the_link(so100: redik.Robot) -> None:
+    """so100 calls both its last link and its finger joint 'gripper'; Pinocchio cannot cut it as is."""
+    frame = so100.model.frames[so100.frame_id("gripper")]
+    assert frame.type == pin.FrameType.BODY
+    assert so100.joint_names == ["shoulder_pan", "shoulder_lift", "elbow_flex", "wrist_flex", "wrist_roll"]
+    full = redik.load("so100")
+    q = so100.random_configuration(0)
+    q_full = np.concatenate([pin.neutral(full.model)[:7], q, [0.0]])
+    np.testing.assert_allclose(
+        so100.frame_placement(q, "gripper").homogeneous, full.frame_placement(q_full, "gripper").homogeneous
+    )
+    z1 = redik.load("z1", tip="gripperStator")
+    assert z1.model.frames[z1.frame_id("gripperStator")].type == pin.FrameType.BODY

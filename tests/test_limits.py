@@ -1,0 +1,158 @@
+"""Joint limits: tangent bounds, wrapping, and the saturating kernels (SNS) against references."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import redik
+from redik import limits, methods
+
+NONE = np.zeros((0, 0))
+
+
+@st.composite
+def stacks(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A random stack (J, wanted, dims), an SPD weighting and bounds around 0 (some infinite)."""
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    n = draw(st.integers(2, 9))
+    dims = np.array([draw(st.integers(1, n)) for _ in range(draw(st.integers(1, 3)))])
+    jacobians = rng.standard_normal((int(dims.sum()), n))
+    wanted = 3.0 * rng.standard_normal(int(dims.sum()))
+    basis = rng.standard_normal((n, n))
+    weighting = basis @ basis.T + 0.1 * np.eye(n)
+    lower = -rng.uniform(0.0, 1.0, n)
+    upper = rng.uniform(0.0, 1.0, n)
+    free = rng.random(n) < 0.3
+    lower[free], upper[free] = -np.inf, np.inf
+    return jacobians, wanted, dims, weighting, lower, upper
+
+
+@settings(max_examples=200, deadline=None)
+@given(stacks(), st.sampled_from(methods.METHODS), st.booleans())
+def test_saturated_increments_stay_in_bounds_and_keep_the_priorities(case, method, weighted) -> None:
+    jacobians, wanted, dims, weighting, lower, upper = case
+    increments, _, nullities, finite = methods.saturate(
+        jacobians, wanted, dims, methods.METHOD_CODES[method], weighting if weighted else NONE, weighted,
+        0.0, methods.RTOL, lower, upper,
+    )  # fmt: skip
+    assert finite
+    total = increments.sum(axis=0)
+    assert np.all(total >= lower - 1e-12) and np.all(total <= upper + 1e-12)
+    starts = np.concatenate(([0], np.cumsum(dims)))
+    for i in range(len(dims)):
+        jacobian = jacobians[starts[i] : starts[i + 1]]
+        for j in range(i + 1, len(dims)):
+            scale = max(1.0, np.abs(jacobian).max()) * max(1.0, np.abs(increments[j]).max())
+            np.testing.assert_allclose(jacobian @ increments[j], 0.0, atol=1e-9 * scale)
+    assert np.all(nullities >= 0) and np.all(np.diff(nullities) <= 0)
+
+
+@settings(max_examples=100, deadline=None)
+@given(stacks(), st.sampled_from(methods.METHODS))
+def test_infinite_bounds_leave_resolve_unchanged(case, method) -> None:
+    jacobians, wanted, dims, *_ = case
+    infinite = np.full(jacobians.shape[1], np.inf)
+    code = methods.METHOD_CODES[method]
+    expected = methods.resolve(jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL)
+    got = methods.saturate(jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL, -infinite, infinite)
+    for a, b in zip(expected, got, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_a_saturated_joint_is_fixed_at_its_bound_and_the_others_make_up_for_it() -> None:
+    """Two joints share a 1-D task: when one saturates, the other does the rest (SNS)."""
+    jacobian = np.array([[1.0, 1.0]])
+    wanted = np.array([2.0])
+    lower, upper = np.array([-0.5, -10.0]), np.array([0.5, 10.0])
+    increments, _, nullities, _ = methods.saturate(
+        jacobian, wanted, np.array([1]), 0, NONE, False, 0.0, methods.RTOL, lower, upper
+    )
+    np.testing.assert_allclose(increments[0], [0.5, 1.5])
+    assert list(nullities) == [0]  # the saturated joint is not redundancy
+
+
+def _assert_levenberg_marquardt(jacobian: np.ndarray, residual: np.ndarray, damping: float, step) -> None:
+    """``(J^T J + damping^2 I) step = -J^T r``, to a backward error of a few ulps of the system."""
+    normal = jacobian.T @ jacobian + damping**2 * np.eye(jacobian.shape[1])
+    gradient = jacobian.T @ residual
+    scale = np.linalg.norm(normal) * np.linalg.norm(step) + np.linalg.norm(gradient)
+    assert np.linalg.norm(normal @ step + gradient) <= 1e-12 * scale
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 8), st.integers(1, 8), st.floats(1e-3, 10.0))
+def test_damped_step_is_levenberg_marquardt_and_saturates_like_sns(seed, m, n, damping) -> None:
+    rng = np.random.default_rng(seed)
+    jacobian = rng.standard_normal((m, n))
+    residual = rng.standard_normal(m)
+    step = np.empty(n)
+    infinite = np.full(n, np.inf)
+    methods.damped_step(jacobian, residual, damping, -infinite, infinite, step)
+    _assert_levenberg_marquardt(jacobian, residual, damping, step)
+    lower, upper = -rng.uniform(0.0, 0.3, n), rng.uniform(0.0, 0.3, n)
+    methods.damped_step(jacobian, residual, damping, lower, upper, step)
+    assert np.all(step >= lower) and np.all(step <= upper)
+    # The joints not at a bound solve the damped problem with the others fixed.
+    saturated = (step == lower) | (step == upper)
+    free = ~saturated
+    if free.any():
+        shifted = residual + jacobian[:, saturated] @ step[saturated]
+        _assert_levenberg_marquardt(jacobian[:, free], shifted, damping, step[free])
+
+
+def test_damped_step_of_a_task_no_joint_moves_is_zero() -> None:
+    step = np.full(3, np.nan)
+    methods.damped_step(np.zeros((2, 3)), np.ones(2), 0.0, -np.ones(3), np.ones(3), step)
+    np.testing.assert_array_equal(step, 0.0)
+
+
+def test_limit_index_and_periodic_joints(panda: redik.Robot, ur5: redik.Robot, kinova: redik.Robot) -> None:
+    np.testing.assert_array_equal(panda.limit_index, np.arange(7))
+    assert not panda.periodic.any()  # 5.8 rad < 2 pi
+    assert ur5.periodic.all()  # +-2 pi
+    # kinova: joints 1, 4, 6 are continuous ((cos, sin) pairs, unbounded)
+    np.testing.assert_array_equal(kinova.limit_index, [-1, 2, 3, -1, 6, -1])
+    assert not kinova.periodic.any()
+    q = kinova.random_configuration(0)
+    lower, upper = np.empty(6), np.empty(6)
+    limits.tangent_bounds(q, kinova.lower, kinova.upper, kinova.limit_index, lower, upper)
+    assert np.isinf(lower[[0, 3, 5]]).all() and np.isinf(upper[[0, 3, 5]]).all()
+    np.testing.assert_allclose(lower[[1, 2, 4]], kinova.lower[[2, 3, 6]] - q[[2, 3, 6]])
+    np.testing.assert_allclose(upper[[1, 2, 4]], kinova.upper[[2, 3, 6]] - q[[2, 3, 6]])
+
+
+@pytest.mark.parametrize("turns", [-3, -1, 1, 2])
+def test_wrap_moves_periodic_joints_by_whole_turns(ur5: redik.Robot, turns: int) -> None:
+    q = ur5.random_configuration(turns + 10)
+    moved = q + 2.0 * np.pi * turns * np.array([1, 0, 1, 0, 0, 1]) + np.array([0.0, 9.0, 0, 0, 0, 0])
+    wrapped = moved.copy()
+    limits.wrap(wrapped, ur5.lower, ur5.upper, ur5.periodic)
+    assert np.all(wrapped >= ur5.lower) and np.all(wrapped <= ur5.upper)
+    np.testing.assert_allclose(np.cos(wrapped), np.cos(moved), atol=1e-12)
+    np.testing.assert_allclose(np.sin(wrapped), np.sin(moved), atol=1e-12)
+
+
+def test_clamp_clips_only_bounded_coordinates(kinova: redik.Robot) -> None:
+    q = kinova.random_configuration(3)
+    q[2] = kinova.upper[2] + 1.0
+    expected = q.copy()
+    expected[2] = kinova.upper[2]
+    limits.clamp(q, kinova.lower, kinova.upper)
+    np.testing.assert_array_equal(q, expected)
+    assert pin.isNormalized(kinova.model, q)
+
+
+def test_solve_with_limits_keeps_every_iterate_inside(panda: redik.Robot) -> None:
+    goal = panda.frame_placement(panda.random_configuration(1), "panda_hand_tcp")
+    pose = redik.PoseTask(panda, "panda_hand_tcp", goal)
+    q0 = panda.random_configuration(2)
+    q0[3] = panda.upper[3] - 1e-4
+    free = redik.solve(pose, None, q0, kp=1.0, max_iter=50)
+    bounded = redik.solve(pose, None, q0, kp=1.0, max_iter=50, limits=True)
+    inside = [(q >= panda.lower).all() and (q <= panda.upper).all() for q in bounded.history.q]
+    assert all(inside)
+    assert not all((q >= panda.lower).all() and (q <= panda.upper).all() for q in free.history.q)
