@@ -1,47 +1,13 @@
-r"""Inverse kinematics of any serial arm: reach a pose inside the joint limits, then serve a secondary task.
+"""Inverse kinematics of any serial arm: reach a pose inside the joint limits, then serve a secondary task.
 
-:func:`ik` runs in two phases.
-
-**Reach** (the primary alone). Levenberg-Marquardt on the residual of a
-:class:`~redik.PoseTask` (``log6`` of the pose error, with its exact
-Jacobian) or a :class:`~redik.PositionTask`. Each trial step is the damped
-least-squares increment
-
-.. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
-
-saturated at the joint limits (below). A trial is accepted when it lowers E;
-then ``lambda`` shrinks by 3, else it grows by 4 and the step is retried from
-the same point. The damping scales with E, so the iteration becomes
-Gauss-Newton, with its quadratic convergence, near the solution. An attempt
-is *stuck* when E has not halved over the last 5 trials (a local minimum,
-often with a joint pressed against its limit, or a slow crawl near a
-singularity); ``ik`` then restarts from a configuration drawn uniformly within
-the limits, up to ``restarts`` times.
-
-**Joint limits** are saturated in the null space (SNS, Flacco, De Luca and
-Khatib, ICRA 2012): when the increment would take a joint out of its range,
-the most critical joint is fixed at its limit, its column is removed and the
-others solve for what it no longer provides (:func:`redik.methods.saturate`).
-Every iterate, including the first (q0 is clipped into the limits), lies
-within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
-
-**Secondary** (only once the primary has converged). A predictor-corrector
-walk on the set of configurations that meet the primary: the predictor is the
-step of the stack ``[primary, *secondary]`` with the chosen ``method`` (best
-projection by default, eq. (29)), saturated at the limits and capped by a
-trust radius; the corrector is the reach phase (without restarts) from the
-predicted point. A step is accepted only if the corrected point meets the
-primary within ``tol`` and lowers the secondary costs (lexicographically,
-highest level first); the radius then doubles, else it shrinks by 4. The
-walk stops when the wanted step or the radius falls below ``tol``, or when
-the costs no longer change. Every accepted iterate meets the primary within
-``tol`` and the limits.
+:func:`ik` documents the algorithm; :mod:`redik.benchmarks.ik` measures it on every arm of the zoo.
 """
 
 from __future__ import annotations
 
 import math
 import warnings
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -131,9 +97,7 @@ class _Reach:
         self._step = np.empty(nv)
         self._step_lower = np.empty(nv)
         self._step_upper = np.empty(nv)
-        # Joints with a full turn of range are left free by the step and wrapped back into range.
-        index = self.robot.limit_index
-        self._index = np.where((index >= 0) & self.robot.periodic[np.maximum(index, 0)], -1, index)
+        self._index = _step_limit_index(self.robot)
 
     def errors(self, q: np.ndarray) -> tuple[float, float]:
         """The exact position error (m) and rotation angle error (rad) at q."""
@@ -163,7 +127,7 @@ class _Reach:
         step, step_lower, step_upper = self._step, self._step_lower, self._step_upper
         current, trial = self._buffers
         task.write(Kinematics(robot, q), current[0], current[1])
-        energy = 0.5 * float(current[0] @ current[0])
+        energy = 0.5 * current[0].dot(current[0])
         iterates.append((q, math.sqrt(2.0 * energy)))
         converged = _within(current, tol2)
         scale = _LAMBDA_START
@@ -175,7 +139,7 @@ class _Reach:
             candidate = pin.integrate(model, q, step)
             wrap(candidate, lower, upper, periodic)
             task.write(Kinematics(robot, candidate), trial[0], trial[1])
-            trial_energy = 0.5 * float(trial[0] @ trial[0])
+            trial_energy = 0.5 * trial[0].dot(trial[0])
             steps += 1
             if trial_energy < energy:
                 current, trial = trial, current
@@ -194,7 +158,23 @@ class _Reach:
 def _within(buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tol2: float) -> bool:
     """Both parts of the residual (linear, angular) are within tol."""
     linear, angular = buffers[2], buffers[3]
-    return float(linear @ linear) <= tol2 and float(angular @ angular) <= tol2
+    return bool(linear.dot(linear) <= tol2 and angular.dot(angular) <= tol2)
+
+
+_STEP_LIMIT_INDEX: weakref.WeakKeyDictionary[Robot, np.ndarray] = weakref.WeakKeyDictionary()
+
+
+def _step_limit_index(robot: Robot) -> np.ndarray:
+    """``robot.limit_index`` with the full-turn joints unbounded: they are wrapped instead.
+
+    Cached per robot, since ``ik`` is called many times on one robot.
+    """
+    index = _STEP_LIMIT_INDEX.get(robot)
+    if index is None:
+        index = robot.limit_index.copy()
+        index[(index >= 0) & robot.periodic[np.maximum(index, 0)]] = -1
+        _STEP_LIMIT_INDEX[robot] = index
+    return index
 
 
 @nb.njit(cache=True)
@@ -229,26 +209,68 @@ def ik(
     *,
     ks: float = 1.0,
 ) -> IKResult:
-    """Joint configuration that puts ``frame`` at ``target`` inside the joint limits.
+    r"""Joint configuration that puts ``frame`` at ``target`` inside the joint limits.
 
-    See the module documentation for the algorithm. Never raises for an
-    unreachable target: the result then has ``success=False`` and the best q
-    found (lowest residual over all attempts).
+    It runs in two phases.
+
+    **Reach** (the primary alone). Levenberg-Marquardt on the residual r of a
+    :class:`~redik.PoseTask` (``log6`` of the pose error, with its exact
+    Jacobian) or of a :class:`~redik.PositionTask`. Each trial step is the damped
+    least-squares increment
+
+    .. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
+
+    saturated at the joint limits (below), one compiled call
+    (:func:`redik.methods.damped_step`). A trial is accepted when it lowers E;
+    ``lambda`` then halves, else it grows eightfold and the step is retried from
+    the same point. The damping scales with E, so the iteration turns into
+    Gauss-Newton, with its quadratic convergence, near the solution. An attempt
+    is *stuck* when E has not halved over the last 5 trials (a local minimum,
+    often with a joint pressed against its limit, or a crawl near a
+    singularity); ``ik`` then restarts from a configuration drawn uniformly within
+    the limits, up to ``restarts`` times.
+
+    **Joint limits** are saturated in the null space (SNS; Flacco, De Luca and
+    Khatib, ICRA 2012): when the increment would take joints out of their range,
+    the most critical one is fixed at its limit, its column is removed, and the
+    other joints solve for what it no longer provides; repeat until the step is
+    feasible. Revolute joints whose range spans a full turn (UR arms: +-2 pi or
+    +-pi) are not stopped at a limit but wrapped by whole turns, which moves no
+    frame. Every iterate, the first included (q0 is clipped, or wrapped), lies
+    within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
+
+    **Secondary** (only once the primary has converged). A predictor-corrector
+    walk on the configurations that meet the primary: the predictor is the step
+    of the stack ``[primary, *secondary]`` by the chosen ``method`` (best
+    projection by default, eq. (29)), saturated at the limits
+    (:func:`redik.methods.saturate`) and capped by a trust radius on its largest
+    joint increment; the corrector is the reach phase, without restarts, from the
+    predicted point. A step is accepted only if the corrected point meets the
+    primary within ``tol`` and lowers the secondary costs (lexicographically,
+    highest level first); the radius then doubles, else it shrinks fourfold. The
+    walk stops (converged) when the wanted step or the radius falls below
+    ``tol``, or when the costs no longer change. Every accepted iterate meets the
+    primary within ``tol`` and the limits.
+
+    Never raises for an unreachable target: the result then has
+    ``success=False`` and the best q found (lowest residual of all attempts).
 
     Args:
         robot: the robot (from :func:`redik.load`).
         frame: the frame to place, by name or index.
         target: a ``pinocchio.SE3`` pose (a 6-D task) or a 3-D point for the
             frame's origin, in the world frame.
-        q0: the first seed (nq,); clipped into the limits. Default: the middle
-            of every joint range (neutral for unbounded joints).
+        q0: the first seed (nq,), brought within the limits (clipped, or
+            wrapped for full-turn joints). Default: the middle of every joint
+            range (neutral for unbounded joints).
         secondary: a task, or a priority list of tasks, to serve with the
             redundancy left once the target is met (see :mod:`redik.tasks`).
         method: how the secondary uses the null space: ``"best"`` (best
             projection), ``"gradient"`` or ``"priority"``.
         tol: the target is met when the position error (m) and the rotation
             angle error (rad) are both at most ``tol``.
-        max_iter: trial steps per attempt; also the budget of the secondary walk.
+        max_iter: trial steps per attempt; also the number of predictor steps
+            of the secondary walk.
         restarts: random restarts allowed when an attempt is stuck.
         rng: seed or generator for the restarts (``None``: fresh entropy).
         ks: secondary gain, ds = -ks W s; 1 is the Gauss-Newton step of the
@@ -357,7 +379,7 @@ class _Walk:
 
 
 def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk:
-    """The secondary phase: predictor-corrector steps that keep the primary within tol."""
+    """The secondary phase: at most ``max_iter`` predictor-corrector steps, the primary within tol."""
     robot = stack.robot
     tol = reach.tol
     q = start.q
@@ -367,44 +389,38 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
     radius = _RADIUS_START
     rows: list[tuple[np.ndarray, float, np.ndarray]] = []
     steps = 0
-    converged = False
-    while steps < max_iter:
+    for _ in range(max_iter):
         largest = float(np.abs(direction).max())
         if largest <= tol or radius <= tol:
-            converged = True
-            break
+            return _Walk(q, steps, True, rows)
         candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
         clamp(candidate, robot.lower, robot.upper)
-        corrector: list[tuple[np.ndarray, float]] = []
-        corrected = reach.descend(candidate, _CORRECTOR_ITER, corrector)
+        corrected = reach.descend(candidate, _CORRECTOR_ITER, [])
         steps += 1 + corrected.steps
         if corrected.converged:
             increments, summary = stack.iterate(corrected.q)
-            verdict = _compare(summary[1, 1:], costs)
-            if verdict < 0:
-                settled = bool(np.all(np.abs(summary[1, 1:] - costs) <= _COST_RTOL * np.abs(costs)))
-                q = corrected.q
-                direction = increments[0].copy()
-                costs = summary[1, 1:].copy()
+            new_costs = summary[1, 1:]
+            if _lower(new_costs, costs):
+                settled = bool(np.all(np.abs(new_costs - costs) <= _COST_RTOL * np.abs(costs)))
+                q, direction, costs = corrected.q, increments[0].copy(), new_costs.copy()
                 rows.append((q, float(summary[0, 0]), costs))
                 if settled:
-                    converged = True
-                    break
+                    return _Walk(q, steps, True, rows)
                 radius = min(2.0 * radius, _RADIUS_MAX)
                 continue
         radius /= 4.0
-    return _Walk(q, steps, converged, rows)
+    return _Walk(q, steps, False, rows)
 
 
-def _compare(new: np.ndarray, old: np.ndarray) -> int:
-    """-1 if ``new`` costs are lexicographically lower than ``old`` (highest level first), else 1 or 0."""
+def _lower(new: np.ndarray, old: np.ndarray) -> bool:
+    """Whether the ``new`` level costs are lexicographically lower: the first that changes falls."""
     for candidate, reference in zip(new, old, strict=True):
         margin = 1e-12 * max(1.0, abs(reference))
         if candidate < reference - margin:
-            return -1
+            return True
         if candidate > reference + margin:
-            return 1
-    return 0
+            return False
+    return False
 
 
 def _primary_task(robot: Robot, frame: str | int, target: pin.SE3 | ArrayLike) -> PoseTask | PositionTask:

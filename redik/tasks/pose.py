@@ -14,7 +14,7 @@ from ..robot import Robot
 from .base import Task
 
 _IDENTITY = np.eye(3)
-# np.allclose(R^T R, I, atol=1e-9) written out: it costs a fifth and IK builds a task per call.
+# np.allclose(R^T R, I, atol=1e-9) written out: a fifth of its cost, and redik.ik builds a task per call.
 _ORTHONORMAL = 1e-9 + 1e-5 * _IDENTITY
 
 
@@ -48,7 +48,7 @@ class PoseTask(Task):
         if not (
             math.isfinite(homogeneous.sum())
             and bool((np.abs(rotation.T @ rotation - _IDENTITY) <= _ORTHONORMAL).all())
-            and np.linalg.det(rotation) > 0.0
+            and _determinant(rotation) > 0.0
         ):
             raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
         self._target = value.copy()
@@ -69,3 +69,9 @@ class PoseTask(Task):
 
     def __repr__(self) -> str:
         return f"PoseTask(frame={self.frame!r})"
+
+
+def _determinant(matrix: np.ndarray) -> float:
+    """Determinant of a 3x3 matrix, written out: a tenth of ``np.linalg.det``'s cost."""
+    (a, b, c), (d, e, f), (g, h, i) = matrix.tolist()
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
