@@ -296,9 +296,9 @@ def damped_step(
     .. math:: (J_F^T J_F + \lambda^2 I)\, dq_F = -J_F^T (r + J_S dq_S),
 
     by Cholesky, from ``J^T J`` and ``J^T r`` formed once, so each saturation
-    costs one small factorisation. ``lambda^2`` is kept above ``1e-12`` times
-    the mean squared column norm of J, which makes the system positive
-    definite without changing any step that matters.
+    costs one small factorisation. ``lambda^2`` is kept above ``1e-12 |J|_F^2``:
+    far above the rounding of ``J^T J``, so the system is positive definite
+    even where J loses rank, and far below any damping that changes a step.
     """
     m, n = jacobian.shape
     gram = np.zeros((n, n))
@@ -319,7 +319,7 @@ def damped_step(
     dq[:] = 0.0
     if trace == 0.0:
         return  # J = 0: no joint moves the task
-    shift = max(damping * damping, 1e-12 * trace / n)
+    shift = max(damping * damping, 1e-12 * trace)
     saturated = np.zeros(n, dtype=np.bool_)
     free = np.arange(n)
     low = np.zeros((n, n))

@@ -40,7 +40,7 @@ def test_small_benchmark_solves_every_target() -> None:
         assert np.all(result.times > 0.0)
     assert [(r.nq, r.nv, r.redundancy) for r in results] == [(7, 7, 1), (9, 6, 0)]
     table = benchmark.table(results)
-    assert "| panda | 7 | 7 | 1 | 100.0 % (20/20) |" in table
+    assert "| panda | panda | `panda_hand_tcp` | 7 | 7 | 1 | 100.0 % (20/20) |" in table
     summary = results[0].summary()
     assert summary["failures"] == 0 and summary["D"] == 1
 

@@ -147,17 +147,20 @@ def run(
 
 
 def table(results: Sequence[ArmResult]) -> str:
-    """A Markdown table of the results, one row per arm."""
+    """A Markdown table of the results, one row per arm, with its chain."""
     tol = results[0].tol if results else 0.0
     lines = [
-        f"| arm | nq | nv | D | success at {tol:g} | median (ms) | p95 (ms) |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| arm | example-robot-data | tip (base) | nq | nv | D "
+        f"| success at {tol:g} | median (ms) | p95 (ms) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for result in results:
+        arm = ARMS[result.arm]
+        chain = f"`{arm.tip}`" + (f" (`{arm.base}`)" if arm.base else "")
         rate = f"{100.0 * result.success_rate:.1f} % ({int(result.successes.sum())}/{result.targets})"
         lines.append(
-            f"| {result.arm} | {result.nq} | {result.nv} | {result.redundancy} | {rate} "
-            f"| {result.median_ms:.2f} | {result.p95_ms:.2f} |"
+            f"| {result.arm} | {arm.robot} | {chain} | {result.nq} | {result.nv} | {result.redundancy} "
+            f"| {rate} | {result.median_ms:.2f} | {result.p95_ms:.2f} |"
         )
     return "\n".join(lines)
 
