@@ -298,3 +298,15 @@ def test_secondary_of_another_robot_and_a_non_robot_are_rejected(arms) -> None:
 def test_unknown_zoo_arm_lists_the_arms() -> None:
     with pytest.raises(redik.InvalidInput, match="ur5"):
         zoo.load_arm("ur6")
+
+
+def test_ik_finds_the_papers_torque_minimum_on_its_arm(planar: redik.Robot) -> None:
+    """Section 6 through ik: the hand at p0, then the torques; best projection reaches |tau| = 1.22."""
+    from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET
+
+    torque = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
+    target = np.append(PAPER_TARGET, 0.0)
+    result = redik.ik(planar, "ee", target, PAPER_Q0, secondary=torque, method="best", rng=0)
+    assert result.success and result.converged
+    np.testing.assert_allclose(planar.frame_placement(result.q, "ee").translation, target, atol=TOL)
+    assert np.linalg.norm(torque.residual(result.q)) == pytest.approx(1.2170, abs=1e-3)

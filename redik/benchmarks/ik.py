@@ -8,7 +8,9 @@ seed drawn uniformly within the limits (restarts draw their own seeds from
 independent check agrees: the returned q lies within the limits and its
 forward-kinematics pose is within ``tol`` of the target, in position (m) and
 in rotation angle (rad). Times are wall-clock (``time.perf_counter``) per
-call, after one untimed warm-up call per arm.
+call, after one untimed warm-up call per arm; the CPU time of the calling
+thread is recorded beside it, since other processes on a shared machine
+inflate the wall-clock tail.
 
 Run it with ``python -m redik.benchmarks.ik`` (``--help`` for the options);
 :func:`run` is the function that ``redik bench`` calls.
@@ -46,6 +48,8 @@ class ArmResult:
     """(targets,) bool: ``ik`` succeeded and the independent check agreed."""
     times: np.ndarray
     """(targets,) wall-clock seconds per call."""
+    cpu_times: np.ndarray
+    """(targets,) CPU seconds of the calling thread per call: what other processes cannot inflate."""
     iterations: np.ndarray
     """(targets,) trial steps per call."""
     restarts: np.ndarray
@@ -85,6 +89,8 @@ class ArmResult:
             "median_ms": self.median_ms,
             "p95_ms": self.p95_ms,
             "max_ms": float(self.times.max() * 1e3),
+            "cpu_median_ms": float(np.median(self.cpu_times) * 1e3),
+            "cpu_p95_ms": float(np.percentile(self.cpu_times, 95) * 1e3),
             "median_iterations": float(np.median(self.iterations)),
             "mean_restarts": float(self.restarts.mean()),
         }
@@ -110,17 +116,21 @@ def benchmark_arm(name: str, targets: int = 1000, seed: int = 0, tol: float = 1e
     ik(robot, arm.tip, goals[0], seeds[0], tol=tol, rng=rng)  # warm-up: numba kernels load from cache
     successes = np.zeros(targets, dtype=bool)
     times = np.zeros(targets)
+    cpu_times = np.zeros(targets)
     iterations = np.zeros(targets, dtype=int)
     restarts = np.zeros(targets, dtype=int)
     for index, (goal, start) in enumerate(zip(goals, seeds, strict=True)):
-        begin = time.perf_counter()
+        begin, cpu_begin = time.perf_counter(), time.thread_time()
         result = ik(robot, arm.tip, goal, start, tol=tol, rng=rng)
         times[index] = time.perf_counter() - begin
+        cpu_times[index] = time.thread_time() - cpu_begin
         position, angle = pose_errors(robot, arm.tip, result.q, goal)
         successes[index] = result.success and robot.within_limits(result.q) and max(position, angle) <= tol
         iterations[index] = result.iterations
         restarts[index] = result.restarts
-    return ArmResult(name, robot.nq, robot.nv, redundancy, tol, successes, times, iterations, restarts)
+    return ArmResult(
+        name, robot.nq, robot.nv, redundancy, tol, successes, times, cpu_times, iterations, restarts
+    )
 
 
 def run(
