@@ -157,12 +157,17 @@ def run(
 
 
 def table(results: Sequence[ArmResult]) -> str:
-    """A Markdown table of the results, one row per arm, with its chain."""
+    """A Markdown table of the results, one row per arm, with its chain.
+
+    Times are wall-clock, but for the last column: the 95th percentile of the
+    calling thread's CPU time, which other processes on the machine do not
+    inflate.
+    """
     tol = results[0].tol if results else 0.0
     lines = [
         "| arm | example-robot-data | tip (base) | nq | nv | D "
-        f"| success at {tol:g} | median (ms) | p95 (ms) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        f"| success at {tol:g} | median (ms) | p95 (ms) | p95 CPU (ms) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for result in results:
         arm = ARMS[result.arm]
@@ -170,7 +175,8 @@ def table(results: Sequence[ArmResult]) -> str:
         rate = f"{100.0 * result.success_rate:.1f} % ({int(result.successes.sum())}/{result.targets})"
         lines.append(
             f"| {result.arm} | {arm.robot} | {chain} | {result.nq} | {result.nv} | {result.redundancy} "
-            f"| {rate} | {result.median_ms:.2f} | {result.p95_ms:.2f} |"
+            f"| {rate} | {result.median_ms:.2f} | {result.p95_ms:.2f} "
+            f"| {np.percentile(result.cpu_times, 95) * 1e3:.2f} |"
         )
     return "\n".join(lines)
 
@@ -180,7 +186,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m redik.benchmarks.ik", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--arms", nargs="+", choices=list(ARMS), help="arms to run (default: all)")
+    parser.add_argument(
+        "--arms",
+        nargs="+",
+        choices=list(ARMS),
+        metavar="ARM",
+        help=f"arms to run (default: all of {', '.join(ARMS)})",
+    )
     parser.add_argument("--targets", type=int, default=1000, help="target poses per arm (default: 1000)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the targets, seeds and restarts")
     parser.add_argument(
