@@ -5,7 +5,9 @@ configuration coordinates q (nq,), while a step dq lives in the tangent space
 (nv,). For revolute and prismatic joints one q coordinate moves one-for-one
 with one dq coordinate; :func:`limit_index` records that correspondence. The
 other joints (continuous, spherical, free-flyer) have no position limit, and
-their tangent coordinates are unbounded.
+their tangent coordinates are unbounded. A revolute joint whose range spans a
+full turn (:func:`periodic_mask`) can instead be wrapped back into its range
+by whole turns (:func:`wrap`), which moves no frame.
 """
 
 from __future__ import annotations
