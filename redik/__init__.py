@@ -7,6 +7,7 @@ projection, beside the gradient-projection and task-priority baselines.
 """
 
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
 
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
@@ -17,6 +18,7 @@ from .errors import (
     RedikError,
     RobotNotFound,
     URDFError,
+    ViewerError,
 )
 from .kinematics import Kinematics
 from .methods import METHODS
@@ -32,6 +34,9 @@ from .tasks import (
     Task,
     TaskValue,
 )
+
+if TYPE_CHECKING:
+    from .viewer.viewer import Viewer
 
 try:
     __version__ = version("redik")
@@ -61,9 +66,20 @@ __all__ = [
     "Task",
     "TaskValue",
     "URDFError",
+    "Viewer",
+    "ViewerError",
     "__version__",
     "load",
     "secondary_ellipsoid",
     "solve",
     "step",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    # The viewer brings meshcat, ZeroMQ and tornado, which the core never needs: load it on first use.
+    if name == "Viewer":
+        from .viewer.viewer import Viewer
+
+        return Viewer
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

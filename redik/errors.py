@@ -36,6 +36,10 @@ class NumericalError(RedikError, ArithmeticError):
     """A computation produced a non-finite value; raised instead of returning it."""
 
 
+class ViewerError(RedikError):
+    """The browser view failed: the meshcat server or Chromium did not start or answer."""
+
+
 def closest(name: str, candidates: Iterable[str], count: int = 5) -> list[str]:
     """The ``count`` candidates closest to ``name``, best first."""
     pool = list(candidates)
