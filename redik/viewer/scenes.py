@@ -1,0 +1,215 @@
+"""The two views of ``redik view``: the paper's planar 4R, and a self-motion of any arm.
+
+Each function computes what it shows with redik, draws it on a
+:class:`~redik.viewer.Viewer`, and returns a :class:`Scene` whose caption and
+table say what is drawn and where every configuration comes from.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from .. import _checks
+from ..ellipsoid import Ellipsoid, secondary_ellipsoid
+from ..errors import InvalidInput
+from ..robot import Robot
+from ..solve import Result, solve
+from ..tasks import PoseTask, PositionTask, StaticTorqueTask
+from ..weighting import WeightingLike
+from .viewer import ARROW_LENGTH, Viewer, frame_positions
+
+# Section 6 of the paper.
+PAPER_Q0 = np.array([2.43, -2.18, 0.70, -1.57])
+PAPER_TARGET = np.array([1.2, 0.9])
+PAPER_FORCE = np.array([0.0, 1.0, 0.0])
+# Printed configurations that lie on p0 (|p(q) - p0| < 0.01): the torque maximum and q''.
+PAPER_Q_MAX = np.array([2.42, -2.29, 0.71, -1.57])
+PAPER_Q_SECOND = np.array([1.03, -3.44, 2.89, -6.36])
+
+# Starts that give a visible self-motion which stays within the joint limits.
+SELF_MOTION_STARTS = {"panda": np.array([0.8, -0.3, -0.9, -2.2, 0.4, 1.9, 0.2])}
+ELBOWS = {"panda": "panda_link4"}
+
+
+@dataclass(frozen=True)
+class Shown:
+    """One configuration of a view and where it comes from."""
+
+    label: str
+    q: np.ndarray
+    source: str
+    torque: float
+    """|tau(q)| of the view's load."""
+
+
+@dataclass
+class Scene:
+    """What a view draws, in words: a caption for the page and a table for the terminal."""
+
+    title: str
+    caption: str
+    shown: list[Shown] = field(default_factory=list)
+    motion: Result | None = None
+
+    def table(self) -> str:
+        """One line per configuration: label, q, |tau| and source."""
+        width = max((len(s.label) for s in self.shown), default=0)
+        return "\n".join(
+            f"  {s.label:<{width}}  q = ({', '.join(f'{v:7.3f}' for v in s.q)})  "
+            f"|tau| = {s.torque:.4f}  {s.source}"
+            for s in self.shown
+        )
+
+
+def paper_view(viewer: Viewer) -> Scene:
+    """Fig. 5 of the paper on the planar 4R, with approach (a) replayed.
+
+    Ghosts: q_M and q'' as printed (both lie on p0), and the ends of redik's
+    runs: q_m from approach (a) (best projection, kp = 0.5, ks = 0.25) and
+    the two runs of approach (b) (gradient projection) at the paper's gains.
+    The printed q_m and q' do not lie on p0 (typos); the kp = 0.005 run of
+    (b) ends at the printed q' but for q3.
+    """
+    robot = viewer.robot
+    if robot.nq != 4 or "ee" not in robot.frame_names:
+        raise InvalidInput(
+            f"--paper needs the paper's planar 4R (robots/planar_4r.urdf, tip frame 'ee'), got {robot!r}"
+        )
+    hand = PositionTask(robot, "ee", PAPER_TARGET, axes="xy")
+    torque = StaticTorqueTask(robot, "ee", PAPER_FORCE)
+    best = solve(hand, torque, PAPER_Q0, method="best", kp=0.5, ks=0.25)
+    fast = solve(hand, torque, PAPER_Q0, method="gradient", kp=0.05, ks=0.025, max_iter=5000)
+    slow = solve(hand, torque, PAPER_Q0, method="gradient", kp=0.005, ks=0.0025, max_iter=20000)
+
+    def shown(label: str, q: np.ndarray, source: str) -> Shown:
+        return Shown(label, q, source, float(np.linalg.norm(torque.residual(q))))
+
+    def run(result: Result, name: str) -> str:
+        state = "converged" if result.converged else "stopped"
+        return f"redik {name}: {state} after {result.iterations} iterations"
+
+    configurations = [
+        shown("q_M", PAPER_Q_MAX, "as printed (on p0): the torque maximum"),
+        shown("q_m", best.q, run(best, "(a) best, kp=0.5 ks=0.25")),
+        shown("q′", slow.q, run(slow, "(b) gradient, kp=0.005 ks=0.0025") + "; printed q3 = 1.22"),
+        shown("q″", PAPER_Q_SECOND, "as printed (on p0); neither (b) run ends here"),
+        shown("(b) kp=0.05", fast.q, run(fast, "(b) gradient, kp=0.05 ks=0.025")),
+    ]
+    viewer.clear()
+    viewer.ghosts([c.q for c in configurations], labels=[c.label for c in configurations])
+    viewer.target([*PAPER_TARGET, 0.0])
+    viewer.force("ee", PAPER_FORCE)
+    viewer.play(best, fps=30)
+    arrow_tip = robot.frame_placement(best.q, "ee").translation + ARROW_LENGTH * viewer.size * PAPER_FORCE
+    points = np.vstack(
+        [arrow_tip, *(frame_positions(robot, q) for q in [PAPER_Q0, *(c.q for c in configurations)])]
+    )
+    viewer.fit(points, direction=(0.0, -0.3, 1.0), margin=1.15)
+    caption = (
+        "Planar 4R (Lenarčič, Section 6, Fig. 5). Ghosts: q_M and q″ as printed, both on p0; "
+        "q_m, q′ and (b) kp=0.05 where redik's runs end (the printed q_m and q′ are not on p0).\n"
+        f"The arm replays approach (a), best projection at kp=0.5, ks=0.25, from q⁰ to q_m "
+        f"({best.iterations} iterations). Red ball: p0 = (1.2, 0.9). Arrow: f = (0, 1) at the tip."
+    )
+    return Scene("redik: the paper's planar 4R", caption, configurations, best)
+
+
+def self_motion_view(
+    viewer: Viewer,
+    tip: str,
+    *,
+    start: ArrayLike | None = None,
+    load: ArrayLike = (0.0, 0.0, -20.0),
+    elbow: str | None = None,
+    method: str = "best",
+    weighting: WeightingLike = None,
+    ks: float = 0.1,
+    max_iter: int = 2000,
+) -> Scene:
+    """The hand held still while the arm moves to lower the joint torques of a load.
+
+    Primary: a :class:`~redik.PoseTask` holding the tip where it is at
+    ``start``; secondary: the :class:`~redik.StaticTorqueTask` of ``load``
+    (N, world axes) at the tip, resolved by ``method``. The view shows the
+    start as a ghost, replays the self-motion, draws the load's arrow and,
+    at the elbow in the final configuration, the secondary manipulability
+    ellipsoid of the elbow position under the hand position (both
+    :class:`~redik.PositionTask`), beside the full one of the elbow.
+    """
+    robot = viewer.robot
+    tip_id = robot.frame_id(tip)
+    tip = robot.model.frames[tip_id].name
+    origin = "given"
+    if start is None and robot.name in SELF_MOTION_STARTS:
+        origin, start = "default start", SELF_MOTION_STARTS[robot.name]
+    elif start is None:
+        origin, start = "random start (seed 0)", robot.random_configuration(0)
+    start = robot.configuration(start, "start")
+    elbow = elbow or ELBOWS.get(robot.name) or _middle_frame(robot)
+    robot.frame_id(elbow)
+    force = _checks.vector(load, 3, "load")
+    if not np.linalg.norm(force) > 0.0:
+        raise InvalidInput("load must not be zero: the self-motion lowers the torques that it causes")
+    hold = PoseTask(robot, tip, robot.frame_placement(start, tip))
+    torque = StaticTorqueTask(robot, tip, force)
+    result = solve(hold, torque, start, method=method, kp=1.0, ks=ks, weighting=weighting, max_iter=max_iter)
+    final = result.q
+    ellipsoid = elbow_ellipsoid(robot, tip, elbow, final)
+    viewer.clear()
+    viewer.ghosts([start], labels=["start"])
+    viewer.target(hold.target)
+    viewer.force(tip, force)
+    viewer.play(result, fps=60)
+    scale = 0.6
+    viewer.ellipsoid(ellipsoid, at=elbow, scale=scale)
+    center = robot.frame_placement(final, elbow).translation
+    reach = scale * ellipsoid.full_axes * ellipsoid.full_lengths
+    direction = force / np.linalg.norm(force)
+    arrow_tip = robot.frame_placement(final, tip).translation + ARROW_LENGTH * viewer.size * direction
+    points = np.vstack(
+        [
+            frame_positions(robot, start),
+            frame_positions(robot, final),
+            center + reach.T,
+            center - reach.T,
+            arrow_tip,
+        ]
+    )
+    viewer.fit(points, direction=(0.7, -1.4, 1.0), margin=1.25)
+    drift = float(np.max(result.history.primary))
+    tau = [float(np.sqrt(2.0 * c)) for c in result.history.cost[[0, -1]]]
+    newtons = float(np.linalg.norm(force))
+    caption = (
+        f"{robot.name}: the hand ({tip}) holds its pose while the arm lowers the joint torques of "
+        f"a {newtons:g} N load (arrow): {method} projection, {result.iterations} iterations, "
+        f"|τ| {tau[0]:.2f} → {tau[1]:.2f} N·m, largest pose error {drift:.1e}. Ghost: the start; red ball "
+        "and axes: the hand's target pose.\n"
+        f"At the elbow ({elbow}), {scale:g}× the manipulability ellipsoids of the elbow position: "
+        f"orange, what it can do while the hand keeps its position (rank {ellipsoid.lengths.size}); "
+        f"blue, the full one of J_S (rank {ellipsoid.full_lengths.size})."
+    )
+    shown = [
+        Shown("start", start, origin, tau[0]),
+        Shown("final", final, f"redik {method}, ks={ks:g}", tau[1]),
+    ]
+    return Scene(f"redik: self-motion of {robot.name}", caption, shown, result)
+
+
+def elbow_ellipsoid(robot: Robot, tip: str, elbow: str, q: np.ndarray) -> Ellipsoid:
+    """The secondary ellipsoid of the elbow position while the tip position is the primary."""
+    hand = PositionTask(robot, tip, robot.frame_placement(q, tip).translation)
+    point = PositionTask(robot, elbow, robot.frame_placement(q, elbow).translation)
+    return secondary_ellipsoid(hand, point, q)
+
+
+def _middle_frame(robot: Robot) -> str:
+    """The body frame of the middle joint of the chain: a stand-in for the elbow."""
+    joint = max(1, robot.model.njoints // 2)
+    for frame in robot.model.frames:
+        if frame.parentJoint == joint and frame.type == pin.FrameType.BODY:
+            return str(frame.name)
+    return str(robot.model.names[joint])
