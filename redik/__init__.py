@@ -7,6 +7,7 @@ projection, beside the gradient-projection and task-priority baselines.
 """
 
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
 
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
@@ -18,6 +19,7 @@ from .errors import (
     RedundancyWarning,
     RobotNotFound,
     URDFError,
+    ViewerError,
 )
 from .ik import IKResult, ik
 from .kinematics import Kinematics
@@ -36,6 +38,9 @@ from .tasks import (
     Task,
     TaskValue,
 )
+
+if TYPE_CHECKING:
+    from .viewer.viewer import Viewer
 
 try:
     __version__ = version("redik")
@@ -69,6 +74,8 @@ __all__ = [
     "Task",
     "TaskValue",
     "URDFError",
+    "Viewer",
+    "ViewerError",
     "__version__",
     "ik",
     "load",
@@ -76,3 +83,12 @@ __all__ = [
     "solve",
     "step",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    # The viewer brings meshcat, ZeroMQ and tornado, which the core never needs: load it on first use.
+    if name == "Viewer":
+        from .viewer.viewer import Viewer
+
+        return Viewer
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

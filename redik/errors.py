@@ -40,6 +40,10 @@ class RedundancyWarning(UserWarning):
     """A secondary task was given, but the primary leaves no redundancy to serve it."""
 
 
+class ViewerError(RedikError):
+    """The browser view failed: the meshcat server or Chromium did not start or answer."""
+
+
 def closest(name: str, candidates: Iterable[str], count: int = 5) -> list[str]:
     """The ``count`` candidates closest to ``name``, best first."""
     pool = list(candidates)
