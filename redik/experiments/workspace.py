@@ -1,0 +1,277 @@
+r"""The paper's "series of additional experiments": targets across the workspace.
+
+Section 6 ends: "the end effector positions were changed throughout the
+workspace and different initial estimations were examined ... [the proposed
+approach's] potential to locate the absolute optimum was consistently greater
+than that of the standard approach". This study measures that claim. For each
+target p0 it finds the true global minimum of |tau| on the self-motion
+manifold with :mod:`~redik.experiments.ground_truth` (independent of the
+methods), then runs every method from the same random initial guesses with
+the paper's gains and compares where each one stops.
+
+A run *finds the global minimum* when it ends on the manifold (|p - p0| <=
+1e-6 m) with |tau| <= 1.01 min |tau|. Its *cost ratio* is |tau| / min |tau| on
+the manifold, and +inf for a run that does not end on it (so it counts as
+worse than any run that does).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections.abc import Sequence
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+import redik
+
+from .ground_truth import PAPER_LINKS, reach
+from .paper import Gains, paper_tasks, torque_minimum
+
+#: Each method with the paper's gains: (a) and task priority at the first pair
+#: of Fig. 3, (b) at the first pair of Fig. 4, and (a) again at (b)'s gains,
+#: which separates the method from the step size.
+PAPER_GAINS: tuple[Gains, ...] = (
+    Gains("best", 0.5, 0.25),
+    Gains("gradient", 0.05, 0.025),
+    Gains("priority", 0.5, 0.25),
+    Gains("best", 0.05, 0.025),
+)
+#: A run within this share of the global minimum has found it.
+GLOBAL_TOLERANCE = 0.01
+#: A run whose primary residual ends above this (in metres) has left the task.
+PRIMARY_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class WorkspaceSetting:
+    """How large the study is.
+
+    Attributes:
+        targets: number of targets, spread evenly over the reachable annulus.
+        starts: random initial guesses per target, shared by every method.
+        max_iter: iteration cap of each run. In a 40-target pilot no run that
+            converged needed more than 6000 iterations (caps up to 30000);
+            the runs that reach the cap circle in a limit cycle.
+        margin: share of the outer radius kept clear of the workspace
+            boundaries, where the manifold shrinks to a point and J_P is singular.
+        seed: seed of the initial guesses.
+        chunk: targets per work unit; a unit takes seconds, so process startup
+            and loading numba's cache do not dominate.
+        gains: the methods and gains to compare.
+    """
+
+    targets: int = 200
+    starts: int = 5
+    max_iter: int = 10_000
+    margin: float = 0.02
+    seed: int = 0
+    chunk: int = 5
+    gains: tuple[Gains, ...] = field(default=PAPER_GAINS)
+
+
+#: The full study of ``redik paper``.
+FULL = WorkspaceSetting()
+#: A small version for tests and ``--quick``.
+QUICK = WorkspaceSetting(targets=8, starts=2, chunk=2)
+
+
+def spread_targets(count: int, margin: float = 0.02, links: ArrayLike = PAPER_LINKS) -> np.ndarray:
+    """``count`` targets (count, 2) spread evenly over the reachable annulus.
+
+    A sunflower pattern: the k-th point at the golden angle from the last, at
+    the radius that leaves the same area to every point, between the inner
+    and outer radius of :func:`~redik.experiments.ground_truth.reach` less
+    ``margin`` times the outer radius.
+    """
+    inner, outer = reach(links)
+    low, high = inner + margin * outer, outer * (1.0 - margin)
+    share = (np.arange(count) + 0.5) / count
+    radius = np.sqrt(low**2 + share * (high**2 - low**2))
+    angle = np.arange(count) * math.pi * (3.0 - math.sqrt(5.0))
+    return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=1)
+
+
+def initial_guesses(setting: WorkspaceSetting, target_index: int) -> np.ndarray:
+    """The (starts, 4) random initial guesses of one target, uniform on [-pi, pi)^4."""
+    rng = np.random.default_rng([setting.seed, target_index])
+    return rng.uniform(-math.pi, math.pi, size=(setting.starts, 4))
+
+
+@dataclass(frozen=True)
+class TargetRuns:
+    """Everything measured at some targets; arrays are (gains, targets, starts) unless noted."""
+
+    indices: np.ndarray
+    """(targets,) positions in the study's target list."""
+    minimum: np.ndarray
+    """(targets,) the true global minimum of |tau|."""
+    minimiser: np.ndarray
+    """(targets, 4) where it is attained."""
+    torque_norm: np.ndarray
+    primary_error: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+    final_q: np.ndarray
+    """(gains, targets, starts, 4)."""
+
+
+def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRuns:
+    """The ground truth and every run at some of the study's targets (one work unit).
+
+    A module-level function of picklable arguments, so that any executor
+    (processes, Dask, Ray) can run it.
+    """
+    targets = spread_targets(setting.targets, setting.margin)
+    hand, torque = paper_tasks()
+    shape = (len(setting.gains), len(indices), setting.starts)
+    torque_norm, primary_error = np.empty(shape), np.empty(shape)
+    iterations, converged = np.empty(shape, dtype=np.int64), np.empty(shape, dtype=bool)
+    final_q = np.empty((*shape, 4))
+    minimum, minimiser = np.empty(len(indices)), np.empty((len(indices), 4))
+    for t, index in enumerate(indices):
+        truth = torque_minimum(targets[index])
+        minimum[t], minimiser[t] = truth.torque_norm, truth.q
+        hand.target = targets[index]
+        for s, q0 in enumerate(initial_guesses(setting, index)):
+            for g, gains in enumerate(setting.gains):
+                result = redik.solve(
+                    hand, torque, q0, method=gains.method, kp=gains.kp, ks=gains.ks, max_iter=setting.max_iter
+                )
+                torque_norm[g, t, s] = np.linalg.norm(torque.residual(result.q))
+                primary_error[g, t, s] = np.linalg.norm(hand.residual(result.q))
+                iterations[g, t, s], converged[g, t, s] = result.iterations, result.converged
+                final_q[g, t, s] = result.q
+    return TargetRuns(
+        np.asarray(indices), minimum, minimiser, torque_norm, primary_error, iterations, converged, final_q
+    )
+
+
+@dataclass(frozen=True)
+class MethodStatistics:
+    """How one method with one pair of gains did over the whole study."""
+
+    gains: Gains
+    global_rate: float
+    """Share of runs that found the global minimum."""
+    median_iterations: float
+    """Median iterations of all runs (capped ones count max_iter)."""
+    median_cost_ratio: float
+    """Median of |tau| / min |tau| (+inf for runs that left the manifold)."""
+    converged_rate: float
+    """Share of runs that converged (primary met and the step vanished)."""
+    on_manifold_rate: float
+    """Share of runs that ended with |p - p0| <= PRIMARY_TOLERANCE."""
+    target_rate: float
+    """Share of targets where at least one start found the global minimum."""
+
+    def as_dict(self) -> dict[str, float | str]:
+        """The statistics for summary.json."""
+        return {
+            "method": self.gains.method,
+            "kp": self.gains.kp,
+            "ks": self.gains.ks,
+            "global_rate": self.global_rate,
+            "median_iterations": self.median_iterations,
+            "median_cost_ratio": self.median_cost_ratio,
+            "converged_rate": self.converged_rate,
+            "on_manifold_rate": self.on_manifold_rate,
+            "target_rate": self.target_rate,
+        }
+
+
+@dataclass(frozen=True)
+class WorkspaceStudy:
+    """The whole study: targets, ground truth and every run."""
+
+    setting: WorkspaceSetting
+    targets: np.ndarray
+    """(targets, 2) the targets p0, in metres."""
+    runs: TargetRuns
+    elapsed: float
+    """Wall-clock seconds the study took."""
+
+    def cost_ratio(self, gains: int) -> np.ndarray:
+        """(targets, starts) |tau| / min |tau|, +inf for runs that left the manifold."""
+        ratio = self.runs.torque_norm[gains] / self.runs.minimum[:, None]
+        return np.where(self.runs.primary_error[gains] <= PRIMARY_TOLERANCE, ratio, np.inf)
+
+    def found_global(self, gains: int) -> np.ndarray:
+        """(targets, starts) whether each run found the global minimum."""
+        return self.cost_ratio(gains) <= 1.0 + GLOBAL_TOLERANCE
+
+    def statistics(self) -> list[MethodStatistics]:
+        """One :class:`MethodStatistics` per entry of ``setting.gains``."""
+        return [
+            MethodStatistics(
+                gains,
+                global_rate=float(self.found_global(g).mean()),
+                median_iterations=float(np.median(self.runs.iterations[g])),
+                median_cost_ratio=float(np.median(self.cost_ratio(g))),
+                converged_rate=float(self.runs.converged[g].mean()),
+                on_manifold_rate=float((self.runs.primary_error[g] <= PRIMARY_TOLERANCE).mean()),
+                target_rate=float(self.found_global(g).any(axis=1).mean()),
+            )
+            for g, gains in enumerate(self.setting.gains)
+        ]
+
+    def agreement(self, first: int, second: int, tol: float = 1e-6) -> float:
+        """Share of runs where two entries of ``setting.gains`` stop at the same q (within tol)."""
+        gap = np.abs(self.runs.final_q[first] - self.runs.final_q[second]).max(axis=-1)
+        return float((gap <= tol).mean())
+
+
+def _merge(parts: list[TargetRuns]) -> TargetRuns:
+    parts = sorted(parts, key=lambda part: int(part.indices[0]))
+    by_target = ("indices", "minimum", "minimiser")
+    return TargetRuns(
+        **{name: np.concatenate([getattr(p, name) for p in parts]) for name in by_target},
+        **{
+            name: np.concatenate([getattr(p, name) for p in parts], axis=1)
+            for name in ("torque_norm", "primary_error", "iterations", "converged", "final_q")
+        },
+    )
+
+
+def run_study(
+    setting: WorkspaceSetting = FULL, executor: Executor | None = None, progress: bool = True
+) -> WorkspaceStudy:
+    """Run the study, one work unit of ``setting.chunk`` targets per task.
+
+    Args:
+        setting: the size of the study (:data:`FULL` or :data:`QUICK`, or your own).
+        executor: where the work units run. By default a process pool over the
+            machine's cores, shut down at the end; pass any
+            :class:`concurrent.futures.Executor` (a Dask ``client.get_executor()``,
+            a Ray or thread pool) to run them elsewhere. It is not shut down.
+        progress: show a tqdm progress bar over targets.
+    """
+    from tqdm.auto import tqdm
+
+    if setting.targets < 1 or setting.starts < 1 or setting.chunk < 1:
+        raise redik.InvalidInput(f"targets, starts and chunk must be >= 1, got {setting}")
+    targets = spread_targets(setting.targets, setting.margin)
+    units = [
+        list(range(start, min(start + setting.chunk, setting.targets)))
+        for start in range(0, setting.targets, setting.chunk)
+    ]
+    owned = executor is None
+    pool = ProcessPoolExecutor(max_workers=os.cpu_count()) if executor is None else executor
+    begin = time.perf_counter()
+    try:
+        futures: dict[Future[TargetRuns], int] = {
+            pool.submit(solve_targets, setting, unit): len(unit) for unit in units
+        }
+        parts = []
+        with tqdm(total=setting.targets, unit="target", desc="workspace", disable=not progress) as bar:
+            for future in as_completed(futures):
+                parts.append(future.result())
+                bar.update(futures[future])
+    finally:
+        if owned:
+            pool.shutdown(cancel_futures=True)
+    return WorkspaceStudy(setting, targets, _merge(parts), time.perf_counter() - begin)
