@@ -9,7 +9,7 @@ import pytest
 
 import redik
 from redik.experiments import ground_truth, workspace
-from redik.experiments.paper import FIG3, paper_tasks, run, torque_minimum
+from redik.experiments.paper import FIG3, angular_distance, paper_tasks, run, torque_minimum
 
 # Targets across the disc: the centre, inside, near the rim, on the axes, and the paper's p0.
 TARGETS = np.array([[0.05, 0.0], [1.2, 0.9], [-1.94, -0.96], [0.0, 2.1], [-2.9, 1.1], [3.2, -0.4]])
@@ -72,6 +72,25 @@ def test_the_minimum_at_p0_is_where_best_projection_converges() -> None:
     _, torque = paper_tasks()
     assert np.linalg.norm(torque.residual(result.q)) == pytest.approx(truth.torque_norm, abs=1e-12)
     np.testing.assert_allclose(ground_truth.wrap(result.q - truth.q), 0.0, atol=1e-6)
+
+
+def test_the_fixed_point_diagnostic_predicts_where_runs_settle() -> None:
+    hand, torque = paper_tasks()
+    best, gradient = workspace.PAPER_GAINS[0], workspace.PAPER_GAINS[1]
+    truth = torque_minimum()
+    # At p0 the minimum is a stable fixed point of (a) (the paper's run converges there) and no
+    # fixed point of (b) at all.
+    assert workspace.fixed_point_radius(hand, torque, truth.q, best) < 1.0
+    assert np.isnan(workspace.fixed_point_radius(hand, torque, truth.q, gradient))
+    # At this target the minimum is an unstable fixed point of (a): a run started a hair from
+    # it does not stay.
+    target = np.array([-1.9, 0.15])
+    hand.target = target
+    unstable = ground_truth.torque_extremum(target)
+    assert workspace.fixed_point_radius(hand, torque, unstable.q, best) > 1.0
+    start = unstable.q + 1e-7
+    result = redik.solve(hand, torque, start, method="best", kp=best.kp, ks=best.ks, max_iter=2000)
+    assert angular_distance(result.q, unstable.q) > 1e-3
 
 
 def test_an_unreachable_target_is_refused() -> None:

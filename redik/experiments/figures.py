@@ -266,23 +266,17 @@ def workspace(study: WorkspaceStudy) -> Figure:
         points = axis.scatter(
             *study.targets.T, c=share, cmap="viridis", vmin=0, vmax=1, s=30, edgecolor="k", lw=0.3
         )
-        stuck = ~study.runs.converged[index].any(axis=1)
-        if stuck.any():
-            axis.plot(
-                *study.targets[stuck].T,
-                "x",
-                color="tab:red",
-                ms=9,
-                mew=1.5,
-                ls="none",
-                label="no start converged (limit cycle)",
-            )
-            axis.legend(fontsize=8, loc="lower left")
         stats = statistics[index]
+        unstable = study.runs.spectral_radius[index] > 1.0
+        if unstable.any():
+            label = "global minimum an unstable fixed point (no run can settle there)"
+            axis.plot(*study.targets[unstable].T, "x", color="tab:red", ms=9, mew=1.5, ls="none", label=label)
+            axis.legend(fontsize=8, loc="lower left")
+        fixed = f"{stats.minimum_fixed_rate:.0%} of the global minima are fixed points of the method"
         axis.set_aspect("equal")
         axis.set_title(
-            f"{NAMES[stats.gains.method]}, {_gains(stats.gains)}: share of the starts that find\n"
-            f"the global minimum, per target (over all runs: {stats.global_rate:.1%})",
+            f"{NAMES[stats.gains.method]}, {_gains(stats.gains)}\nshare of the starts that find the global "
+            f"minimum, per target (all runs: {stats.global_rate:.1%})\n{fixed}",
             fontsize=10,
         )
         axis.set_xlabel("target x (m)")
@@ -304,7 +298,7 @@ def workspace(study: WorkspaceStudy) -> Figure:
     ratios.axvline(1.01, color="grey", lw=0.8, ls="--", label="1 % above the global minimum")
     ratios.set_xscale("log")
     ratios.set_xlim(0.995, 3.0)
-    ticks = [1.0, 1.01, 1.1, 1.25, 1.5, 2.0, 3.0]
+    ticks = [1.0, 1.1, 1.25, 1.5, 2.0, 3.0]
     ratios.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ratios.minorticks_off()
     _finish(

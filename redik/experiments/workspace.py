@@ -118,6 +118,42 @@ class TargetRuns:
     converged: np.ndarray
     final_q: np.ndarray
     """(gains, targets, starts, 4)."""
+    spectral_radius: np.ndarray
+    """(gains, targets) of the iteration map at the global minimum; NaN where the
+    minimum is not a fixed point of the method."""
+
+
+#: At a fixed point the secondary step (kp = 0, ks = 1) is at most this share of the
+#: unprojected step J_S^+ tau. Over the full study it is below 3e-7 for (a) at every
+#: global minimum and above 0.12 for (b) at every one, so the test is not delicate.
+FIXED_POINT_SHARE = 1e-4
+
+
+def fixed_point_radius(
+    primary: redik.PositionTask, secondary: redik.StaticTorqueTask, q: np.ndarray, gains: Gains
+) -> float:
+    """Spectral radius of the iteration map q -> q + dq(q) at q, or NaN if q is no fixed point.
+
+    q must be on the manifold. Below 1 the iteration converges to q from close
+    enough; above 1 no run settles there, whatever its start. The (4, 4)
+    Jacobian of the map comes from central differences of the step.
+    """
+    unprojected = np.linalg.lstsq(secondary.jacobian(q), secondary.residual(q), rcond=None)[0]
+    secondary_step = redik.step(primary, secondary, q, method=gains.method, kp=0.0, ks=1.0).dq
+    if np.linalg.norm(secondary_step) > FIXED_POINT_SHARE * np.linalg.norm(unprojected):
+        return float("nan")
+    stack = redik.Stack([primary, secondary], method=gains.method, kp=gains.kp, ks=gains.ks)
+    delta = 1e-6
+    columns = [
+        (
+            2.0 * delta * direction
+            + stack.step(q + delta * direction).dq
+            - stack.step(q - delta * direction).dq
+        )
+        / (2.0 * delta)
+        for direction in np.eye(q.size)
+    ]
+    return float(np.abs(np.linalg.eigvals(np.stack(columns, axis=1))).max())
 
 
 def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRuns:
@@ -133,10 +169,13 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
     iterations, converged = np.empty(shape, dtype=np.int64), np.empty(shape, dtype=bool)
     final_q = np.empty((*shape, 4))
     minimum, minimiser = np.empty(len(indices)), np.empty((len(indices), 4))
+    spectral_radius = np.empty((len(setting.gains), len(indices)))
     for t, index in enumerate(indices):
         truth = torque_minimum(targets[index])
         minimum[t], minimiser[t] = truth.torque_norm, truth.q
         hand.target = targets[index]
+        for g, gains in enumerate(setting.gains):
+            spectral_radius[g, t] = fixed_point_radius(hand, torque, truth.q, gains)
         for s, q0 in enumerate(initial_guesses(setting, index)):
             for g, gains in enumerate(setting.gains):
                 result = redik.solve(
@@ -147,7 +186,15 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
                 iterations[g, t, s], converged[g, t, s] = result.iterations, result.converged
                 final_q[g, t, s] = result.q
     return TargetRuns(
-        np.asarray(indices), minimum, minimiser, torque_norm, primary_error, iterations, converged, final_q
+        np.asarray(indices),
+        minimum,
+        minimiser,
+        torque_norm,
+        primary_error,
+        iterations,
+        converged,
+        final_q,
+        spectral_radius,
     )
 
 
@@ -168,6 +215,10 @@ class MethodStatistics:
     """Share of runs that ended with |p - p0| <= PRIMARY_TOLERANCE."""
     target_rate: float
     """Share of targets where at least one start found the global minimum."""
+    minimum_fixed_rate: float
+    """Share of targets whose global minimum is a fixed point of the method."""
+    minimum_stable_rate: float
+    """Share of targets whose global minimum is a stable fixed point (spectral radius < 1)."""
 
     def as_dict(self) -> dict[str, float | str]:
         """The statistics for summary.json."""
@@ -181,6 +232,8 @@ class MethodStatistics:
             "converged_rate": self.converged_rate,
             "on_manifold_rate": self.on_manifold_rate,
             "target_rate": self.target_rate,
+            "minimum_fixed_rate": self.minimum_fixed_rate,
+            "minimum_stable_rate": self.minimum_stable_rate,
         }
 
 
@@ -215,6 +268,8 @@ class WorkspaceStudy:
                 converged_rate=float(self.runs.converged[g].mean()),
                 on_manifold_rate=float((self.runs.primary_error[g] <= PRIMARY_TOLERANCE).mean()),
                 target_rate=float(self.found_global(g).any(axis=1).mean()),
+                minimum_fixed_rate=float(np.isfinite(self.runs.spectral_radius[g]).mean()),
+                minimum_stable_rate=float((self.runs.spectral_radius[g] < 1.0).mean()),
             )
             for g, gains in enumerate(self.setting.gains)
         ]
@@ -228,12 +283,10 @@ class WorkspaceStudy:
 def _merge(parts: list[TargetRuns]) -> TargetRuns:
     parts = sorted(parts, key=lambda part: int(part.indices[0]))
     by_target = ("indices", "minimum", "minimiser")
+    by_gains = ("torque_norm", "primary_error", "iterations", "converged", "final_q", "spectral_radius")
     return TargetRuns(
         **{name: np.concatenate([getattr(p, name) for p in parts]) for name in by_target},
-        **{
-            name: np.concatenate([getattr(p, name) for p in parts], axis=1)
-            for name in ("torque_norm", "primary_error", "iterations", "converged", "final_q")
-        },
+        **{name: np.concatenate([getattr(p, name) for p in parts], axis=1) for name in by_gains},
     )
 
 
@@ -250,7 +303,7 @@ def run_study(
             a Ray or thread pool) to run them elsewhere. It is not shut down.
         progress: show a tqdm progress bar over targets.
     """
-    from tqdm.auto import tqdm
+    from tqdm import tqdm
 
     if setting.targets < 1 or setting.starts < 1 or setting.chunk < 1:
         raise redik.InvalidInput(f"targets, starts and chunk must be >= 1, got {setting}")
