@@ -139,6 +139,20 @@ def test_no_run_ends_below_the_ground_truth(small_study: workspace.WorkspaceStud
         assert np.all(np.isinf(ratio[~on_manifold]))
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.3 % of the starts of the full study; "
+    "at 32 % of its targets the global minimum is an unstable fixed point of (a) and runs circle",
+)
+def test_a_converges_in_a_modest_number_of_iterations_across_the_workspace(
+    small_study: workspace.WorkspaceStudy,
+) -> None:
+    # "It was also observed that the convergence was assured in a relatively modest number of iterations."
+    assert small_study.setting.gains[0] == workspace.Gains("best", 0.5, 0.25)
+    assert small_study.runs.converged[0].all()
+    assert np.all(small_study.runs.iterations[0] <= 1000)
+
+
 def test_statistics_follow_their_definitions(small_study: workspace.WorkspaceStudy) -> None:
     for index, stats in enumerate(small_study.statistics()):
         found = small_study.cost_ratio(index) <= 1.01

@@ -114,7 +114,9 @@ def workspace_summary(study: WorkspaceStudy) -> dict[str, Any]:
         "max_iter": study.setting.max_iter,
         **first,
         "all_gains": {stats.gains.label: stats.as_dict() for stats in statistics},
-        "best_priority_same_end_rate": study.agreement(best, priority),
+        "best_priority_same_end_rate": dict(
+            zip(("all", "converged"), study.agreement(best, priority), strict=True)
+        ),
         "ground_truth_minimum_range": [float(study.runs.minimum.min()), float(study.runs.minimum.max())],
         "elapsed_seconds": round(study.elapsed, 1),
     }

@@ -274,10 +274,14 @@ class WorkspaceStudy:
             for g, gains in enumerate(self.setting.gains)
         ]
 
-    def agreement(self, first: int, second: int, tol: float = 1e-6) -> float:
-        """Share of runs where two entries of ``setting.gains`` stop at the same q (within tol)."""
+    def agreement(self, first: int, second: int, tol: float = 1e-6) -> tuple[float, float]:
+        """How often two entries of ``setting.gains`` stop at the same q (within tol).
+
+        Returns the share over all runs, and over the runs that both converged.
+        """
         gap = np.abs(self.runs.final_q[first] - self.runs.final_q[second]).max(axis=-1)
-        return float((gap <= tol).mean())
+        both = self.runs.converged[first] & self.runs.converged[second]
+        return float((gap <= tol).mean()), float((gap[both] <= tol).mean())
 
 
 def _merge(parts: list[TargetRuns]) -> TargetRuns:
