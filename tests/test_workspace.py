@@ -106,7 +106,9 @@ def test_reach_and_spread_targets() -> None:
     targets = workspace.spread_targets(200)
     radii = np.hypot(*targets.T)
     assert targets.shape == (200, 2)
-    assert radii.min() >= 0.02 * 3.4 and radii.max() <= 0.98 * 3.4
+    assert radii.min() > 0.0 and radii.max() <= 0.98 * 3.4
+    inner = np.hypot(*workspace.spread_targets(50, links=(1.0, 3.0, 0.5, 0.5)).T)
+    assert inner.min() >= 1.0 + 0.02 * 5.0 and inner.max() <= 0.98 * 5.0
     # Evenly spread: every quarter of the disc by area holds a quarter of the targets.
     quarter = np.histogram(radii**2, bins=np.linspace(radii.min() ** 2, radii.max() ** 2, 5))[0]
     assert np.all(np.abs(quarter - 50) <= 1)
@@ -141,8 +143,8 @@ def test_no_run_ends_below_the_ground_truth(small_study: workspace.WorkspaceStud
 
 @pytest.mark.xfail(
     strict=True,
-    reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.3 % of the starts of the full study; "
-    "at 32 % of its targets the global minimum is an unstable fixed point of (a) and runs circle",
+    reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.5 % of the starts of the full study; "
+    "at 32.5 % of its targets the global minimum is an unstable fixed point of (a) and runs circle",
 )
 def test_a_converges_in_a_modest_number_of_iterations_across_the_workspace(
     small_study: workspace.WorkspaceStudy,

@@ -34,7 +34,7 @@ FORCE = np.array([0.0, 1.0, 0.0])
 MAX_ITER = 200_000
 #: Range of ks in Fig. 6.
 STEP_SIZES = np.linspace(0.0, 2.0, 401)
-#: kp of the linear increments of Fig. 6: the secondary step alone (see :func:`step_curve`).
+#: kp of the linear increments of Fig. 6: the secondary step alone (see :func:`torque_increments`).
 FIG6_KP = 0.0
 
 
@@ -52,7 +52,7 @@ class Gains:
         return f"{self.method}@{self.kp:g}/{self.ks:g}"
 
 
-#: Fig. 3: approach (a) at the paper's two gain pairs, and task priority at the same.
+#: Fig. 3: approach (a) at the paper's two gain pairs.
 FIG3 = (Gains("best", 0.5, 0.25), Gains("best", 0.05, 0.025))
 #: Fig. 4: approach (b) at the paper's two gain pairs.
 FIG4 = (Gains("gradient", 0.05, 0.025), Gains("gradient", 0.005, 0.0025))
@@ -125,7 +125,7 @@ def angular_distance(q: ArrayLike, reference: ArrayLike) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Run:
-    """One run of eq. (35) from q0 with its convergence norms."""
+    """One run of eq. (35) with its convergence norms."""
 
     gains: Gains
     result: redik.Result
@@ -199,9 +199,9 @@ def torque_increments(
     """|tau + d tau| with the linear increment d tau = J_S dq, for each ks (Fig. 6).
 
     ``kp = 0`` isolates the secondary step: with a primary error (as at q0)
-    the primary part kp J_PA^+ dp adds the same ks-independent term to every
-    method's d tau. It does not move the best ks of (a), which is exactly 1
-    for any kp; it does move that of (b).
+    the primary part kp J_PA^+ dp adds a ks-independent term to each method's
+    d tau. It does not move the best ks of (a), which is exactly 1 for any kp
+    (the term is orthogonal to the attainable range U U^T); it moves that of (b).
     """
     hand, torque = paper_tasks()
     q = np.asarray(q, dtype=float)
@@ -305,7 +305,8 @@ READINGS: tuple[PrintedConfiguration, ...] = (
     ),
 )
 
-#: The method that, per the paper, produced each printed final configuration.
+#: The method that iterates each printed final configuration: the one the paper says
+#: reached it, at its smallest gains (the paper does not say which pair reached q', q'').
 PRODUCED_BY = {"q_m": Gains("best", 0.05, 0.025), "q'": FIG4[1], "q''": FIG4[1]}
 
 

@@ -10,7 +10,18 @@ from typing import Any
 import numpy as np
 
 from . import figures
-from .paper import FIG3, FIG4, FIG6_KP, PaperStudy, Run, paper_study, with_method
+from .paper import (
+    FIG3,
+    FIG4,
+    FIG6_KP,
+    PRINTED,
+    PaperStudy,
+    PrintedCheck,
+    Run,
+    angular_distance,
+    paper_study,
+    with_method,
+)
 from .workspace import FULL, QUICK, WorkspaceStudy, run_study
 
 #: The files of ``redik paper --out DIR``.
@@ -42,8 +53,9 @@ def _extremum(q: np.ndarray, torque_norm: float) -> dict[str, Any]:
 
 def paper_summary(study: PaperStudy) -> dict[str, Any]:
     """The numbers behind Figs. 3-6 and the reproduction table."""
+    printed = {p.name: p for p in PRINTED}
 
-    def checked(check: Any) -> dict[str, Any]:
+    def checked(check: PrintedCheck) -> dict[str, Any]:
         return {
             "q": list(check.printed.digits),
             "claim": check.printed.claim,
@@ -71,7 +83,10 @@ def paper_summary(study: PaperStudy) -> dict[str, Any]:
         },
         "printed": {check.printed.name: checked(check) for check in study.checks},
         "readings": {check.printed.name: checked(check) for check in study.readings},
-        "settled": {name: {**_run(run), "from_printed": True} for name, run in study.settled.items()},
+        "settled": {
+            name: {**_run(run), "moved": float(angular_distance(run.q, printed[name].q))}
+            for name, run in study.settled.items()
+        },
         "runs": {label: _run(run) for label, run in study.runs.items()},
         "figures": {
             "fig3": [g.label for g in (*FIG3, *with_method(FIG3, "priority"))],
@@ -84,7 +99,7 @@ def paper_summary(study: PaperStudy) -> dict[str, Any]:
             "points": {
                 name: {
                     "q": _vector(study.points[name]),
-                    "torque_norm": float(np.linalg.norm(next(iter(steps.values())).start)),
+                    "torque_norm": steps["best"].start,
                     "best_ks": {m: step.ks for m, step in steps.items()},
                     "best_torque_norm": {m: step.torque_norm for m, step in steps.items()},
                 }

@@ -54,11 +54,12 @@ class WorkspaceSetting:
     Attributes:
         targets: number of targets, spread evenly over the reachable annulus.
         starts: random initial guesses per target, shared by every method.
-        max_iter: iteration cap of each run. In a 40-target pilot no run that
-            converged needed more than 6000 iterations (caps up to 30000);
-            the runs that reach the cap circle in a limit cycle.
+        max_iter: iteration cap of each run. Raising it from 10000 to 30000
+            in the full study converges 1 more run of 4000 (at 28806
+            iterations); the others that reach the cap circle in a limit cycle.
         margin: share of the outer radius kept clear of the workspace
-            boundaries, where the manifold shrinks to a point and J_P is singular.
+            boundaries, where the manifold shrinks to a point and J_P is
+            singular (an inner radius of 0, as on the paper's arm, is no boundary).
         seed: seed of the initial guesses.
         chunk: targets per work unit; a unit takes seconds, so process startup
             and loading numba's cache do not dominate.
@@ -85,11 +86,12 @@ def spread_targets(count: int, margin: float = 0.02, links: ArrayLike = PAPER_LI
 
     A sunflower pattern: the k-th point at the golden angle from the last, at
     the radius that leaves the same area to every point, between the inner
-    and outer radius of :func:`~redik.experiments.ground_truth.reach` less
-    ``margin`` times the outer radius.
+    and outer radius of :func:`~redik.experiments.ground_truth.reach`, each
+    moved ``margin`` times the outer radius inwards (the inner one only if
+    it is a boundary, > 0).
     """
     inner, outer = reach(links)
-    low, high = inner + margin * outer, outer * (1.0 - margin)
+    low, high = (inner + margin * outer if inner > 0.0 else 0.0), outer * (1.0 - margin)
     share = (np.arange(count) + 0.5) / count
     radius = np.sqrt(low**2 + share * (high**2 - low**2))
     angle = np.arange(count) * math.pi * (3.0 - math.sqrt(5.0))
@@ -124,8 +126,9 @@ class TargetRuns:
 
 
 #: At a fixed point the secondary step (kp = 0, ks = 1) is at most this share of the
-#: unprojected step J_S^+ tau. Over the full study it is below 3e-7 for (a) at every
-#: global minimum and above 0.12 for (b) at every one, so the test is not delicate.
+#: unprojected step J_S^+ tau. At the 200 global minima of the full study it is below
+#: 1.2e-5 for (a) (rounding of the minimiser, amplified where J_S Z is ill-conditioned)
+#: and above 0.02 for (b).
 FIXED_POINT_SHARE = 1e-4
 
 
@@ -215,6 +218,8 @@ class MethodStatistics:
     """Share of runs that ended with |p - p0| <= PRIMARY_TOLERANCE."""
     target_rate: float
     """Share of targets where at least one start found the global minimum."""
+    max_converged_iterations: int
+    """The most iterations any converged run needed (compare with max_iter)."""
     minimum_fixed_rate: float
     """Share of targets whose global minimum is a fixed point of the method."""
     minimum_stable_rate: float
@@ -232,6 +237,7 @@ class MethodStatistics:
             "converged_rate": self.converged_rate,
             "on_manifold_rate": self.on_manifold_rate,
             "target_rate": self.target_rate,
+            "max_converged_iterations": self.max_converged_iterations,
             "minimum_fixed_rate": self.minimum_fixed_rate,
             "minimum_stable_rate": self.minimum_stable_rate,
         }
@@ -268,6 +274,7 @@ class WorkspaceStudy:
                 converged_rate=float(self.runs.converged[g].mean()),
                 on_manifold_rate=float((self.runs.primary_error[g] <= PRIMARY_TOLERANCE).mean()),
                 target_rate=float(self.found_global(g).any(axis=1).mean()),
+                max_converged_iterations=int(self.runs.iterations[g][self.runs.converged[g]].max(initial=0)),
                 minimum_fixed_rate=float(np.isfinite(self.runs.spectral_radius[g]).mean()),
                 minimum_stable_rate=float((self.runs.spectral_radius[g] < 1.0).mean()),
             )
