@@ -26,6 +26,14 @@ def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
 
 def vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
     """A finite float vector of shape ``(size,)``, as a new array."""
+    # The common case, on every solver step: skip the conversion machinery.
+    if (
+        type(value) is np.ndarray
+        and value.dtype == np.float64
+        and value.shape == (size,)
+        and math.isfinite(value @ value)
+    ):
+        return value.copy()
     array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
     if array.shape != (size,):
         raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")

@@ -117,7 +117,8 @@ class Robot:
     def configuration(self, q: ArrayLike, name: str = "q") -> np.ndarray:
         """Validate a configuration: shape (nq,), finite, unit norms where required."""
         q = _checks.vector(q, self.nq, name)
-        if not pin.isNormalized(self.model, q, 1e-6):
+        # Only (cos, sin) pairs and quaternions have a norm to check, where nq != nv.
+        if self.model.nq != self.model.nv and not pin.isNormalized(self.model, q, 1e-6):
             raise InvalidInput(
                 f"{name} is not a valid configuration: the (cos, sin) pair of a "
                 "continuous joint or the quaternion of a free-flyer must have unit norm"

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -17,7 +18,7 @@ from .tasks.base import Task
 from .weighting import Weighting, WeightingLike
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Step:
     """The joint increment of one step and how it splits between the levels."""
 
@@ -171,6 +172,42 @@ class Stack:
         return Step(block[0], block[1:], int(summary[3, 0]), ranks)
 
 
+_CACHE_SIZE = 32
+_stacks: OrderedDict[tuple[object, ...], Stack] = OrderedDict()
+
+
+def cached_stack(tasks: Sequence[Task], **options: Any) -> Stack:
+    """A :class:`Stack` of these tasks and options, reused by later calls with the same.
+
+    :func:`step` is often called in a loop with the same tasks; building the
+    Stack (validation and buffers) costs more than the step itself. Stacks
+    are keyed by the identity of the tasks and by the options, and never go
+    stale: tasks are read at every step (targets included) and their weights
+    are read-only. A weighting array is not hashable and gets a new Stack.
+    The last 32 stacks are kept. Like the robot's Pinocchio data, a Stack is
+    not meant to be shared between threads.
+    """
+    ks = options["ks"]
+    weighting = options["weighting"]
+    try:
+        ks_key = ks if np.ndim(ks) == 0 else tuple(np.asarray(ks, dtype=float).tolist())
+        key = (*tasks, options["method"], options["kp"], ks_key, weighting, options["damping"],
+               options["rtol"], options["limits"])  # fmt: skip
+        if not (weighting is None or isinstance(weighting, str)):
+            raise TypeError("weighting arrays are not hashable")
+        stack = _stacks.get(key)
+    except (TypeError, ValueError):
+        return Stack(tasks, **options)
+    if stack is None:
+        stack = Stack(tasks, **options)
+        _stacks[key] = stack
+        if len(_stacks) > _CACHE_SIZE:
+            _stacks.popitem(last=False)
+    else:
+        _stacks.move_to_end(key)
+    return stack
+
+
 def step(
     primary: Task | Sequence[Task],
     secondary: Task | ArrayLike | None = None,
@@ -202,7 +239,7 @@ def step(
         limits: saturate the step at the joint position limits (see :class:`Stack`).
     """
     tasks, q = stack_arguments(primary, secondary, q)
-    stack = Stack(
+    stack = cached_stack(
         tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
     )
     return stack.step(q)

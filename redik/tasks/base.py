@@ -36,7 +36,15 @@ class Task(ABC):
             raise TypeError(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
         self.robot = robot
         self.dim = dim
-        self.weight = _checks.weights(weight, dim)
+        weights = _checks.weights(weight, dim)
+        # Read-only: a Stack copies the weights once, so they must not change under it.
+        weights.flags.writeable = False
+        self._weight = weights
+
+    @property
+    def weight(self) -> np.ndarray:
+        """The diagonal of W, shape (dim,), read-only; make a new task to change it."""
+        return self._weight
 
     @abstractmethod
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
