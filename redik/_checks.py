@@ -15,6 +15,8 @@ from numpy.typing import ArrayLike
 
 from .errors import InvalidInput
 
+_FLOAT = np.dtype(np.float64)
+
 
 def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
     try:
@@ -26,20 +28,19 @@ def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
 
 def vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
     """A finite float vector of shape ``(size,)``, as a new array."""
-    # The common case, on every solver step: skip the conversion machinery.
+    # The common case, on every solver step, skips the conversion machinery; a
+    # plain sum screens for NaN and inf (numpy's own reductions cost more here).
     if (
         type(value) is np.ndarray
-        and value.dtype == np.float64
+        and value.dtype is _FLOAT
         and value.shape == (size,)
-        and math.isfinite(value @ value)
+        and math.isfinite(math.fsum(value.tolist()))
     ):
         return value.copy()
     array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
     if array.shape != (size,):
         raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")
-    # One dot product screens for NaN and inf; the exact check runs only if it fails.
-    if not math.isfinite(array @ array):
-        finite(array, name)
+    finite(array, name)
     return array
 
 

@@ -118,9 +118,16 @@ def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     (c,). The greedy pivot (largest remaining column first) is what makes the
     diagonal of ``R`` reveal the numerical rank.
     """
-    rows, cols = a.shape
     work = a.copy()
-    q_transposed = np.eye(rows)
+    q, perm = _qr_pivoted_in_place(work)
+    return q, work, perm
+
+
+@nb.njit(cache=True)
+def _qr_pivoted_in_place(work: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`qr_pivoted` overwriting ``work`` with R; returns ``Q`` and ``perm``."""
+    rows, cols = work.shape
+    q = np.eye(rows)
     perm = np.arange(cols)
     v = np.empty(rows)
     for j in range(min(rows, cols)):
@@ -144,12 +151,18 @@ def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         scale = _reflector(work, j, v)
         if scale != 0.0:
             _reflect(work, j, v, scale, j)
-            # Q^T = H_j ... H_0 accumulates by reflecting from the left as well.
-            _reflect(q_transposed, j, v, scale, 0)
+            # Q = H_0 H_1 ... accumulates by reflecting its rows from the right.
+            for row in range(rows):
+                dot = 0.0
+                for i in range(j, rows):
+                    dot += q[row, i] * v[i]
+                dot *= scale
+                for i in range(j, rows):
+                    q[row, i] -= dot * v[i]
     for j in range(cols):
         for i in range(j + 1, rows):
             work[i, j] = 0.0
-    return q_transposed.T.copy(), work, perm
+    return q, perm
 
 
 @nb.njit(cache=True)
@@ -182,7 +195,8 @@ def rank_revealing(m: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, n
     the number of leading pivots with ``|R_ii| > tol``. ``Q[:, rank:]`` is an
     orthonormal basis of the null space of ``m``.
     """
-    q, r_factor, perm = qr_pivoted(m.T.copy())
+    r_factor = m.T.copy()
+    q, perm = _qr_pivoted_in_place(r_factor)
     rank = 0
     for i in range(min(m.shape[0], m.shape[1])):
         if abs(r_factor[i, i]) > tol:

@@ -398,6 +398,7 @@ def iteration(
     weighted: bool,
     damping: float,
     rtol: float,
+    limited: bool,
     lower: np.ndarray,
     upper: np.ndarray,
     increments: np.ndarray,
@@ -407,9 +408,9 @@ def iteration(
 
     The wanted increments follow the paper's sign convention: the primary
     gets ``dp = -kp r_P`` and each lower level ``ds = -ks W s``, the negative
-    gradient of its cost ``c = 1/2 s^T W s``. The total increment stays within
-    ``lower <= dq <= upper`` (n,) by :func:`saturate`; infinite bounds leave
-    :func:`resolve`'s increments unchanged.
+    gradient of its cost ``c = 1/2 s^T W s``. When ``limited``, the total
+    increment stays within ``lower <= dq <= upper`` (n,) by :func:`saturate`;
+    otherwise the bounds are not read.
 
     Writes the total increment into ``increments[0]`` and level ``i``'s into
     ``increments[i + 1]`` (``increments`` is (k + 1, n)); ``summary`` (4, k)
@@ -433,9 +434,14 @@ def iteration(
         summary[0, level] = np.sqrt(norm2)
         summary[1, level] = cost
         start += dims[level]
-    levels_dq, ranks, nullities, finite = saturate(
-        jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper
-    )
+    if limited:
+        levels_dq, ranks, nullities, finite = saturate(
+            jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper
+        )
+    else:
+        levels_dq, ranks, nullities, finite = resolve(
+            jacobians, wanted, dims, method, weighting, weighted, damping, rtol
+        )
     increments[0] = 0.0
     for level in range(levels):
         increments[level + 1] = levels_dq[level]

@@ -61,6 +61,9 @@ class Robot:
         package_dirs: Sequence[str] = (),
     ) -> None:
         self.model = model
+        # Plain ints: reading them through the binding costs more than a step's arithmetic.
+        self._nq = int(model.nq)
+        self._nv = int(model.nv)
         self.data = model.createData()
         # Dynamics (gravity, inertia) run on their own data so that they never
         # overwrite the Jacobians the kinematics pass left in ``data``.
@@ -82,12 +85,12 @@ class Robot:
     @property
     def nq(self) -> int:
         """Size of a configuration vector q."""
-        return int(self.model.nq)
+        return self._nq
 
     @property
     def nv(self) -> int:
         """Size of a tangent vector dq: the number of degrees of freedom."""
-        return int(self.model.nv)
+        return self._nv
 
     @property
     def frame_names(self) -> list[str]:
@@ -118,7 +121,7 @@ class Robot:
         """Validate a configuration: shape (nq,), finite, unit norms where required."""
         q = _checks.vector(q, self.nq, name)
         # Only (cos, sin) pairs and quaternions have a norm to check, where nq != nv.
-        if self.model.nq != self.model.nv and not pin.isNormalized(self.model, q, 1e-6):
+        if self._nq != self._nv and not pin.isNormalized(self.model, q, 1e-6):
             raise InvalidInput(
                 f"{name} is not a valid configuration: the (cos, sin) pair of a "
                 "continuous joint or the quaternion of a free-flyer must have unit norm"

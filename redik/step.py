@@ -154,7 +154,7 @@ class Stack:
             )
         finite = methods.iteration(
             self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
-            matrix, weighted, self.damping, self.rtol, self._step_lower, self._step_upper,
+            matrix, weighted, self.damping, self.rtol, self.limits, self._step_lower, self._step_upper,
             self._increments, self._summary,
         )  # fmt: skip
         if not finite:
@@ -168,8 +168,8 @@ class Stack:
         """The :class:`Step` at configuration q."""
         increments, summary = self.iterate(self.robot.configuration(q))
         block = increments.copy()
-        ranks = tuple(int(rank) for rank in summary[2])
-        return Step(block[0], block[1:], int(summary[3, 0]), ranks)
+        ranks = summary[2].astype(np.int64).tolist()
+        return Step(block[0], block[1:], int(summary[3, 0]), tuple(ranks))
 
 
 _CACHE_SIZE = 32
@@ -183,28 +183,20 @@ def cached_stack(tasks: Sequence[Task], **options: Any) -> Stack:
     Stack (validation and buffers) costs more than the step itself. Stacks
     are keyed by the identity of the tasks and by the options, and never go
     stale: tasks are read at every step (targets included) and their weights
-    are read-only. A weighting array is not hashable and gets a new Stack.
-    The last 32 stacks are kept. Like the robot's Pinocchio data, a Stack is
-    not meant to be shared between threads.
+    are read-only. Unhashable options (a weighting array, say) get a new
+    Stack. The last 32 stacks are kept. Like the robot's Pinocchio data, a
+    Stack is not meant to be shared between threads.
     """
-    ks = options["ks"]
-    weighting = options["weighting"]
+    key = (*tasks, *options.values())
     try:
-        ks_key = ks if np.ndim(ks) == 0 else tuple(np.asarray(ks, dtype=float).tolist())
-        key = (*tasks, options["method"], options["kp"], ks_key, weighting, options["damping"],
-               options["rtol"], options["limits"])  # fmt: skip
-        if not (weighting is None or isinstance(weighting, str)):
-            raise TypeError("weighting arrays are not hashable")
         stack = _stacks.get(key)
-    except (TypeError, ValueError):
+    except TypeError:
         return Stack(tasks, **options)
     if stack is None:
         stack = Stack(tasks, **options)
         _stacks[key] = stack
         if len(_stacks) > _CACHE_SIZE:
             _stacks.popitem(last=False)
-    else:
-        _stacks.move_to_end(key)
     return stack
 
 

@@ -9,7 +9,8 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInput
-from ..kinematics import LOCAL, Kinematics
+from ..kinematics import Kinematics
+from ..lie import pose_error
 from ..robot import Robot
 from .base import Task
 
@@ -52,13 +53,17 @@ class PoseTask(Task):
         ):
             raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
         self._target = value.copy()
-        self._target_inverse = value.inverse()
+        self._target_inverse = value.inverse().homogeneous
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local."""
-        error = self._target_inverse * kinematics.placement(self.frame_id)
-        residual[:] = pin.log6(error).vector
-        np.matmul(pin.Jlog6(error), kinematics.jacobian(self.frame_id, LOCAL), out=jacobian)
+        """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local (compiled, :mod:`redik.lie`)."""
+        pose_error(
+            self._target_inverse,
+            kinematics.placement(self.frame_id).homogeneous,
+            kinematics.jacobian(self.frame_id),
+            residual,
+            jacobian,
+        )
 
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""
