@@ -9,6 +9,7 @@ projection, beside the gradient-projection and task-priority baselines.
 from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
+from .batch import BatchResult, solve_batch
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
@@ -49,6 +50,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 __all__ = [
     "METHODS",
+    "BatchResult",
     "ChainError",
     "Ellipsoid",
     "FrameNotFound",
@@ -81,6 +83,7 @@ __all__ = [
     "load",
     "secondary_ellipsoid",
     "solve",
+    "solve_batch",
     "step",
 ]
 

@@ -26,8 +26,8 @@ def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
     return array
 
 
-def vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
-    """A finite float vector of shape ``(size,)``, as a new array."""
+def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.ndarray:
+    """A finite float vector of shape ``(size,)``; a new array unless ``copy`` is False and value is one."""
     # The common case, on every solver step, skips the conversion machinery; a
     # plain sum screens for NaN and inf (numpy's own reductions cost more here).
     if (
@@ -36,7 +36,7 @@ def vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
         and value.shape == (size,)
         and math.isfinite(math.fsum(value.tolist()))
     ):
-        return value.copy()
+        return value.copy() if copy else value
     array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
     if array.shape != (size,):
         raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")

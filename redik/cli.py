@@ -26,7 +26,11 @@ def _info(arguments: argparse.Namespace) -> int:
 # Subcommands that live next to what they run. Each module offers
 # ``add_parser(commands)`` that adds one subparser with ``set_defaults(run=...)``;
 # it must import nothing heavy at module level, so that ``redik --help`` stays fast.
-SUBCOMMAND_MODULES: tuple[str, ...] = ("redik.experiments.cli", "redik.viewer.command")
+SUBCOMMAND_MODULES: tuple[str, ...] = (
+    "redik.experiments.cli",
+    "redik.viewer.command",
+    "redik.benchmarks.command",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -129,12 +129,12 @@ def resolve(
     ranks = np.zeros(levels, dtype=np.int64)
     nullities = np.zeros(levels, dtype=np.int64)
     total = np.zeros(n)
-    null = np.eye(n)
+    null = np.empty((n, 0))  # replaced by the primary's null space at level 0
     start = 0
     for level in range(levels):
         stop = start + dims[level]
-        jacobian = jacobians[start:stop].copy()
-        target = wanted[start:stop].copy()
+        jacobian = jacobians[start:stop]
+        target = wanted[start:stop]
         start = stop
         tol = rtol * linalg.frobenius(jacobian)
         if level == 0:
@@ -403,7 +403,7 @@ def iteration(
     upper: np.ndarray,
     increments: np.ndarray,
     summary: np.ndarray,
-) -> bool:
+) -> float:
     """One iteration of the solver from task residuals, in a single compiled call.
 
     The wanted increments follow the paper's sign convention: the primary
@@ -415,9 +415,9 @@ def iteration(
     Writes the total increment into ``increments[0]`` and level ``i``'s into
     ``increments[i + 1]`` (``increments`` is (k + 1, n)); ``summary`` (4, k)
     receives each level's residual norm, cost, rank and the nullity left
-    after it. Returns whether every increment is finite. Writing into the
-    caller's buffers is what keeps a solver iteration free of allocations on
-    the Python side.
+    after it. Returns the norm of the total increment, NaN if any increment
+    is not finite. Writing into the caller's buffers is what keeps a solver
+    iteration free of allocations on the Python side.
     """
     levels = dims.shape[0]
     wanted = np.empty(residuals.shape[0])
@@ -448,4 +448,43 @@ def iteration(
         increments[0] += levels_dq[level]
         summary[2, level] = ranks[level]
         summary[3, level] = nullities[level]
-    return finite
+    if not finite:
+        return np.nan
+    return np.sqrt(np.sum(increments[0] * increments[0]))
+
+
+@nb.njit(cache=True, parallel=True)
+def iteration_batch(
+    jacobians: np.ndarray,
+    residuals: np.ndarray,
+    weights: np.ndarray,
+    dims: np.ndarray,
+    gains: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+    limited: bool,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    increments: np.ndarray,
+    summary: np.ndarray,
+    active: np.ndarray,
+    step_norms: np.ndarray,
+) -> None:
+    """:func:`iteration` for every active problem of a batch, in parallel threads.
+
+    Every array gains a leading batch axis (B, ...) except ``weights``,
+    ``dims`` and ``gains``, shared by the batch; ``weighting`` is (B, n, n)
+    or (B, 0, 0) unweighted. Each problem runs the very same compiled
+    :func:`iteration`, so a batch gives bit for bit the results of the
+    single path. ``step_norms`` (B,) receives what :func:`iteration` returns.
+    """
+    for problem in nb.prange(jacobians.shape[0]):
+        if active[problem]:
+            step_norms[problem] = iteration(
+                jacobians[problem], residuals[problem], weights, dims, gains, method,
+                weighting[problem], weighted, damping, rtol, limited, lower[problem],
+                upper[problem], increments[problem], summary[problem],
+            )  # fmt: skip

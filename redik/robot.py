@@ -82,6 +82,29 @@ class Robot:
         # The Kinematics object whose configuration ``data`` currently holds.
         self.current: Kinematics | None = None
 
+    def __getstate__(self) -> dict[str, object]:
+        # Pinocchio data is scratch space: rebuilt on unpickling rather than shipped.
+        state = self.__dict__.copy()
+        for scratch in ("data", "dynamics_data", "current"):
+            state.pop(scratch)
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self.data = self.model.createData()
+        self.dynamics_data = self.model.createData()
+        self.current = None
+
+    def without_geometry(self) -> Robot:
+        """A copy sharing this robot's model but no visual or collision geometry.
+
+        What worker processes need: the kinematics, without the meshes that
+        would make it hundreds of megabytes to pickle.
+        """
+        clone = Robot.__new__(Robot)
+        clone.__setstate__({**self.__getstate__(), "visual_model": None, "collision_model": None})
+        return clone
+
     @property
     def nq(self) -> int:
         """Size of a configuration vector q."""
@@ -117,9 +140,12 @@ class Robot:
             raise FrameNotFound(frame, self.frame_names)
         return _find_frame(self.model, frame)
 
-    def configuration(self, q: ArrayLike, name: str = "q") -> np.ndarray:
-        """Validate a configuration: shape (nq,), finite, unit norms where required."""
-        q = _checks.vector(q, self.nq, name)
+    def configuration(self, q: ArrayLike, name: str = "q", *, copy: bool = True) -> np.ndarray:
+        """Validate a configuration: shape (nq,), finite, unit norms where required.
+
+        Returns a new array, or with ``copy=False`` q itself when it needs no conversion.
+        """
+        q = _checks.vector(q, self.nq, name, copy=copy)
         # Only (cos, sin) pairs and quaternions have a norm to check, where nq != nv.
         if self._nq != self._nv and not pin.isNormalized(self.model, q, 1e-6):
             raise InvalidInput(

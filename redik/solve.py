@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -95,7 +94,7 @@ def solve(
         dq = increments[0]
         primary_norms.append(summary[0, 0])
         level_costs.append(summary[1, 1:].copy())
-        if summary[0, 0] <= tol and math.sqrt(dq @ dq) <= tol:
+        if summary[0, 0] <= tol and stack.step_norm <= tol:
             converged = True
             break
         if len(iterates) > max_iter:

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any, cast
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -18,28 +18,51 @@ from .tasks.base import Task
 from .weighting import Weighting, WeightingLike
 
 
-@dataclass(slots=True)
 class Step:
-    """The joint increment of one step and how it splits between the levels."""
+    """The joint increment of one step and how it splits between the levels.
 
-    dq: np.ndarray
-    """(nv,) the whole increment, dq_primary + dq_secondary."""
-    levels: np.ndarray
-    """(k, nv) the increment of each level, primary first."""
-    redundancy: int
-    """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
-    ranks: tuple[int, ...]
-    """Numerical rank of each level's (projected) Jacobian."""
+    Built from one copy of the stack's buffers; the named parts are views of
+    it, made on access.
+    """
+
+    __slots__ = ("_increments", "_summary")
+
+    def __init__(self, increments: np.ndarray, summary: np.ndarray) -> None:
+        self._increments = increments
+        self._summary = summary
+
+    @property
+    def dq(self) -> np.ndarray:
+        """(nv,) the whole increment, dq_primary + dq_secondary."""
+        return self._increments[0]
+
+    @property
+    def levels(self) -> np.ndarray:
+        """(k, nv) the increment of each level, primary first."""
+        return self._increments[1:]
 
     @property
     def dq_primary(self) -> np.ndarray:
         """(nv,) the particular solution J_PA^+ dp."""
-        return self.levels[0]
+        return self._increments[1]
 
     @property
     def dq_secondary(self) -> np.ndarray:
         """(nv,) everything the lower levels add, all in the null space of J_P."""
-        return self.levels[1:].sum(axis=0)
+        return self._increments[2:].sum(axis=0)
+
+    @property
+    def redundancy(self) -> int:
+        """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
+        return int(self._summary[1, 0])
+
+    @property
+    def ranks(self) -> tuple[int, ...]:
+        """Numerical rank of each level's Jacobian in the null space of the levels above."""
+        return tuple(int(rank) for rank in self._summary[0])
+
+    def __repr__(self) -> str:
+        return f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks})"
 
 
 def stack_arguments(
@@ -129,6 +152,7 @@ class Stack:
         self._residuals = np.empty(rows)
         self._increments = np.empty((len(self.tasks) + 1, self.robot.nv))
         self._summary = np.empty((4, len(self.tasks)))
+        self.step_norm = math.nan
         self._views = []
         start = 0
         for task in self.tasks:
@@ -142,6 +166,7 @@ class Stack:
         Returns views of this stack's buffers, overwritten by the next call:
         ``increments`` (k + 1, nv), the total then each level, and ``summary``
         (4, k), each level's residual norm, cost, rank and remaining nullity.
+        ``step_norm`` then holds the norm of the total increment.
         """
         robot = self.robot
         kinematics = Kinematics(robot, q)
@@ -152,31 +177,43 @@ class Stack:
             limits.tangent_bounds(
                 q, robot.lower, robot.upper, robot.limit_index, self._step_lower, self._step_upper
             )
-        finite = methods.iteration(
+        self.step_norm = methods.iteration(
             self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
             matrix, weighted, self.damping, self.rtol, self.limits, self._step_lower, self._step_upper,
             self._increments, self._summary,
         )  # fmt: skip
-        if not finite:
-            raise NumericalError(
-                f"the {self.method!r} step is not finite at q={q.tolist()}; "
-                "the task residuals or Jacobians hold NaN or inf"
-            )
+        if not math.isfinite(self.step_norm):
+            raise self.not_finite(q)
         return self._increments, self._summary
+
+    def not_finite(self, q: np.ndarray) -> NumericalError:
+        """The error for a step that came out NaN or infinite at q."""
+        return NumericalError(
+            f"the {self.method!r} step is not finite at q={q.tolist()}; "
+            "the task residuals or Jacobians hold NaN or inf"
+        )
 
     def step(self, q: ArrayLike) -> Step:
         """The :class:`Step` at configuration q."""
-        increments, summary = self.iterate(self.robot.configuration(q))
-        block = increments.copy()
-        ranks = summary[2].astype(np.int64).tolist()
-        return Step(block[0], block[1:], int(summary[3, 0]), tuple(ranks))
+        # q is only read during the call: validating it is enough, no copy needed.
+        increments, summary = self.iterate(self.robot.configuration(q, copy=False))
+        return Step(increments.copy(), summary[2:].copy())
 
 
 _CACHE_SIZE = 32
 _stacks: OrderedDict[tuple[object, ...], Stack] = OrderedDict()
 
 
-def cached_stack(tasks: Sequence[Task], **options: Any) -> Stack:
+def cached_stack(
+    tasks: Sequence[Task],
+    method: str,
+    kp: float,
+    ks: float | Sequence[float],
+    weighting: WeightingLike,
+    damping: float,
+    rtol: float,
+    limits: bool,
+) -> Stack:
     """A :class:`Stack` of these tasks and options, reused by later calls with the same.
 
     :func:`step` is often called in a loop with the same tasks; building the
@@ -184,19 +221,23 @@ def cached_stack(tasks: Sequence[Task], **options: Any) -> Stack:
     are keyed by the identity of the tasks and by the options, and never go
     stale: tasks are read at every step (targets included) and their weights
     are read-only. Unhashable options (a weighting array, say) get a new
-    Stack. The last 32 stacks are kept. Like the robot's Pinocchio data, a
-    Stack is not meant to be shared between threads.
+    Stack. The 32 most recently built stacks are kept. Like the robot's
+    Pinocchio data, a Stack is not meant to be shared between threads.
     """
-    key = (*tasks, *options.values())
+    key = (*tasks, method, kp, ks, weighting, damping, rtol, limits)
     try:
         stack = _stacks.get(key)
+        hashable = True
     except TypeError:
-        return Stack(tasks, **options)
+        stack, hashable = None, False
     if stack is None:
-        stack = Stack(tasks, **options)
-        _stacks[key] = stack
-        if len(_stacks) > _CACHE_SIZE:
-            _stacks.popitem(last=False)
+        stack = Stack(
+            tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
+        )
+        if hashable:
+            _stacks[key] = stack
+            if len(_stacks) > _CACHE_SIZE:
+                _stacks.popitem(last=False)
     return stack
 
 
@@ -231,7 +272,5 @@ def step(
         limits: saturate the step at the joint position limits (see :class:`Stack`).
     """
     tasks, q = stack_arguments(primary, secondary, q)
-    stack = cached_stack(
-        tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
-    )
+    stack = cached_stack(tasks, method, kp, ks, weighting, damping, rtol, limits)
     return stack.step(q)

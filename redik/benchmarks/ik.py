@@ -104,13 +104,21 @@ def pose_errors(robot: Robot, frame: str, q: np.ndarray, target: pin.SE3) -> tup
     return position, angle
 
 
+def draw(
+    robot: Robot, frame: str, targets: int, rng: np.random.Generator
+) -> tuple[list[pin.SE3], list[np.ndarray]]:
+    """The protocol's target poses (FK of random configurations) and seeds, both within the limits."""
+    goals = [robot.frame_placement(robot.random_configuration(rng), frame) for _ in range(targets)]
+    seeds = [robot.random_configuration(rng) for _ in range(targets)]
+    return goals, seeds
+
+
 def benchmark_arm(name: str, targets: int = 1000, seed: int = 0, tol: float = 1e-6) -> ArmResult:
     """Run the protocol on one arm of the zoo; see the module documentation."""
     arm = ARMS[name]
     robot = arm.load()
     rng = np.random.default_rng(seed)
-    goals = [robot.frame_placement(robot.random_configuration(rng), arm.tip) for _ in range(targets)]
-    seeds = [robot.random_configuration(rng) for _ in range(targets)]
+    goals, seeds = draw(robot, arm.tip, targets, rng)
     jacobian = PoseTask(robot, arm.tip, goals[0]).jacobian(seeds[0])
     redundancy = robot.nv - int(np.linalg.matrix_rank(jacobian))
     ik(robot, arm.tip, goals[0], seeds[0], tol=tol, rng=rng)  # warm-up: numba kernels load from cache

@@ -1,0 +1,285 @@
+"""Many solves at once: seeds or targets stacked, their decompositions run in parallel.
+
+:func:`solve_batch` runs :func:`~redik.solve` for B problems that share their
+tasks and differ by the seed q0 and, optionally, by the primary's target.
+Each iteration evaluates the tasks of every active problem into stacked
+buffers (B, L, n), then resolves them all with one compiled call whose loop
+runs on every core. Each problem goes through the very same compiled
+iteration as :func:`~redik.solve`, so its result is bit for bit the one the
+single path returns.
+
+The task evaluations are Python calls into Pinocchio, which holds the GIL;
+``workers=N`` splits the batch over N processes so that they run on N cores
+too. The processes start on first use (a second or two: they import redik)
+and are kept for later batches.
+"""
+
+from __future__ import annotations
+
+import copyreg
+import io
+import multiprocessing
+import os
+import pickle
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from . import _checks, methods
+from .errors import InvalidInput
+from .kinematics import Kinematics
+from .limits import clamp, tangent_bounds
+from .robot import Robot
+from .step import Stack, stack_arguments
+from .tasks.base import Task
+from .weighting import WeightingLike
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """The outcome of :func:`solve_batch`, one row per problem."""
+
+    q: np.ndarray
+    """(B, nq) the last iterate of each problem."""
+    converged: np.ndarray
+    """(B,) whether each problem converged (as in :class:`~redik.Result`)."""
+    iterations: np.ndarray
+    """(B,) the steps each problem took."""
+    primary: np.ndarray
+    """(B,) the primary residual norm at the last iterate."""
+    cost: np.ndarray
+    """(B,) the secondary cost at the last iterate (zeros without one)."""
+    method: str
+    """The null-space method used."""
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+
+def solve_batch(
+    primary: Task | Sequence[Task],
+    secondary: Task | ArrayLike | None = None,
+    q0: ArrayLike | None = None,
+    *,
+    targets: Sequence[object] | None = None,
+    method: str = "best",
+    kp: float = 0.5,
+    ks: float | Sequence[float] = 0.25,
+    weighting: WeightingLike = None,
+    damping: float = 0.0,
+    max_iter: int = 1000,
+    tol: float = 1e-10,
+    rtol: float = methods.RTOL,
+    limits: bool = False,
+    workers: int = 1,
+) -> BatchResult:
+    """:func:`~redik.solve` for many seeds, or many targets, at once.
+
+    ``q0`` is (B, nq), one seed per problem, or (nq,) for one seed shared by
+    every target. ``targets`` (B items, optional) are assigned in turn to the
+    primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
+    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`); the primary task ends
+    with its original target. ``workers`` > 1 splits the batch over that many
+    processes (``0``: one per core). Every other argument is that of
+    :func:`~redik.solve`, and the results equal those of B separate calls.
+    """
+    tasks, q0 = stack_arguments(primary, secondary, q0)
+    options: dict[str, Any] = dict(
+        method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
+    )
+    stack = Stack(tasks, **options)
+    robot = stack.robot
+    max_iter = _checks.count(max_iter, "max_iter")
+    tol = _checks.number(tol, "tol", positive=True)
+    workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
+    seeds, target_list = _problems(robot.nq, q0, targets, tasks[0])
+    if workers > 1 and seeds.shape[0] >= 2 * workers:
+        return _in_processes(tasks, seeds, target_list, options, max_iter, tol, workers)
+    count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
+    rows = int(stack.dims.sum())
+    jacobians = np.empty((count, rows, nv))
+    residuals = np.empty((count, rows))
+    increments = np.empty((count, levels + 1, nv))
+    summary = np.empty((count, 4, levels))
+    step_lower = np.full((count, nv), -np.inf)
+    step_upper = np.full((count, nv), np.inf)
+    weighted = stack.weighting.kind != "identity"
+    matrices = np.empty((count, nv, nv) if weighted else (count, 0, 0))
+    step_norms = np.zeros(count)
+    q = seeds.copy()
+    # Per-problem views, built once: indexing the stacked arrays costs more than using them.
+    problems = [
+        (
+            q[b],
+            increments[b, 0],
+            step_lower[b],
+            step_upper[b],
+            matrices[b],
+            _views(tasks, jacobians[b], residuals[b]),
+        )
+        for b in range(count)
+    ]
+    active = np.ones(count, dtype=np.bool_)
+    converged = np.zeros(count, dtype=np.bool_)
+    iterations = np.zeros(count, dtype=np.int64)
+    original_target = getattr(tasks[0], "target", None)
+    model = robot.model
+    try:
+        indices = list(range(count))
+        while indices:
+            for b in indices:
+                q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
+                if target_list is not None:
+                    tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+                kinematics = Kinematics(robot, q_b)
+                for task, residual, jacobian in views:
+                    task.write(kinematics, residual, jacobian)
+                if weighted:
+                    matrix_b[:] = stack.weighting.at(kinematics)[0]
+                if limits:
+                    tangent_bounds(q_b, robot.lower, robot.upper, robot.limit_index, lower_b, upper_b)
+            methods.iteration_batch(
+                jacobians, residuals, stack.weights, stack.dims, stack.gains, methods.METHOD_CODES[method],
+                matrices, weighted, stack.damping, stack.rtol, limits, step_lower, step_upper,
+                increments, summary, active, step_norms,
+            )  # fmt: skip
+            if not np.isfinite(step_norms[active]).all():
+                bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
+                raise stack.not_finite(q[bad])
+            # The stopping rule of solve(), for the whole batch at once.
+            done = active & (summary[:, 0, 0] <= tol) & (step_norms <= tol)
+            converged |= done
+            active &= ~done & (iterations < max_iter)
+            indices = np.flatnonzero(active).tolist()
+            for b in indices:
+                q_b, dq_b = problems[b][0], problems[b][1]
+                q_b[:] = pin.integrate(model, q_b, dq_b)
+                if limits:
+                    clamp(q_b, robot.lower, robot.upper)
+            iterations[active] += 1
+    finally:
+        if target_list is not None:
+            tasks[0].target = original_target  # type: ignore[attr-defined]
+    costs = summary[:, 1, 1] if levels > 1 else np.zeros(count)
+    return BatchResult(q, converged, iterations, summary[:, 0, 0].copy(), costs.copy(), method)
+
+
+def _problems(
+    nq: int, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
+) -> tuple[np.ndarray, list[object] | None]:
+    seeds = np.asarray(q0, dtype=float)
+    if targets is not None:
+        if not hasattr(primary, "target"):
+            raise InvalidInput(f"targets were given, but the primary task {primary!r} has no target")
+        target_list = list(targets)
+        if not target_list:
+            raise InvalidInput("targets is empty: give one target per problem")
+        if seeds.ndim == 1:
+            seeds = np.broadcast_to(seeds, (len(target_list), seeds.shape[0]))
+        if seeds.shape[0] != len(target_list):
+            raise InvalidInput(f"q0 has {seeds.shape[0]} seeds but there are {len(target_list)} targets")
+        # Assigning each target once here validates it, before any work.
+        original = primary.target
+        try:
+            for target in target_list:
+                primary.target = target
+        finally:
+            primary.target = original
+    else:
+        target_list = None
+    if seeds.ndim != 2 or seeds.shape[1] != nq or seeds.shape[0] == 0:
+        raise InvalidInput(
+            f"q0 must be an array of shape (B, {nq}) with B >= 1 seeds, got shape {seeds.shape}"
+        )
+    for b in range(seeds.shape[0]):
+        _checks.finite(seeds[b], f"q0[{b}]")
+    return np.ascontiguousarray(seeds), target_list
+
+
+def _views(
+    tasks: Sequence[Task], jacobians: np.ndarray, residuals: np.ndarray
+) -> list[tuple[Task, np.ndarray, np.ndarray]]:
+    views = []
+    start = 0
+    for task in tasks:
+        stop = start + task.dim
+        views.append((task, residuals[start:stop], jacobians[start:stop]))
+        start = stop
+    return views
+
+
+def _in_processes(
+    tasks: list[Task],
+    seeds: np.ndarray,
+    target_list: list[object] | None,
+    options: dict[str, Any],
+    max_iter: int,
+    tol: float,
+    workers: int,
+) -> BatchResult:
+    chunks = np.array_split(np.arange(seeds.shape[0]), workers)
+    payloads = [
+        _dumps((tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
+                {**options, "max_iter": max_iter, "tol": tol}))
+        for chunk in chunks
+    ]  # fmt: skip
+    parts = list(_pool(workers).map(_solve_chunk, payloads))
+    return BatchResult(
+        np.concatenate([part.q for part in parts]),
+        np.concatenate([part.converged for part in parts]),
+        np.concatenate([part.iterations for part in parts]),
+        np.concatenate([part.primary for part in parts]),
+        np.concatenate([part.cost for part in parts]),
+        parts[0].method,
+    )
+
+
+def _dumps(payload: object) -> bytes:
+    """Pickle for a worker: robots travel without their meshes."""
+    buffer = io.BytesIO()
+    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
+    pickler.dispatch_table = {**copyreg.dispatch_table, Robot: _reduce_robot}  # type: ignore[dict-item]
+    pickler.dump(payload)
+    return buffer.getvalue()
+
+
+def _reduce_robot(robot: Robot) -> tuple[object, tuple[object, ...]]:
+    stripped = robot.without_geometry()
+    return _rebuild_robot, (stripped.__getstate__(),)
+
+
+def _rebuild_robot(state: dict[str, object]) -> Robot:
+    robot = Robot.__new__(Robot)
+    robot.__setstate__(state)
+    return robot
+
+
+def _solve_chunk(payload: bytes) -> BatchResult:
+    tasks, seeds, targets, options = pickle.loads(payload)
+    return solve_batch(tasks, seeds, targets=targets, workers=1, **options)
+
+
+_pools: dict[int, ProcessPoolExecutor] = {}
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of worker processes, started once and reused by later batches."""
+    pool = _pools.get(workers)
+    if pool is None:
+        # spawn, not fork: numba's OpenMP threads in this process do not survive a fork.
+        context = multiprocessing.get_context("spawn")
+        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
+        _pools[workers] = pool
+    return pool
+
+
+def _single_threaded() -> None:
+    # Each worker is one core already: its kernel loop must not spawn threads of its own.
+    import numba
+
+    numba.set_num_threads(1)

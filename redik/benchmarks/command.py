@@ -1,0 +1,263 @@
+"""``redik bench``: every performance figure of redik from one run on one machine.
+
+Prints a Markdown report and writes ``bench.json``, ``step_times.png`` and
+``scaling.png`` into ``--out``. Timings interleave their subjects (see
+:mod:`redik.benchmarks.timing`), so the ratios hold even where the absolute
+times drift.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+from pathlib import Path
+from typing import Any
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Register ``redik bench``."""
+    parser = commands.add_parser(
+        "bench",
+        help="time the step, its scaling, batched solving, the IK benchmark and the peers",
+        description=__doc__.split("\n\n")[0],
+    )
+    parser.add_argument("--out", type=Path, default=Path("bench"), help="output folder (default: bench)")
+    parser.add_argument("--quick", action="store_true", help="a small version of everything, for tests")
+    parser.add_argument("--targets", type=int, help="IK targets per arm (default: 1000, quick: 20)")
+    parser.add_argument("--arms", nargs="+", metavar="ARM", help="IK benchmark arms (default: the whole zoo)")
+    parser.add_argument(
+        "--workers", type=int, default=0, help="processes for the batch (default: one per core)"
+    )
+    parser.add_argument("--no-peers", action="store_true", help="skip Pink and Robotics Toolbox")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(run=run)
+
+
+def run(arguments: argparse.Namespace) -> int:
+    """Run every stage, print the report, write the files."""
+    from tqdm import tqdm
+
+    from . import ik, peers, throughput
+    from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
+
+    quick = arguments.quick
+    rounds = 5 if quick else 15
+    targets = arguments.targets or (20 if quick else 1000)
+    arms = arguments.arms or (["panda", "ur5"] if quick else None)
+    joints = SCALING_JOINTS[:3] if quick else SCALING_JOINTS
+    workers = arguments.workers or throughput.default_workers()
+    seeds = 200 if quick else 2000
+    available = {} if arguments.no_peers else peers.available()
+    stages = ["step", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
+    report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
+    scene = panda_scene()
+    with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
+        for stage in bar:
+            bar.set_postfix_str(stage)
+            if stage == "step":
+                report["step"] = _step_report(step_times(scene, rounds=rounds))
+            elif stage == "scaling":
+                times = scaling(joints, rounds=max(3, rounds // 2))
+                report["scaling"] = _scaling_report(times, slope)
+            elif stage == "batch":
+                runs = [throughput.throughput(scene, seeds, 1)]
+                if workers > 1:
+                    runs.append(throughput.throughput(scene, seeds, workers))
+                report["batch"] = [result.summary() for result in runs]
+            elif stage == "ik":
+                results = ik.run(arms, targets=targets)
+                report["ik"] = [result.summary() for result in results]
+                report["ik_table"] = ik.table(results)
+            elif stage == "pink":
+                timings = peers.pink_step(scene, rounds=rounds)
+                report["pink"] = {name: timing.summary() for name, timing in timings.items()}
+                report["pink"]["ratio_pink_over_redik"] = (
+                    timings["pink step (daqp)"].median / timings["redik.step best"].median
+                )
+            elif stage == "roboticstoolbox":
+                report["roboticstoolbox"] = peers.rtb_ik(targets=targets).summary()
+    out = Path(arguments.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench.json").write_text(json.dumps(report, indent=2) + "\n")
+    _plots(report, out)
+    print(markdown(report))
+    print(f"\nwrote {out / 'bench.json'}, {out / 'step_times.png'} and {out / 'scaling.png'}")
+    return 0
+
+
+def machine() -> dict[str, Any]:
+    """What the figures were measured on."""
+    import numba
+    import numpy
+    import pinocchio
+
+    cpu = platform.processor() or "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "system": f"{platform.system()} {platform.release()}",
+        "python": platform.python_version(),
+        "pinocchio": pinocchio.__version__,
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+    }
+
+
+def _step_report(times: dict[str, Any]) -> dict[str, Any]:
+    floor = times["pinocchio floor"].median
+    report: dict[str, Any] = {name: timing.summary() for name, timing in times.items()}
+    report["ratios"] = {
+        **{
+            f"{name} / floor": timing.median / floor
+            for name, timing in times.items()
+            if name != "pinocchio floor"
+        },
+        "redik.step best / gradient": times["redik.step best"].median / times["redik.step gradient"].median,
+        "Stack.step best / gradient": times["Stack.step best"].median / times["Stack.step gradient"].median,
+    }
+    return report
+
+
+def _scaling_report(times: dict[int, dict[str, Any]], slope: Any) -> dict[str, Any]:
+    joints = sorted(times)
+    report: dict[str, Any] = {
+        str(count): {name: timing.summary() for name, timing in times[count].items()} for count in joints
+    }
+    # The fit looks at the larger chains, where the decompositions dominate.
+    upper = [count for count in joints if count >= 16]
+    upper = upper if len(upper) >= 2 else joints
+    report["slopes"] = {
+        name: slope(upper, [times[count][name].median for count in upper])
+        for name in ("pinocchio floor", "Stack.step best", "Stack.step gradient")
+    }
+    report["slopes"]["fitted_over_joints"] = upper
+    return report
+
+
+def markdown(report: dict[str, Any]) -> str:
+    """The report as Markdown tables."""
+    machine_info = report["machine"]
+    lines = [
+        f"# redik bench, {report['date']}",
+        "",
+        f"{machine_info['cpu']}, {machine_info['cores']} cores; Python {machine_info['python']}, "
+        f"Pinocchio {machine_info['pinocchio']}, numba {machine_info['numba']}"
+        + (" (quick run)" if report["quick"] else ""),
+        "",
+        "## Step on the Panda (PoseTask primary, StaticTorqueTask secondary)",
+        "",
+        "| subject | median (µs) | × floor |",
+        "| --- | --- | --- |",
+    ]
+    step_report = report["step"]
+    floor = step_report["pinocchio floor"]["median_us"]
+    for name, figures in step_report.items():
+        if name != "ratios":
+            lines.append(f"| {name} | {figures['median_us']:.2f} | {figures['median_us'] / floor:.2f} |")
+    ratios = step_report["ratios"]
+    lines += [
+        "",
+        f"best / gradient: {ratios['redik.step best / gradient']:.2f} (redik.step), "
+        f"{ratios['Stack.step best / gradient']:.2f} (Stack.step)",
+    ]
+    scaling_report = report["scaling"]
+    joints = [key for key in scaling_report if key != "slopes"]
+    lines += [
+        "",
+        "## Scaling on planar N-R chains (Stack.step, µs)",
+        "",
+        "| joints | floor | best | gradient |",
+        "| --- | --- | --- | --- |",
+    ]
+    for count in joints:
+        row = {name: figures["median_us"] for name, figures in scaling_report[count].items()}
+        lines.append(
+            f"| {count} | {row['pinocchio floor']:.2f} | {row['Stack.step best']:.2f} "
+            f"| {row['Stack.step gradient']:.2f} |"
+        )
+    slopes = scaling_report["slopes"]
+    lines += [
+        "",
+        f"log-log slope over {slopes['fitted_over_joints']} joints: best {slopes['Stack.step best']:.2f}, "
+        f"gradient {slopes['Stack.step gradient']:.2f}, floor {slopes['pinocchio floor']:.2f} "
+        "(the decompositions are O(n^3))",
+        "",
+        "## Batched solving on the Panda",
+        "",
+        "| workers | seeds | seed-steps/s | identical to solve() |",
+        "| --- | --- | --- | --- |",
+    ]
+    for batch in report["batch"]:
+        lines.append(
+            f"| {batch['workers']} | {batch['seeds']} | {batch['seed_steps_per_second']:.0f} "
+            f"| {batch['identical_to_single_path']} |"
+        )
+    lines += ["", "## IK benchmark", "", report["ik_table"]]
+    if "pink" in report:
+        pink = report["pink"]
+        lines += [
+            "",
+            "## Peers",
+            "",
+            f"Pink step (frame + posture, daqp): {pink['pink step (daqp)']['median_us']:.1f} µs; "
+            f"redik.step best: {pink['redik.step best']['median_us']:.1f} µs; "
+            f"ratio {pink['ratio_pink_over_redik']:.1f}",
+        ]
+    if "roboticstoolbox" in report:
+        rtb = report["roboticstoolbox"]
+        lines += [
+            "",
+            f"Robotics Toolbox ik_LM on the Panda targets: {100 * rtb['success_rate']:.1f} % at 1e-6, "
+            f"median {rtb['median_ms']:.3f} ms, p95 {rtb['p95_ms']:.3f} ms",
+        ]
+    return "\n".join(lines)
+
+
+def _plots(report: dict[str, Any], out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    step_report = {name: figures for name, figures in report["step"].items() if name != "ratios"}
+    figure, axes = plt.subplots(figsize=(8, 4.5))
+    names = list(step_report)
+    medians = [step_report[name]["median_us"] for name in names]
+    errors = [
+        [step_report[n]["median_us"] - step_report[n]["p25_us"] for n in names],
+        [step_report[n]["p75_us"] - step_report[n]["median_us"] for n in names],
+    ]
+    axes.barh(names, medians, xerr=errors, color=["0.5", *["tab:blue", "tab:orange"] * 3][: len(names)])
+    axes.invert_yaxis()
+    axes.set_xlabel("time per call (µs), median and quartiles")
+    axes.set_title(f"One step on the Panda, pose primary + static-torque secondary ({report['date']})")
+    figure.tight_layout()
+    figure.savefig(out / "step_times.png", dpi=120)
+    plt.close(figure)
+
+    scaling_report = report["scaling"]
+    joints = [int(key) for key in scaling_report if key != "slopes"]
+    figure, axes = plt.subplots(figsize=(6.5, 4.5))
+    for name, style in (("Stack.step best", "o-"), ("Stack.step gradient", "s-"), ("pinocchio floor", "^--")):
+        axes.loglog(joints, [scaling_report[str(n)][name]["median_us"] for n in joints], style, label=name)
+    top = scaling_report[str(joints[-1])]["Stack.step best"]["median_us"]
+    reference = [top * (n / joints[-1]) ** 3 for n in joints]
+    axes.loglog(joints, reference, ":", color="0.4", label="n³ through the last point")
+    axes.set_xlabel("joints n of the planar chain")
+    axes.set_ylabel("time per step (µs)")
+    axes.set_title("Step time against the number of joints")
+    axes.legend()
+    axes.grid(True, which="both", alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(out / "scaling.png", dpi=120)
+    plt.close(figure)

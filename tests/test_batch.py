@@ -1,0 +1,113 @@
+"""Batched solving gives exactly what the single path gives."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import PAPER_FORCE, PAPER_Q0
+
+import redik
+
+
+@pytest.fixture(scope="module")
+def panda_problem():
+    robot = redik.load("panda", tip="panda_hand_tcp")
+    rng = np.random.default_rng(0)
+    goal = robot.frame_placement(robot.random_configuration(rng), "panda_hand_tcp")
+    primary = redik.PoseTask(robot, "panda_hand_tcp", goal)
+    secondary = redik.StaticTorqueTask(robot, "panda_hand_tcp", force=[0.0, 0.0, -20.0])
+    seeds = np.array([robot.random_configuration(rng) for _ in range(12)])
+    return robot, primary, secondary, seeds
+
+
+def _assert_same(batch: redik.BatchResult, singles: list[redik.Result]) -> None:
+    assert len(batch) == len(singles)
+    for index, single in enumerate(singles):
+        np.testing.assert_array_equal(batch.q[index], single.q)
+        assert batch.iterations[index] == single.iterations
+        assert batch.converged[index] == single.converged
+        assert batch.primary[index] == single.history.primary[-1]
+        assert batch.cost[index] == single.history.cost[-1]
+
+
+@pytest.mark.parametrize(
+    ("method", "weighting", "limits"),
+    [
+        ("best", None, False),
+        ("gradient", "inertia", False),
+        ("priority", None, True),
+        ("best", "inertia", True),
+    ],
+)
+def test_batch_equals_single_solves_bit_for_bit(panda_problem, method, weighting, limits) -> None:
+    _, primary, secondary, seeds = panda_problem
+    options = dict(method=method, weighting=weighting, limits=limits, kp=1.0, ks=0.2, max_iter=40, tol=1e-9)
+    batch = redik.solve_batch(primary, secondary, seeds, **options)
+    _assert_same(batch, [redik.solve(primary, secondary, seed, **options) for seed in seeds])
+
+
+def test_batch_stops_each_problem_by_the_rule_of_solve(panda_problem) -> None:
+    """Without a secondary, seeds converge after 5 to 18 steps: a budget of 12 stops both ways."""
+    _, primary, _, seeds = panda_problem
+    batch = redik.solve_batch(primary, None, seeds, kp=1.0, max_iter=12, tol=1e-9)
+    _assert_same(batch, [redik.solve(primary, None, seed, kp=1.0, max_iter=12, tol=1e-9) for seed in seeds])
+    assert batch.converged.any() and not batch.converged.all()
+
+
+def test_worker_processes_give_the_same_results(panda_problem) -> None:
+    robot, primary, secondary, seeds = panda_problem
+    options = dict(kp=1.0, ks=0.2, max_iter=30, tol=1e-9)
+    in_process = redik.solve_batch(primary, secondary, seeds, **options)
+    in_workers = redik.solve_batch(primary, secondary, seeds, workers=2, **options)
+    for field in ("q", "converged", "iterations", "primary", "cost"):
+        np.testing.assert_array_equal(getattr(in_workers, field), getattr(in_process, field))
+    assert robot.visual_model is not None  # the workers got a copy without meshes; this one keeps them
+
+
+def test_many_targets_from_one_seed(planar: redik.Robot) -> None:
+    primary = redik.PositionTask(planar, "ee", [1.2, 0.9], axes="xy")
+    secondary = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
+    targets = [[1.2, 0.9], [0.5, 2.0], [-1.0, 1.5], [2.5, -0.5]]
+    batch = redik.solve_batch(primary, secondary, PAPER_Q0, targets=targets, max_iter=400)
+    singles = []
+    for target in targets:
+        task = redik.PositionTask(planar, "ee", target, axes="xy")
+        singles.append(redik.solve(task, secondary, PAPER_Q0, max_iter=400))
+    _assert_same(batch, singles)
+    np.testing.assert_array_equal(primary.target, [1.2, 0.9])  # the task keeps its own target
+
+
+def test_pose_targets_and_priority_stacks(panda_problem) -> None:
+    robot, primary, _, seeds = panda_problem
+    goals = [
+        robot.frame_placement(seed, "panda_hand_tcp") * pin.exp6(pin.Motion(np.full(6, 0.05)))
+        for seed in seeds
+    ]
+    elbow = redik.PositionTask(robot, "panda_link4", [0.1, 0.2], axes="xy")
+    posture = redik.PostureTask(robot, robot.neutral())
+    batch = redik.solve_batch([primary, elbow, posture], seeds, targets=goals, max_iter=30)
+    assert batch.converged.sum() >= 0 and np.all(np.isfinite(batch.q))
+    for index in (0, 7):
+        task = redik.PoseTask(robot, "panda_hand_tcp", goals[index])
+        single = redik.solve([task, elbow, posture], seeds[index], max_iter=30)
+        np.testing.assert_array_equal(batch.q[index], single.q)
+
+
+def test_bad_batches(panda_problem, planar: redik.Robot) -> None:
+    _, primary, secondary, seeds = panda_problem
+    with pytest.raises(redik.InvalidInput, match=r"shape \(B, 7\)"):
+        redik.solve_batch(primary, secondary, seeds[:, :5])
+    with pytest.raises(redik.InvalidInput, match=r"q0\[3\]"):
+        bad = seeds.copy()
+        bad[3, 2] = np.nan
+        redik.solve_batch(primary, secondary, bad)
+    with pytest.raises(redik.InvalidInput, match="3 targets"):
+        redik.solve_batch(primary, secondary, seeds, targets=[primary.target] * 3)
+    with pytest.raises(redik.InvalidInput, match=r"pinocchio\.SE3"):
+        redik.solve_batch(primary, secondary, seeds[0], targets=[np.zeros(3)])
+    gravity = redik.GravityTorqueTask(planar)
+    with pytest.raises(redik.InvalidInput, match="no target"):
+        redik.solve_batch(gravity, None, PAPER_Q0, targets=[1, 2])
+    with pytest.raises(redik.InvalidInput, match="workers"):
+        redik.solve_batch(primary, secondary, seeds, workers=-1)
