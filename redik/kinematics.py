@@ -9,7 +9,6 @@ tasks on one configuration cost one kinematics pass.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -92,7 +91,7 @@ class Kinematics:
                 pin.computeJointKinematicHessians(model, data)
                 self._hessians = True
             hessian = pin.getFrameKinematicHessian(model, data, frame_id, WORLD_ALIGNED)
-            derivative = _hessian_layout()(hessian)
+            derivative = (_LAYOUT or _hessian_layout())(hessian)
             self._derivatives[frame_id] = derivative
         return derivative
 
@@ -125,7 +124,9 @@ class Kinematics:
         return mass
 
 
-@functools.cache
+_LAYOUT: Callable[[np.ndarray], np.ndarray] | None = None
+
+
 def _hessian_layout() -> Callable[[np.ndarray], np.ndarray]:
     """How the kinematic Hessian's memory maps to ``[k, i, a] = dJ[a, i]/dq_k``.
 
@@ -152,8 +153,10 @@ def _hessian_layout() -> Callable[[np.ndarray], np.ndarray]:
     pin.computeJointJacobians(model, data, q)
     pin.computeJointKinematicHessians(model, data)
     hessian = pin.getJointKinematicHessian(model, data, second, WORLD_ALIGNED)
+    global _LAYOUT
     for layout in (_column_major, _row_major):
         if np.allclose(layout(hessian), expected, atol=1e-7):
+            _LAYOUT = layout
             return layout
     raise RedikError(
         f"Pinocchio {pin.__version__} returns kinematic Hessians in a layout redik does not know"

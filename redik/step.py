@@ -17,6 +17,9 @@ from .robot import Robot
 from .tasks.base import Task
 from .weighting import Weighting, WeightingLike
 
+# What Weighting.at returns for A = I, without the call.
+_UNWEIGHTED = (np.zeros((0, 0)), False)
+
 
 class Step:
     """The joint increment of one step and how it splits between the levels.
@@ -137,6 +140,7 @@ class Stack:
                 raise InvalidInput(f"ks must be >= 0, got {secondary_gains}")
         self.gains = np.array([_checks.number(kp, "kp", minimum=0.0), *secondary_gains])
         self.weighting = Weighting(weighting, self.robot)
+        self._weighted = self.weighting.kind != "identity"
         self.damping = _checks.number(damping, "damping", minimum=0.0)
         self.rtol = _checks.number(rtol, "rtol", positive=True)
         if not isinstance(limits, bool):
@@ -172,7 +176,7 @@ class Stack:
         kinematics = Kinematics(robot, q)
         for task, residual, jacobian in self._views:
             task.write(kinematics, residual, jacobian)
-        matrix, weighted = self.weighting.at(kinematics)
+        matrix, weighted = self.weighting.at(kinematics) if self._weighted else _UNWEIGHTED
         if self.limits:
             limits.tangent_bounds(
                 q, robot.lower, robot.upper, robot.limit_index, self._step_lower, self._step_upper

@@ -1,0 +1,82 @@
+"""``redik bench --quick``: every stage runs and reports what it measured.
+
+Timings are never asserted (the machine is shared); what is asserted is that
+each figure exists, is positive, and that the batch matched the single path.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from redik import cli
+from redik.benchmarks import peers
+from redik.benchmarks.chains import planar_chain, planar_chain_urdf
+from redik.benchmarks.step import slope
+from redik.benchmarks.timing import measure
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    out = tmp_path_factory.mktemp("bench")
+    assert cli.main(["bench", "--quick", "--out", str(out), "--no-progress", "--arms", "panda"]) == 0
+    for name in ("step_times.png", "scaling.png"):
+        assert (out / name).stat().st_size > 10_000
+    return json.loads((out / "bench.json").read_text())
+
+
+def test_step_stage_times_every_method_against_the_floor(report: dict) -> None:
+    step = report["step"]
+    for method in ("best", "gradient", "priority"):
+        for kind in ("redik.step", "Stack.step"):
+            assert step[f"{kind} {method}"]["median_us"] > 0
+            assert step["ratios"][f"{kind} {method} / floor"] > 1.0  # redik does more than the floor
+    assert math.isfinite(step["ratios"]["redik.step best / gradient"])
+
+
+def test_scaling_stage_fits_a_slope(report: dict) -> None:
+    assert {"4", "8", "16"} <= set(report["scaling"])
+    assert math.isfinite(report["scaling"]["slopes"]["Stack.step best"])
+
+
+def test_batch_stage_matches_the_single_path(report: dict) -> None:
+    assert report["batch"][0]["workers"] == 1
+    for batch in report["batch"]:
+        assert batch["identical_to_single_path"] is True
+        assert batch["seed_steps_per_second"] > 0
+
+
+def test_ik_and_peer_stages(report: dict) -> None:
+    """The test command installs the [bench] extra, so both peers must have run."""
+    (panda,) = report["ik"]
+    assert panda["arm"] == "panda" and panda["targets"] == 20
+    assert peers.available() == {"pink": True, "roboticstoolbox": True}
+    assert report["roboticstoolbox"]["targets"] == 20
+    assert 0.0 <= report["roboticstoolbox"]["success_rate"] <= 1.0
+    assert report["pink"]["ratio_pink_over_redik"] > 0
+
+
+def test_generated_chains_have_the_reach_of_the_papers_arm() -> None:
+    robot = planar_chain(8)
+    assert (robot.nq, robot.nv) == (8, 8)
+    assert robot.frame_placement([0.0] * 8, "ee").translation.tolist() == pytest.approx([3.4, 0.0, 0.0])
+    assert planar_chain_urdf(8) == Path(robot.urdf_path).read_text()
+
+
+def test_slope_recovers_a_power_law() -> None:
+    joints = [4, 8, 16, 32]
+    assert slope(joints, [2.0 * n**3 for n in joints]) == pytest.approx(3.0)
+
+
+def test_measure_interleaves_and_reports_quartiles() -> None:
+    calls: list[str] = []
+    timings = measure(
+        {"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, rounds=3, block_seconds=1e-3
+    )
+    assert set(timings) == {"a", "b"}
+    for timing in timings.values():
+        assert 0 < timing.low <= timing.median <= timing.high
+    assert "a" in calls and "b" in calls
