@@ -67,6 +67,38 @@ def rmatvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True)
+def residual(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Return ``b - a @ x`` for ``a`` (r, c), in one pass."""
+    r, c = a.shape
+    out = np.empty(r)
+    for i in range(r):
+        acc = b[i]
+        for j in range(c):
+            acc -= a[i, j] * x[j]
+        out[i] = acc
+    return out
+
+
+@nb.njit(cache=True)
+def norm(x: np.ndarray) -> float:
+    """Euclidean norm of a vector."""
+    acc = 0.0
+    for value in x:
+        acc += value * value
+    return math.sqrt(acc)
+
+
+@nb.njit(cache=True)
+def all_finite(a: np.ndarray) -> bool:
+    """Whether a matrix holds neither NaN nor infinity."""
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            if not math.isfinite(a[i, j]):
+                return False
+    return True
+
+
+@nb.njit(cache=True)
 def frobenius(a: np.ndarray) -> float:
     """Frobenius norm of a matrix, an upper bound of its spectral norm."""
     acc = 0.0

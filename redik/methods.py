@@ -144,7 +144,7 @@ def resolve(
                 # with the same image: remove its A-projection on the null space.
                 dq = dq - linalg.matvec(null_projector(null, weighting, True), dq)
         elif method == _BEST:
-            remaining = target - linalg.matvec(jacobian, total)
+            remaining = linalg.residual(target, jacobian, total)
             dq, null, rank = best_projection(jacobian, null, remaining, damping, tol)
         else:
             projector = null_projector(null, weighting, weighted)
@@ -152,7 +152,7 @@ def resolve(
                 joint_wanted, _, _ = linalg.least_squares(jacobian, target, damping, tol)
                 dq = linalg.matvec(projector, joint_wanted)
             else:
-                remaining = target - linalg.matvec(jacobian, total)
+                remaining = linalg.residual(target, jacobian, total)
                 projected = linalg.matmul(jacobian, projector)
                 coordinates, _, _ = linalg.least_squares(projected, remaining, damping, tol)
                 dq = linalg.matvec(projector, coordinates)
@@ -164,7 +164,7 @@ def resolve(
         total += dq
         ranks[level] = rank
         nullities[level] = null.shape[1]
-    return increments, ranks, nullities, bool(np.all(np.isfinite(increments)))
+    return increments, ranks, nullities, linalg.all_finite(increments)
 
 
 @nb.njit(cache=True)
@@ -450,7 +450,7 @@ def iteration(
         summary[3, level] = nullities[level]
     if not finite:
         return np.nan
-    return np.sqrt(np.sum(increments[0] * increments[0]))
+    return linalg.norm(increments[0])
 
 
 @nb.njit(cache=True, parallel=True)

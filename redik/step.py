@@ -57,12 +57,12 @@ class Step:
     @property
     def redundancy(self) -> int:
         """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
-        return int(self._summary[1, 0])
+        return int(self._summary[3, 0])
 
     @property
     def ranks(self) -> tuple[int, ...]:
         """Numerical rank of each level's Jacobian in the null space of the levels above."""
-        return tuple(int(rank) for rank in self._summary[0])
+        return tuple(int(rank) for rank in self._summary[2])
 
     def __repr__(self) -> str:
         return f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks})"
@@ -201,7 +201,7 @@ class Stack:
         """The :class:`Step` at configuration q."""
         # q is only read during the call: validating it is enough, no copy needed.
         increments, summary = self.iterate(self.robot.configuration(q, copy=False))
-        return Step(increments.copy(), summary[2:].copy())
+        return Step(increments.copy(), summary.copy())
 
 
 _CACHE_SIZE = 32

@@ -194,12 +194,13 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         "## Batched solving on the Panda",
         "",
-        "| workers | seeds | seed-steps/s | identical to solve() |",
-        "| --- | --- | --- | --- |",
+        "| workers | seeds | seed-steps/s | solve() alongside | speed-up | identical to solve() |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for batch in report["batch"]:
         lines.append(
             f"| {batch['workers']} | {batch['seeds']} | {batch['seed_steps_per_second']:.0f} "
+            f"| {batch['single_path_seed_steps_per_second']:.0f} | {batch['speedup_over_single_path']:.2f} "
             f"| {batch['identical_to_single_path']} |"
         )
     lines += ["", "## IK benchmark", "", report["ik_table"]]
