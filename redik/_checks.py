@@ -30,13 +30,13 @@ def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.n
     """A finite float vector of shape ``(size,)``; a new array unless ``copy`` is False and value is one."""
     # The common case, on every solver step, skips the conversion machinery; a
     # plain sum screens for NaN and inf (numpy's own reductions cost more here).
-    if (
-        type(value) is np.ndarray
-        and value.dtype is _FLOAT
-        and value.shape == (size,)
-        and math.isfinite(math.fsum(value.tolist()))
-    ):
-        return value.copy() if copy else value
+    if type(value) is np.ndarray and value.dtype is _FLOAT and value.shape == (size,):
+        try:
+            screened = math.isfinite(math.fsum(value.tolist()))
+        except (OverflowError, ValueError):  # inf - inf, or a sum beyond the largest double
+            screened = False
+        if screened:
+            return value.copy() if copy else value
     array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
     if array.shape != (size,):
         raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")
@@ -84,6 +84,25 @@ def count(value: object, name: str, *, minimum: int = 0) -> int:
     if value < minimum:
         raise InvalidInput(f"{name} must be >= {minimum}, got {value}")
     return int(value)
+
+
+_SEEDS = (int, np.integer, np.random.Generator, np.random.BitGenerator, np.random.SeedSequence)
+
+
+def seed(rng: object, name: str = "rng") -> None:
+    """Check that ``rng`` can seed a numpy Generator: ``None``, an integer or a generator."""
+    if not (rng is None or (isinstance(rng, _SEEDS) and not isinstance(rng, bool))) or (
+        isinstance(rng, (int, np.integer)) and rng < 0
+    ):
+        raise InvalidInput(
+            f"{name} must be None, a non-negative integer seed or a numpy Generator, got {rng!r}"
+        )
+
+
+def generator(rng: object, name: str = "rng") -> np.random.Generator:
+    """A numpy random Generator from ``None``, a seed or a Generator (see :func:`seed`)."""
+    seed(rng, name)
+    return np.random.default_rng(rng)  # type: ignore[arg-type]
 
 
 def weights(value: ArrayLike | None, dim: int, name: str = "weight") -> np.ndarray:

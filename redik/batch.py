@@ -16,6 +16,7 @@ and are kept for later batches.
 
 from __future__ import annotations
 
+import atexit
 import copyreg
 import io
 import multiprocessing
@@ -23,6 +24,7 @@ import os
 import pickle
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,7 +33,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from . import _checks, methods
-from .errors import InvalidInput
+from .errors import InvalidInput, RedikError
 from .kinematics import Kinematics
 from .limits import clamp, tangent_bounds
 from .robot import Robot
@@ -97,7 +99,7 @@ def solve_batch(
     max_iter = _checks.count(max_iter, "max_iter")
     tol = _checks.number(tol, "tol", positive=True)
     workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
-    seeds, target_list = _problems(robot.nq, q0, targets, tasks[0])
+    seeds, target_list = _problems(robot, q0, targets, tasks[0])
     if workers > 1 and seeds.shape[0] >= 2 * workers:
         return _in_processes(tasks, seeds, target_list, options, max_iter, tol, workers)
     count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
@@ -170,9 +172,13 @@ def solve_batch(
 
 
 def _problems(
-    nq: int, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
+    robot: Robot, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
 ) -> tuple[np.ndarray, list[object] | None]:
-    seeds = np.asarray(q0, dtype=float)
+    nq = robot.nq
+    try:
+        seeds = np.asarray(q0, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(f"q0 must be an array of shape (B, {nq}) of seeds, got {q0!r}") from exc
     if targets is not None:
         if not hasattr(primary, "target"):
             raise InvalidInput(f"targets were given, but the primary task {primary!r} has no target")
@@ -196,9 +202,9 @@ def _problems(
         raise InvalidInput(
             f"q0 must be an array of shape (B, {nq}) with B >= 1 seeds, got shape {seeds.shape}"
         )
-    for b in range(seeds.shape[0]):
-        _checks.finite(seeds[b], f"q0[{b}]")
-    return np.ascontiguousarray(seeds), target_list
+    # Each seed passes the checks solve() makes, so that the results can match it.
+    checked = np.array([robot.configuration(seed, f"q0[{b}]") for b, seed in enumerate(seeds)])
+    return checked, target_list
 
 
 def _views(
@@ -228,7 +234,14 @@ def _in_processes(
                 {**options, "max_iter": max_iter, "tol": tol}))
         for chunk in chunks
     ]  # fmt: skip
-    parts = list(_pool(workers).map(_solve_chunk, payloads))
+    pool = _pool(workers)
+    try:
+        parts = list(pool.map(_solve_chunk, payloads))
+    except BrokenProcessPool as exc:
+        # A dead worker breaks its pool for good: forget it, so the next batch starts afresh.
+        _pools.pop(workers, None)
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise RedikError(f"a worker process of solve_batch died ({exc}); the pool was discarded") from exc
     return BatchResult(
         np.concatenate([part.q for part in parts]),
         np.concatenate([part.converged for part in parts]),
@@ -265,6 +278,13 @@ def _solve_chunk(payload: bytes) -> BatchResult:
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}
+
+
+@atexit.register
+def _shut_down_pools() -> None:
+    for pool in _pools.values():
+        pool.shutdown(wait=False, cancel_futures=True)
+    _pools.clear()
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:

@@ -8,19 +8,22 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import methods
+from .step import Stack, stack_arguments
 from .tasks.base import Task
-from .weighting import Weighting, WeightingLike
+from .weighting import WeightingLike
 
 
 @dataclass(frozen=True)
 class Ellipsoid:
-    """The secondary task increments reachable by unit null-space motions.
+    """The secondary task increments reachable by null-space motions, Section 3.
 
-    ``{J_S dq_N : J_P dq_N = 0, dq_N^T A dq_N <= 1}`` is an ellipsoid in the
-    secondary task space whose principal axes ``u_A1 .. u_AD`` are the left
-    singular vectors of ``J_S Z_A`` (``Z_A`` an A-orthonormal basis of the
-    null space of J_P), with the singular values as lengths. Its span, and so
-    the best projection ``U U^T``, does not depend on A (eq. (26)).
+    The unit sphere ``dq_S^T dq_S = 1`` of joint increments, projected by
+    ``N_PA`` into the null space of J_P, maps under ``J_S`` onto an ellipsoid
+    in the secondary task space: its principal axes ``u_A1 .. u_AD`` are the
+    eigenvectors of ``J_S N_PA (J_S N_PA)^T`` and its lengths the singular
+    values of ``J_S N_PA``. With A = I it is the image of unit null-space
+    motions. The lengths depend on A; the span, and with it the best
+    projection ``U U^T``, does not (eq. (26)).
     """
 
     axes: np.ndarray
@@ -48,18 +51,16 @@ def secondary_ellipsoid(
     rtol: float = methods.RTOL,
 ) -> Ellipsoid:
     """The secondary manipulability ellipsoid of ``secondary`` under ``primary`` at q."""
-    robot = primary.robot
-    kinematics = robot.kinematics(q)
-    primary_jacobian = np.ascontiguousarray(primary.evaluate(kinematics).jacobian)
-    secondary_jacobian = np.array(secondary.evaluate(kinematics).jacobian)
-    matrix, weighted = Weighting(weighting, robot).at(kinematics)
-    _, null, _ = methods.primary_decomposition(primary_jacobian, matrix, weighted, 0.0, rtol)
-    if weighted and null.shape[1]:
-        # Z L^-T is A-orthonormal when L L^T = Z^T A Z.
-        lower = np.linalg.cholesky(null.T @ matrix @ null)
-        null = np.linalg.solve(lower, null.T).T
-    tol = rtol * np.linalg.norm(secondary_jacobian)
-    axes, lengths = _principal_axes(secondary_jacobian @ null, tol)
+    tasks, q = stack_arguments(primary, secondary, q)
+    # A Stack checks what a step would: the tasks' robot, the weighting, rtol.
+    stack = Stack(tasks, weighting=weighting, rtol=rtol)
+    kinematics = stack.robot.kinematics(q)
+    primary_jacobian = tasks[0].evaluate(kinematics).jacobian
+    secondary_jacobian = tasks[1].evaluate(kinematics).jacobian
+    matrix, weighted = stack.weighting.at(kinematics)
+    _, null, projector = methods.primary_decomposition(primary_jacobian, matrix, weighted, 0.0, stack.rtol)
+    tol = stack.rtol * np.linalg.norm(secondary_jacobian)
+    axes, lengths = _principal_axes(secondary_jacobian @ projector, tol)
     full_axes, full_lengths = _principal_axes(secondary_jacobian, tol)
     return Ellipsoid(axes, lengths, int(null.shape[1]), full_axes, full_lengths)
 

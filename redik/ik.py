@@ -101,13 +101,10 @@ class _Reach:
 
     def errors(self, q: np.ndarray) -> tuple[float, float]:
         """The exact position error (m) and rotation angle error (rad) at q."""
-        placement = Kinematics(self.robot, q).placement(self.task.frame_id)
+        kinematics = Kinematics(self.robot, q)
         if isinstance(self.task, PoseTask):
-            target = self.task.target
-            offset = placement.translation - target.translation
-            rotation = pin.log3(target.rotation.T @ placement.rotation)
-            return math.sqrt(offset @ offset), math.sqrt(rotation @ rotation)
-        offset = placement.translation - self.task.target
+            return self.task.errors(kinematics)
+        offset = kinematics.placement(self.task.frame_id).translation - self.task.target
         return math.sqrt(offset @ offset), 0.0
 
     def descend(self, q: np.ndarray, max_iter: int, iterates: list[tuple[np.ndarray, float]]) -> _Attempt:
@@ -296,6 +293,7 @@ def ik(
     max_iter = _checks.count(max_iter, "max_iter", minimum=1)
     restarts = _checks.count(restarts, "restarts")
     ks = _checks.number(ks, "ks", minimum=0.0)
+    _checks.seed(rng)
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
     wrap(start, robot.lower, robot.upper, robot.periodic)
 

@@ -54,19 +54,6 @@ def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True)
-def rmatvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Return ``a.T @ x`` for ``a`` of shape (r, c) and ``x`` of shape (r,)."""
-    r, c = a.shape
-    out = np.zeros(c)
-    for i in range(r):
-        xi = x[i]
-        if xi != 0.0:
-            for j in range(c):
-                out[j] += a[i, j] * xi
-    return out
-
-
-@nb.njit(cache=True)
 def residual(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Return ``b - a @ x`` for ``a`` (r, c), in one pass."""
     r, c = a.shape
@@ -300,8 +287,9 @@ def least_squares(
 def cholesky_solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Solve ``a x = b`` for ``a`` (k, k) symmetric positive definite, ``b`` (k, c).
 
-    Only called on ``Z^T A Z`` with ``A`` checked positive definite and ``Z``
-    orthonormal, which is positive definite as well.
+    Called on ``Z^T A Z`` with ``Z`` orthonormal. If ``a`` is not numerically
+    positive definite (an inertia matrix of massless links, say), the result
+    is NaN, which the callers' finiteness checks turn into a redik error.
     """
     k = a.shape[0]
     low = np.zeros((k, k))
@@ -309,6 +297,8 @@ def cholesky_solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         acc = a[j, j]
         for p in range(j):
             acc -= low[j, p] * low[j, p]
+        if not acc > 0.0:
+            return np.full(b.shape, np.nan)
         low[j, j] = math.sqrt(acc)
         for i in range(j + 1, k):
             acc = a[i, j]

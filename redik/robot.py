@@ -165,7 +165,7 @@ class Robot:
         (continuous, spherical, free-flyer) get a tangent displacement uniform
         in [-pi, pi] per degree of freedom from the neutral configuration.
         """
-        generator = np.random.default_rng(rng)
+        generator = _checks.generator(rng)
         tangent = generator.uniform(-np.pi, np.pi, self.nv)
         q = np.array(pin.integrate(self.model, pin.neutral(self.model), tangent))
         bounded = self._bounded
@@ -187,6 +187,7 @@ class Robot:
     def within_limits(self, q: ArrayLike, tol: float = 0.0) -> bool:
         """Whether q respects every position limit, with slack ``tol``."""
         q = self.configuration(q)
+        tol = _checks.number(tol, "tol", minimum=0.0)
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def kinematics(self, q: ArrayLike) -> Kinematics:
@@ -258,6 +259,11 @@ def load(
         FrameNotFound: ``tip`` or ``base`` is not a frame of the robot.
         ChainError: ``base`` and ``tip`` do not bound a serial chain.
     """
+    if not isinstance(source, (str, os.PathLike)):
+        raise InvalidInput(f"source must be a URDF path or a robot name, got {source!r}")
+    for role, frame in (("tip", tip), ("base", base)):
+        if frame is not None and not isinstance(frame, str):
+            raise InvalidInput(f"{role} must be a frame name (a string), got {frame!r}")
     text = os.fspath(source)
     path = Path(text)
     dirs = [os.fspath(d) for d in package_dirs]
@@ -310,7 +316,7 @@ def _validate_urdf(path: Path) -> None:
 
     where = os.fspath(path)
     if not path.is_file():
-        raise URDFError(where, "no such file")
+        raise URDFError(where, "is a directory, not a URDF file" if path.is_dir() else "no such file")
     try:
         root = ElementTree.parse(where).getroot()
     except ElementTree.ParseError as exc:

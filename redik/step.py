@@ -119,6 +119,8 @@ class Stack:
         rtol: float = methods.RTOL,
         limits: bool = False,
     ) -> None:
+        if not isinstance(tasks, Sequence) or isinstance(tasks, str):
+            raise InvalidInput(f"a Stack needs a list of redik Tasks, primary first; got {tasks!r}")
         self.tasks = list(tasks)
         if not self.tasks or not all(isinstance(task, Task) for task in self.tasks):
             raise InvalidInput("a Stack needs a non-empty list of redik Tasks, primary first")
@@ -193,8 +195,8 @@ class Stack:
     def not_finite(self, q: np.ndarray) -> NumericalError:
         """The error for a step that came out NaN or infinite at q."""
         return NumericalError(
-            f"the {self.method!r} step is not finite at q={q.tolist()}; "
-            "the task residuals or Jacobians hold NaN or inf"
+            f"the {self.method!r} step is not finite at q={q.tolist()}: the task residuals or "
+            "Jacobians hold NaN or inf, or the weighting is not positive definite there"
         )
 
     def step(self, q: ArrayLike) -> Step:

@@ -39,6 +39,7 @@ class Weighting:
                 )
             self.kind = "inertia"
             self._matrix = _NONE
+            _check_masses(robot)
         else:
             self.kind = "matrix"
             self._matrix = _checks.spd_matrix(weighting, robot.nv, "weighting")
@@ -50,3 +51,18 @@ class Weighting:
         if self.kind == "inertia":
             return kinematics.mass_matrix(), True
         return self._matrix, True
+
+
+def _check_masses(robot: Robot) -> None:
+    """Refuse inertia weighting when M(q) is singular: links without mass, say."""
+    import pinocchio as pin
+
+    mass = np.triu(pin.crba(robot.model, robot.model.createData(), robot.neutral()))
+    mass = mass + np.triu(mass, 1).T
+    try:
+        np.linalg.cholesky(mass)
+    except np.linalg.LinAlgError as exc:
+        raise InvalidInput(
+            "weighting='inertia' needs a positive definite inertia matrix M(q), but the robot's "
+            "M(q) is singular: some joints move no mass (a URDF without <inertial> elements?)"
+        ) from exc

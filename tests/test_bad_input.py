@@ -229,3 +229,77 @@ def test_results_are_never_nan_at_singular_configurations(planar: redik.Robot) -
         assert redik.step(primary, secondary, q).redundancy == 3
     ellipsoid = redik.secondary_ellipsoid(primary, secondary, np.zeros(4))
     assert np.all(np.isfinite(ellipsoid.axes))
+
+
+# -- found in review: inputs that used to leak other exceptions -------------
+
+
+def test_inertia_weighting_of_a_massless_robot(tmp_path: Path) -> None:
+    path = tmp_path / "massless.urdf"
+    path.write_text(
+        "<robot name='r'><link name='a'/><link name='b'/><link name='c'/>"
+        "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+        "<limit lower='-3' upper='3' effort='1' velocity='1'/></joint>"
+        "<joint name='j2' type='revolute'><parent link='b'/><child link='c'/><origin xyz='1 0 0'/>"
+        "<axis xyz='0 0 1'/><limit lower='-3' upper='3' effort='1' velocity='1'/></joint></robot>"
+    )
+    robot = redik.load(path)
+    task = redik.PositionTask(robot, "c", [0.5], axes="x")
+    _raises(redik.InvalidInput, lambda: redik.step(task, None, [0.1, 0.2], weighting="inertia"), "mass")
+    _raises(
+        redik.InvalidInput, lambda: redik.secondary_ellipsoid(task, task, [0.1, 0.2], weighting="inertia")
+    )
+
+
+def _hand(robot: redik.Robot) -> redik.PositionTask:
+    return redik.PositionTask(robot, "ee", [1.0, 1.0], axes="xy")
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda r: redik.PositionTask("planar", "ee", [0.0, 0.0], axes="xy"),
+        lambda r: redik.StaticTorqueTask(r, "ee", ["a", "b", "c"]),
+        lambda r: redik.StaticTorqueTask(r, "ee", 5.0),
+        lambda r: redik.ManipulabilityTask(r, "ee", rows=["linear"]),
+        lambda r: redik.Stack(None),
+        lambda r: r.within_limits(r.neutral(), tol="a"),
+        lambda r: r.random_configuration(rng="seed"),
+        lambda r: redik.ik(r, "ee", [1.0, 0.5, 0.0], rng=-1),
+        lambda r: r.configuration(np.array([np.inf, -np.inf, 0.0, 0.0])),
+        lambda r: redik.load(None),
+        lambda r: redik.load("panda", tip=5),
+        lambda r: redik.solve_batch(
+            redik.PositionTask(r, "ee", [1.0, 1.0], axes="xy"), None, [[0, 0, 0, 0], [0]]
+        ),
+        lambda r: redik.secondary_ellipsoid("primary", "secondary", r.neutral()),
+        lambda r: redik.secondary_ellipsoid(
+            redik.PositionTask(r, "ee", [1.0, 1.0], axes="xy"),
+            redik.GravityTorqueTask(r),
+            r.neutral(),
+            rtol=-1.0,
+        ),
+    ],
+)
+def test_bad_values_get_redik_errors(planar: redik.Robot, call) -> None:
+    _raises(redik.InvalidInput, lambda: call(planar))
+
+
+def test_batch_seeds_are_checked_like_solve_seeds(kinova: redik.Robot) -> None:
+    task = redik.PositionTask(kinova, "j2s6s200_end_effector", [0.3, 0.2, 0.5])
+    seeds = np.array([kinova.neutral(), kinova.neutral()])
+    seeds[1, 0] = 3.0  # the cos of a continuous joint
+    _raises(redik.InvalidInput, lambda: redik.solve_batch(task, None, seeds), "q0[1]", "unit norm")
+
+
+def test_a_closed_viewer_refuses_to_draw(planar: redik.Robot) -> None:
+    viewer = redik.Viewer(planar)
+    viewer.close()
+    _raises(redik.ViewerError, lambda: viewer.show(planar.neutral()), "closed")
+    _raises(redik.ViewerError, lambda: viewer.static_html(), "closed")
+
+
+def test_a_directory_is_not_a_urdf(tmp_path: Path) -> None:
+    folder = tmp_path / "robot.urdf"
+    folder.mkdir()
+    _raises(redik.URDFError, lambda: redik.load(folder), "directory")

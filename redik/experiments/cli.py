@@ -26,15 +26,15 @@ def add_parser(commands: Any) -> None:
 
 
 def _run(arguments: argparse.Namespace) -> int:
-    from concurrent.futures import ProcessPoolExecutor
     from pathlib import Path
 
     from ..errors import InvalidInput
     from .report import OUTPUTS, write_report
+    from .workspace import default_executor
 
     if arguments.workers is not None and arguments.workers < 1:
         raise InvalidInput(f"--workers must be at least 1, got {arguments.workers}")
-    executor = None if arguments.workers is None else ProcessPoolExecutor(arguments.workers)
+    executor = None if arguments.workers is None else default_executor(arguments.workers)
     try:
         summary = write_report(
             arguments.out, quick=arguments.quick, executor=executor, progress=not arguments.no_progress

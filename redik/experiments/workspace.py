@@ -18,6 +18,7 @@ worse than any run that does).
 from __future__ import annotations
 
 import math
+import multiprocessing
 import os
 import time
 from collections.abc import Sequence
@@ -301,6 +302,17 @@ def _merge(parts: list[TargetRuns]) -> TargetRuns:
     )
 
 
+def default_executor(workers: int | None = None) -> ProcessPoolExecutor:
+    """A process pool over ``workers`` processes (default: one per core), started by spawn.
+
+    Spawn rather than fork: a process that has run numba's parallel kernels
+    (``solve_batch``) holds OpenMP threads, which a fork cannot carry over.
+    """
+    return ProcessPoolExecutor(
+        max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn")
+    )
+
+
 def run_study(
     setting: WorkspaceSetting = FULL, executor: Executor | None = None, progress: bool = True
 ) -> WorkspaceStudy:
@@ -324,7 +336,7 @@ def run_study(
         for start in range(0, setting.targets, setting.chunk)
     ]
     owned = executor is None
-    pool = ProcessPoolExecutor(max_workers=os.cpu_count()) if executor is None else executor
+    pool = default_executor() if executor is None else executor
     begin = time.perf_counter()
     try:
         futures: dict[Future[TargetRuns], int] = {

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _checks
+from ..errors import InvalidInput
 from ..kinematics import Kinematics
 from ..robot import Robot
 
@@ -29,11 +30,22 @@ class Task(ABC):
     weighted pseudoinverse) or a secondary level (its cost
     ``c = 1/2 r^T W r`` is decreased in the null space of the levels above).
     ``weight`` is the diagonal of W: a positive scalar or a ``(dim,)`` vector.
+    It weighs a task's coordinates when the task is a lower level; a primary
+    task is met in full (dp = -kp r_P, unweighted), so its weight only enters
+    its reported cost.
     """
 
-    def __init__(self, robot: Robot, dim: int, weight: ArrayLike | None = None) -> None:
+    def __new__(cls, robot: Robot, *args: object, **kwargs: object) -> Task:
+        """Check the robot, every task's first argument, before a subclass reads frames from it."""
         if not isinstance(robot, Robot):
-            raise TypeError(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
+            raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
+        return super().__new__(cls)
+
+    def __getnewargs__(self) -> tuple[Robot]:
+        # Unpickling calls __new__ too: hand it the robot it checks.
+        return (self.robot,)
+
+    def __init__(self, robot: Robot, dim: int, weight: ArrayLike | None = None) -> None:
         self.robot = robot
         self.dim = dim
         weights = _checks.weights(weight, dim)

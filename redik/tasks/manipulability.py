@@ -57,7 +57,7 @@ class ManipulabilityTask(Task):
     ) -> None:
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
-        if rows not in _ROWS:
+        if not isinstance(rows, str) or rows not in _ROWS:
             raise InvalidInput(f"rows must be 'full', 'linear' or 'angular', got {rows!r}")
         self.rows = rows
         self._rows = _ROWS[rows]

@@ -68,9 +68,9 @@ class PoseTask(Task):
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""
         placement = kinematics.placement(self.frame_id)
-        position = float(np.linalg.norm(placement.translation - self._target.translation))
-        angle = float(np.linalg.norm(pin.log3(self._target.rotation.T @ placement.rotation)))
-        return position, angle
+        offset = placement.translation - self._target.translation
+        rotation = pin.log3(self._target.rotation.T @ placement.rotation)
+        return math.sqrt(offset @ offset), math.sqrt(rotation @ rotation)
 
     def __repr__(self) -> str:
         return f"PoseTask(frame={self.frame!r})"

@@ -41,14 +41,13 @@ class StaticTorqueTask(Task):
 
     @force.setter
     def force(self, value: ArrayLike) -> None:
-        array = np.asarray(value, dtype=float) if np.ndim(value) == 1 else None
-        if array is None or array.shape not in {(3,), (6,)}:
+        size = len(value) if np.ndim(value) == 1 else 0  # type: ignore[arg-type]
+        if size not in (3, 6):
             raise InvalidInput(
-                "force must be a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz), "
-                f"got {np.shape(value)}"
+                f"force must be a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz), got {value!r}"
             )
         wrench = np.zeros(6)
-        wrench[: array.size] = _checks.vector(array, array.size, "force")
+        wrench[:size] = _checks.vector(value, size, "force")
         self._wrench = wrench
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:

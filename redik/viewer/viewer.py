@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import os
 import tempfile
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +60,18 @@ _STILL = (
 # three.js cameras are y-up; meshcat turns its scene so that z is up. A
 # vector (x, y, z) of the world is (x, z, -y) in the camera's parent frame.
 _WORLD_TO_CAMERA = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
+
+
+def _open_only(method: Callable[..., Any]) -> Callable[..., Any]:
+    """Refuse to draw on a closed viewer: its socket is gone."""
+
+    @functools.wraps(method)
+    def checked(self: Viewer, *args: Any, **kwargs: Any) -> Any:
+        if self._closed:
+            raise ViewerError("this Viewer is closed; create a new one to draw again")
+        return method(self, *args, **kwargs)
+
+    return checked
 
 
 class Viewer:
@@ -124,6 +137,7 @@ class Viewer:
         """The address of the live view (meshcat serves its page from the package, no network)."""
         return str(self._meshcat.url())
 
+    @_open_only
     def camera(self, target: ArrayLike, position: ArrayLike) -> None:
         """Look at ``target`` (3,) from ``position`` (3,), both in world coordinates (m).
 
@@ -143,6 +157,7 @@ class Viewer:
         )
         self.camera_target, self.camera_position = target, target + offset
 
+    @_open_only
     def fit(
         self,
         points: ArrayLike,
@@ -187,6 +202,7 @@ class Viewer:
             distance *= max(margin * 0.5 * float(np.max(high - low)), 1e-3)
         self.camera(target, target + distance * back)
 
+    @_open_only
     def show(self, q: ArrayLike) -> None:
         """Draw the robot at configuration q (nq,); stops an animation from :meth:`play`."""
         q = self.robot.configuration(q)
@@ -194,10 +210,12 @@ class Viewer:
         self._place(q)
         self._set_visible(True)
 
+    @_open_only
     def hide(self) -> None:
         """Hide the robot (ghosts and markers stay)."""
         self._set_visible(False)
 
+    @_open_only
     def ghosts(
         self,
         qs: Motion,
@@ -237,6 +255,7 @@ class Viewer:
             self._meshcat[f"labels/{index}/text"].set_object(shapes.TextSprite(str(text), 0.16 * self.size))
             self._meshcat[f"labels/{index}/text"].set_transform(shapes.homogeneous(np.eye(3), where))
 
+    @_open_only
     def play(self, motion: Motion, fps: float = 30.0, repeat: int = 1) -> None:
         """Replay configurations in the browser as a meshcat animation, one per frame.
 
@@ -270,6 +289,7 @@ class Viewer:
 
     # -- markers -------------------------------------------------------------------
 
+    @_open_only
     def target(self, target: ArrayLike | pin.SE3, radius: float | None = None, name: str = "target") -> None:
         """A target: a ball at a point (3,), or a ball with an axis triad at a placement (SE3).
 
@@ -295,6 +315,7 @@ class Viewer:
                 node[f"axis_{axis}"].set_transform(part.placement)
         node.set_transform(placement)
 
+    @_open_only
     def force(self, frame: str | int, force: ArrayLike, scale: float | None = None) -> None:
         """An arrow for a force (3,) in world axes (N), its tail at a frame's origin.
 
@@ -322,6 +343,7 @@ class Viewer:
         self._forces[frame_id] = (node_name, vector / magnitude)
         node.set_transform(self._force_pose(frame_id))
 
+    @_open_only
     def ellipsoid(
         self, ellipsoid: Ellipsoid, at: str | int | ArrayLike, axes: str = "xyz", scale: float = 1.0
     ) -> None:
@@ -397,6 +419,7 @@ class Viewer:
             node[f"axis_{index}"].set_transform(part.placement)
         node.set_transform(shapes.homogeneous(np.eye(3), center))
 
+    @_open_only
     def clear(self) -> None:
         """Remove ghosts, labels, targets, arrows, ellipsoids and the animation; keep the robot."""
         for group in ("ghosts", "labels", "targets", "forces", "ellipsoids"):
@@ -406,6 +429,7 @@ class Viewer:
 
     # -- pages ---------------------------------------------------------------------
 
+    @_open_only
     def static_html(self, title: str = "redik", caption: str | None = None) -> str:
         """One self-contained HTML page with the whole scene and its animation.
 
@@ -415,12 +439,14 @@ class Viewer:
         """
         return page.compose(page.scene_commands(self._meshcat.static_html()), title, caption)
 
+    @_open_only
     def save(self, path: str | os.PathLike[str], title: str = "redik", caption: str | None = None) -> Path:
         """Write :meth:`static_html` to a file; returns its path."""
         out = Path(path)
         out.write_text(self.static_html(title, caption), encoding="utf-8")
         return out
 
+    @_open_only
     def screenshot(
         self, path: str | os.PathLike[str], width: int = 1280, height: int = 800,
         title: str = "redik", caption: str | None = None,
