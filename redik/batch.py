@@ -37,7 +37,7 @@ from .errors import InvalidInput, RedikError
 from .kinematics import Kinematics
 from .limits import clamp, tangent_bounds
 from .robot import Robot
-from .step import Stack, stack_arguments
+from .step import Stack, stack_arguments, task_views
 from .tasks.base import Task
 from .weighting import WeightingLike
 
@@ -122,7 +122,7 @@ def solve_batch(
             step_lower[b],
             step_upper[b],
             matrices[b],
-            _views(tasks, jacobians[b], residuals[b]),
+            task_views(tasks, jacobians[b], residuals[b]),
         )
         for b in range(count)
     ]
@@ -205,18 +205,6 @@ def _problems(
     # Each seed passes the checks solve() makes, so that the results can match it.
     checked = np.array([robot.configuration(seed, f"q0[{b}]") for b, seed in enumerate(seeds)])
     return checked, target_list
-
-
-def _views(
-    tasks: Sequence[Task], jacobians: np.ndarray, residuals: np.ndarray
-) -> list[tuple[Task, np.ndarray, np.ndarray]]:
-    views = []
-    start = 0
-    for task in tasks:
-        stop = start + task.dim
-        views.append((task, residuals[start:stop], jacobians[start:stop]))
-        start = stop
-    return views
 
 
 def _in_processes(

@@ -286,9 +286,7 @@ def ik(
         raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
     primary = _primary_task(robot, frame, target)
     lower_levels = _secondary_tasks(robot, secondary)
-    if method not in methods.METHOD_CODES:
-        options = ", ".join(repr(m) for m in methods.METHODS)
-        raise InvalidInput(f"method must be one of {options}; got {method!r}")
+    _checks.method(method)
     tol = _checks.number(tol, "tol", positive=True)
     max_iter = _checks.count(max_iter, "max_iter", minimum=1)
     restarts = _checks.count(restarts, "restarts")

@@ -68,6 +68,19 @@ class Step:
         return f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks})"
 
 
+def task_views(
+    tasks: Sequence[Task], jacobians: np.ndarray, residuals: np.ndarray
+) -> list[tuple[Task, np.ndarray, np.ndarray]]:
+    """Each task with the rows of the stacked ``residuals`` (L,) and ``jacobians`` (L, nv) it writes."""
+    views = []
+    start = 0
+    for task in tasks:
+        stop = start + task.dim
+        views.append((task, residuals[start:stop], jacobians[start:stop]))
+        start = stop
+    return views
+
+
 def stack_arguments(
     primary: Task | Sequence[Task], secondary: Task | ArrayLike | None, q: ArrayLike | None
 ) -> tuple[list[Task], ArrayLike]:
@@ -128,11 +141,8 @@ class Stack:
         for task in self.tasks[1:]:
             if task.robot is not self.robot:
                 raise InvalidInput("all tasks must belong to the same Robot object")
-        if method not in methods.METHOD_CODES:
-            options = ", ".join(repr(m) for m in methods.METHODS)
-            raise InvalidInput(f"method must be one of {options}; got {method!r}")
+        self._code = _checks.method(method)
         self.method = method
-        self._code = methods.METHOD_CODES[method]
         lower_levels = len(self.tasks) - 1
         if np.ndim(ks) == 0:
             secondary_gains = [_checks.number(ks, "ks", minimum=0.0)] * lower_levels
@@ -159,12 +169,7 @@ class Stack:
         self._increments = np.empty((len(self.tasks) + 1, self.robot.nv))
         self._summary = np.empty((4, len(self.tasks)))
         self.step_norm = math.nan
-        self._views = []
-        start = 0
-        for task in self.tasks:
-            stop = start + task.dim
-            self._views.append((task, self._residuals[start:stop], self._jacobians[start:stop]))
-            start = stop
+        self._views = task_views(self.tasks, self._jacobians, self._residuals)
 
     def iterate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Evaluate every task at a validated q and resolve.

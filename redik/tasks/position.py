@@ -14,7 +14,8 @@ from .base import Task
 _AXES = "xyz"
 
 
-def _axis_indices(axes: str) -> np.ndarray:
+def axis_indices(axes: str) -> np.ndarray:
+    """Rows 0, 1, 2 of world x, y, z named by ``axes`` (distinct letters, such as ``"xy"``)."""
     if (
         not isinstance(axes, str)
         or not axes
@@ -44,7 +45,7 @@ class PositionTask(Task):
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         self.axes = axes
-        self._rows = _axis_indices(axes)
+        self._rows = axis_indices(axes)
         super().__init__(robot, len(self._rows), weight)
         self.target = target
 

@@ -16,19 +16,21 @@ from numpy.typing import ArrayLike
 from .. import _checks
 from ..ellipsoid import Ellipsoid, secondary_ellipsoid
 from ..errors import InvalidInput
+from ..experiments.paper import FORCE as PAPER_FORCE
+from ..experiments.paper import PRINTED
+from ..experiments.paper import Q0 as PAPER_Q0
+from ..experiments.paper import TARGET as PAPER_TARGET
 from ..robot import Robot
 from ..solve import Result, solve
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask
 from ..weighting import WeightingLike
 from .viewer import ARROW_LENGTH, Viewer, frame_positions
 
-# Section 6 of the paper.
-PAPER_Q0 = np.array([2.43, -2.18, 0.70, -1.57])
-PAPER_TARGET = np.array([1.2, 0.9])
-PAPER_FORCE = np.array([0.0, 1.0, 0.0])
-# Printed configurations that lie on p0 (|p(q) - p0| < 0.01): the torque maximum and q''.
-PAPER_Q_MAX = np.array([2.42, -2.29, 0.71, -1.57])
-PAPER_Q_SECOND = np.array([1.03, -3.44, 2.89, -6.36])
+# Section 6 of the paper, as redik.experiments reads it. Of its printed
+# configurations, the torque maximum and q'' lie on p0 (|p(q) - p0| < 0.01).
+_PRINTED = {printed.name: printed.q for printed in PRINTED}
+PAPER_Q_MAX = _PRINTED["q_M"]
+PAPER_Q_SECOND = _PRINTED["q''"]
 
 # Starts that give a visible self-motion which stays within the joint limits.
 SELF_MOTION_STARTS = {"panda": np.array([0.8, -0.3, -0.9, -2.2, 0.4, 1.9, 0.2])}

@@ -25,6 +25,7 @@ from ..ellipsoid import Ellipsoid
 from ..errors import InvalidInput, ViewerError
 from ..robot import Robot
 from ..solve import History, Result
+from ..tasks.position import axis_indices
 from . import page, shapes
 
 Motion = Result | History | ArrayLike
@@ -368,7 +369,7 @@ class Viewer:
         """
         if not isinstance(ellipsoid, Ellipsoid):
             raise InvalidInput(f"ellipsoid must be a redik.Ellipsoid, got {type(ellipsoid).__name__}")
-        rows = _axis_rows(axes)
+        rows = axis_indices(axes)
         dim = ellipsoid.axes.shape[0]
         if dim > 3:
             raise InvalidInput(
@@ -587,17 +588,6 @@ def _points(value: ArrayLike, name: str) -> np.ndarray:
         raise InvalidInput(f"{name} must be an (N, 3) array of points, got shape {cloud.shape}")
     _checks.finite(cloud, name)
     return cloud
-
-
-def _axis_rows(axes: str) -> np.ndarray:
-    if (
-        not isinstance(axes, str)
-        or not axes
-        or any(a not in "xyz" for a in axes)
-        or len(set(axes)) != len(axes)
-    ):
-        raise InvalidInput(f"axes must be distinct letters among 'x', 'y', 'z' (such as 'xyz'), got {axes!r}")
-    return np.array(["xyz".index(a) for a in axes])
 
 
 def _node_name(name: str) -> str:
