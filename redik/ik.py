@@ -315,7 +315,10 @@ def ik(
             iterations += walk.steps
             q, converged = walk.q, walk.converged
             walk_rows = walk.rows
-    costs = np.array([[task.cost(row) for task in lower_levels] for row in qs]).reshape(len(qs), -1)
+    # One kinematics pass per iterate, shared by every lower level's cost.
+    costs = np.array(
+        [[task.cost_at(kinematics) for task in lower_levels] for kinematics in map(robot.kinematics, qs)]
+    ).reshape(len(qs), -1)
     if walk_rows:
         qs += [row[0] for row in walk_rows]
         norms += [row[1] for row in walk_rows]

@@ -83,8 +83,12 @@ class Task(ABC):
 
     def cost(self, q: ArrayLike) -> float:
         """The secondary cost c(q) = 1/2 r^T W r."""
-        residual = self.residual(q)
-        return 0.5 * float(residual @ (self.weight * residual))
+        return self.cost_at(self.robot.kinematics(q))
+
+    def cost_at(self, kinematics: Kinematics) -> float:
+        """The secondary cost from kinematics already computed at q."""
+        residual = self.evaluate(kinematics).residual
+        return 0.5 * float(residual @ (self._weight * residual))
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(dim={self.dim})"
