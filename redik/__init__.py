@@ -9,7 +9,6 @@ projection, beside the gradient-projection and task-priority baselines.
 from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
-from .batch import BatchResult, solve_batch
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
@@ -22,12 +21,22 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .ik import IKResult, ik
-from .kinematics import Kinematics
-from .methods import METHODS
-from .robot import Robot, load
-from .solve import History, Result, solve
-from .step import Stack, Step, step
+from .limits import Limit, PositionLimit, VelocityLimit
+from .model import Kinematics, Robot, load, zoo
+from .resolve import METHODS, Method
+from .solvers import (
+    BatchResult,
+    History,
+    IKResult,
+    Options,
+    Result,
+    Stack,
+    Step,
+    ik,
+    solve,
+    solve_batch,
+    step,
+)
 from .tasks import (
     GravityTorqueTask,
     JointLimitTask,
@@ -60,9 +69,13 @@ __all__ = [
     "InvalidInput",
     "JointLimitTask",
     "Kinematics",
+    "Limit",
     "ManipulabilityTask",
+    "Method",
     "NumericalError",
+    "Options",
     "PoseTask",
+    "PositionLimit",
     "PositionTask",
     "PostureTask",
     "RedikError",
@@ -76,6 +89,7 @@ __all__ = [
     "Task",
     "TaskValue",
     "URDFError",
+    "VelocityLimit",
     "Viewer",
     "ViewerError",
     "__version__",
@@ -85,6 +99,7 @@ __all__ = [
     "solve",
     "solve_batch",
     "step",
+    "zoo",
 ]
 
 

@@ -105,16 +105,6 @@ def generator(rng: object, name: str = "rng") -> np.random.Generator:
     return np.random.default_rng(rng)  # type: ignore[arg-type]
 
 
-def method(name: object) -> int:
-    """The kernel code of a null-space method named ``"best"``, ``"gradient"`` or ``"priority"``."""
-    from .methods import METHOD_CODES, METHODS
-
-    if not isinstance(name, str) or name not in METHOD_CODES:
-        options = ", ".join(repr(m) for m in METHODS)
-        raise InvalidInput(f"method must be one of {options}; got {name!r}")
-    return METHOD_CODES[name]
-
-
 def weights(value: ArrayLike | None, dim: int, name: str = "weight") -> np.ndarray:
     """Positive diagonal task weights: ``None`` (all ones), a scalar, or ``(dim,)``."""
     if value is None:

@@ -10,7 +10,7 @@ from . import __version__
 
 
 def _info(arguments: argparse.Namespace) -> int:
-    from .robot import load
+    from .model.robot import load
 
     robot = load(arguments.robot, tip=arguments.tip, base=arguments.base)
     print(robot)

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import methods
-from .step import Stack, stack_arguments
+from .model.weighting import WeightingLike
+from .resolve import methods
+from .solvers.stack import Stack, stack_arguments
 from .tasks.base import Task
-from .weighting import WeightingLike
 
 
 @dataclass(frozen=True)

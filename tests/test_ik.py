@@ -9,8 +9,9 @@ import pinocchio as pin
 import pytest
 
 import redik
-from redik import limits, zoo
+from redik import zoo
 from redik.benchmarks import ik as benchmark
+from redik.limits import position as limits
 
 TOL = 1e-6
 

@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import redik
-from redik import limits, methods
+from redik.limits import position as limits
+from redik.resolve import damped, methods, saturation
 
 NONE = np.zeros((0, 0))
 
@@ -35,7 +36,7 @@ def stacks(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
 @given(stacks(), st.sampled_from(methods.METHODS), st.booleans())
 def test_saturated_increments_stay_in_bounds_and_keep_the_priorities(case, method, weighted) -> None:
     jacobians, wanted, dims, weighting, lower, upper = case
-    increments, _, nullities, finite = methods.saturate(
+    increments, _, nullities, finite = saturation.saturate(
         jacobians, wanted, dims, methods.METHOD_CODES[method], weighting if weighted else NONE, weighted,
         0.0, methods.RTOL, lower, upper,
     )  # fmt: skip
@@ -58,7 +59,9 @@ def test_infinite_bounds_leave_resolve_unchanged(case, method) -> None:
     infinite = np.full(jacobians.shape[1], np.inf)
     code = methods.METHOD_CODES[method]
     expected = methods.resolve(jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL)
-    got = methods.saturate(jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL, -infinite, infinite)
+    got = saturation.saturate(
+        jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL, -infinite, infinite
+    )
     for a, b in zip(expected, got, strict=True):
         np.testing.assert_array_equal(a, b)
 
@@ -68,7 +71,7 @@ def test_a_saturated_joint_is_fixed_at_its_bound_and_the_others_make_up_for_it()
     jacobian = np.array([[1.0, 1.0]])
     wanted = np.array([2.0])
     lower, upper = np.array([-0.5, -10.0]), np.array([0.5, 10.0])
-    increments, _, nullities, _ = methods.saturate(
+    increments, _, nullities, _ = saturation.saturate(
         jacobian, wanted, np.array([1]), 0, NONE, False, 0.0, methods.RTOL, lower, upper
     )
     np.testing.assert_allclose(increments[0], [0.5, 1.5])
@@ -91,10 +94,10 @@ def test_damped_step_is_levenberg_marquardt_and_saturates_like_sns(seed, m, n, d
     residual = rng.standard_normal(m)
     step = np.empty(n)
     infinite = np.full(n, np.inf)
-    methods.damped_step(jacobian, residual, damping, -infinite, infinite, step)
+    damped.damped_step(jacobian, residual, damping, -infinite, infinite, step)
     _assert_levenberg_marquardt(jacobian, residual, damping, step)
     lower, upper = -rng.uniform(0.0, 0.3, n), rng.uniform(0.0, 0.3, n)
-    methods.damped_step(jacobian, residual, damping, lower, upper, step)
+    damped.damped_step(jacobian, residual, damping, lower, upper, step)
     assert np.all(step >= lower) and np.all(step <= upper)
     # The joints not at a bound solve the damped problem with the others fixed.
     saturated = (step == lower) | (step == upper)
@@ -106,7 +109,7 @@ def test_damped_step_is_levenberg_marquardt_and_saturates_like_sns(seed, m, n, d
 
 def test_damped_step_of_a_task_no_joint_moves_is_zero() -> None:
     step = np.full(3, np.nan)
-    methods.damped_step(np.zeros((2, 3)), np.ones(2), 0.0, -np.ones(3), np.ones(3), step)
+    damped.damped_step(np.zeros((2, 3)), np.ones(2), 0.0, -np.ones(3), np.ones(3), step)
     np.testing.assert_array_equal(step, 0.0)
 
 
@@ -118,7 +121,7 @@ def test_limit_index_and_periodic_joints(panda: redik.Robot, ur5: redik.Robot, k
     np.testing.assert_array_equal(kinova.limit_index, [-1, 2, 3, -1, 6, -1])
     assert not kinova.periodic.any()
     q = kinova.random_configuration(0)
-    lower, upper = np.empty(6), np.empty(6)
+    lower, upper = np.full(6, -np.inf), np.full(6, np.inf)
     limits.tangent_bounds(q, kinova.lower, kinova.upper, kinova.limit_index, lower, upper)
     assert np.isinf(lower[[0, 3, 5]]).all() and np.isinf(upper[[0, 3, 5]]).all()
     np.testing.assert_allclose(lower[[1, 2, 4]], kinova.lower[[2, 3, 6]] - q[[2, 3, 6]])

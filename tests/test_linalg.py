@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redik import linalg
+from redik.resolve import linalg
 
 
 @st.composite

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redik import methods
+from redik.resolve import methods
 
 NONE = np.zeros((0, 0))
 CODES = methods.METHOD_CODES

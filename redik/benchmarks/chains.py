@@ -6,7 +6,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..robot import Robot, load
+from ..model.robot import Robot, load
 
 #: Reach of every generated chain, the paper's 4R reach (1.0 + 0.9 + 0.8 + 0.7).
 REACH = 3.4

@@ -27,10 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..ik import ik
-from ..robot import Robot
+from ..model.robot import Robot
+from ..model.zoo import ARMS
+from ..solvers.ik import ik
 from ..tasks import PoseTask
-from ..zoo import ARMS
 
 
 @dataclass(frozen=True)

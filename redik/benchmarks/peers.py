@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..step import step
-from ..zoo import ARMS
+from ..model.zoo import ARMS
+from ..solvers.stack import step
 from .ik import draw, pose_errors
 from .step import Scene
 from .timing import Timing, measure

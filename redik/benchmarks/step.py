@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..methods import METHODS
-from ..robot import Robot, load
-from ..step import Stack, step
+from ..model.robot import Robot, load
+from ..resolve.methods import METHODS, Method
+from ..solvers.stack import Stack, step
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask, Task
 from .chains import REACH, planar_chain
 from .timing import Timing, measure
@@ -78,7 +78,7 @@ def floor(scene: Scene) -> Callable[[], object]:
     return calls
 
 
-def step_subjects(scene: Scene, methods: Sequence[str] = METHODS) -> dict[str, Callable[[], object]]:
+def step_subjects(scene: Scene, methods: Sequence[Method] = METHODS) -> dict[str, Callable[[], object]]:
     """What the step benchmark times: the floor, then ``redik.step`` and ``Stack.step`` per method."""
     subjects: dict[str, Callable[[], object]] = {"pinocchio floor": floor(scene)}
     primary, secondary, q = scene.primary, scene.secondary, scene.q
@@ -89,7 +89,7 @@ def step_subjects(scene: Scene, methods: Sequence[str] = METHODS) -> dict[str, C
     return subjects
 
 
-def _public_step(primary: Task, secondary: Task, q: np.ndarray, method: str) -> Callable[[], object]:
+def _public_step(primary: Task, secondary: Task, q: np.ndarray, method: Method) -> Callable[[], object]:
     return lambda: step(primary, secondary, q, method=method)
 
 

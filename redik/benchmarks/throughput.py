@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from ..batch import solve_batch
-from ..solve import solve
+from ..solvers.batch import solve_batch
+from ..solvers.solve import solve
 from .step import Scene
 
 #: The solver settings of the batch benchmark.

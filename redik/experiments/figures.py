@@ -15,6 +15,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ..resolve.methods import Method
 from .ground_truth import PAPER_LINKS, joint_positions
 from .paper import (
     FIG3,
@@ -32,7 +33,7 @@ from .workspace import WorkspaceStudy
 
 COLORS = {"best": "tab:blue", "gradient": "tab:red", "priority": "black"}
 NAMES = {"best": "(a) best projection", "gradient": "(b) gradient projection", "priority": "task priority"}
-METHODS = ("best", "gradient", "priority")
+METHODS: tuple[Method, ...] = ("best", "gradient", "priority")
 _Place = Literal["best", "upper right", "lower left", "lower right", "center right"]
 _NORMS = (
     ("e_p", "-", "$e_p = |p - p_0|$"),
@@ -232,7 +233,7 @@ def fig6(study: PaperStudy) -> Figure:
         _finish(axis, f"{title}\nq = ({q})", "$k_S$ (-)", "$|\\tau + d\\tau|$ (N m)")
     axis = axes[-1]
     for method in METHODS:
-        ks = np.array([np.nan if v is None else v for v in study.along[method]], dtype=float)
+        ks = np.array([np.nan if v is None else v for v in study.along[method]], dtype=np.float64)
         axis.plot(
             study.along_iterations,
             ks,

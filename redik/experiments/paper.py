@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 import redik
+from redik.resolve.methods import Method
 
 from .ground_truth import PAPER_LINKS, Extremum, joint_positions, static_torques, torque_extremum, wrap
 
@@ -42,7 +43,7 @@ FIG6_KP = 0.0
 class Gains:
     """A method with its primary and secondary gains."""
 
-    method: str
+    method: Method
     kp: float
     ks: float
 
@@ -58,7 +59,7 @@ FIG3 = (Gains("best", 0.5, 0.25), Gains("best", 0.05, 0.025))
 FIG4 = (Gains("gradient", 0.05, 0.025), Gains("gradient", 0.005, 0.0025))
 
 
-def with_method(gains: Sequence[Gains], method: str) -> tuple[Gains, ...]:
+def with_method(gains: Sequence[Gains], method: Method) -> tuple[Gains, ...]:
     """The same gain pairs run by another method."""
     return tuple(Gains(method, g.kp, g.ks) for g in gains)
 
@@ -194,7 +195,7 @@ def shape_difference(first: Run, second: Run, samples: int = 2001) -> float:
 
 
 def torque_increments(
-    q: ArrayLike, method: str, step_sizes: ArrayLike = STEP_SIZES, kp: float = FIG6_KP
+    q: ArrayLike, method: Method, step_sizes: ArrayLike = STEP_SIZES, kp: float = FIG6_KP
 ) -> np.ndarray:
     """|tau + d tau| with the linear increment d tau = J_S dq, for each ks (Fig. 6).
 
@@ -234,7 +235,7 @@ class BestStep:
 NO_DECREASE = 1e-9
 
 
-def best_step(q: ArrayLike, method: str, kp: float = FIG6_KP) -> BestStep:
+def best_step(q: ArrayLike, method: Method, kp: float = FIG6_KP) -> BestStep:
     """The ks >= 0 that minimises |tau + J_S dq(ks)| (Fig. 6), in closed form.
 
     Every method's dq is affine in ks (ds = -ks tau enters linearly), so
@@ -328,18 +329,18 @@ class PaperStudy:
     """Each printed final configuration, iterated by the method that produced it."""
     points: dict[str, np.ndarray]
     """The configurations of Fig. 6: ``q0``, ``q'`` and ``q''`` (our (b) end points)."""
-    best_steps: dict[str, dict[str, BestStep]]
+    best_steps: dict[str, dict[Method, BestStep]]
     """Best ks per point of ``points`` and method, at kp = FIG6_KP."""
-    curves: dict[str, dict[str, np.ndarray]]
+    curves: dict[str, dict[Method, np.ndarray]]
     """|tau + d tau| over STEP_SIZES per point and method."""
     along_iterations: np.ndarray
     """Iterates of the (b) run of FIG4[0] at which the best ks is taken."""
-    along: dict[str, list[float | None]]
+    along: dict[Method, list[float | None]]
     """Best ks of each method at those iterates."""
     q0_best_ks_by_kp: dict[float, float | None]
     """Best ks of (b) at q0 for kp = FIG6_KP and the kp of each (a) and (b) run."""
 
-    def gap(self, method: str) -> float:
+    def gap(self, method: Method) -> float:
         """:func:`shape_difference` of the method's two gain pairs (FIG3's, or FIG4's for (b))."""
         pairs = FIG4 if method == "gradient" else FIG3
         first, second = (self.runs[g.label] for g in with_method(pairs, method))
@@ -372,7 +373,7 @@ def paper_study(along_every: int = 5) -> PaperStudy:
     # Fig. 6's q' is the end point of (b) nearest the printed q'; q'' is the other one.
     ends = sorted((runs[g.label].q for g in FIG4), key=lambda q: float(angular_distance(q, printed["q'"].q)))
     points = {"q0": Q0, "q'": ends[0], "q''": ends[1]}
-    methods = ("best", "gradient", "priority")
+    methods: tuple[Method, ...] = ("best", "gradient", "priority")
     best_steps = {name: {m: best_step(q, m) for m in methods} for name, q in points.items()}
     curves = {name: {m: torque_increments(q, m) for m in methods} for name, q in points.items()}
     history = runs[FIG4[0].label].result.history.q

@@ -10,8 +10,8 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput
-from ..kinematics import Kinematics
-from ..robot import Robot
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
 
 
 class TaskValue(NamedTuple):

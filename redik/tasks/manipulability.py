@@ -7,8 +7,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInput
-from ..kinematics import Kinematics
-from ..robot import Robot
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
 from .base import Task
 
 _ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}

@@ -9,9 +9,9 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInput
-from ..kinematics import Kinematics
-from ..lie import pose_error
-from ..robot import Robot
+from ..model.kinematics import Kinematics
+from ..model.lie import pose_error
+from ..model.robot import Robot
 from .base import Task
 
 _IDENTITY = np.eye(3)

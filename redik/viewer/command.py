@@ -7,7 +7,7 @@ import time
 from typing import Any
 
 from ..errors import InvalidInput
-from ..methods import METHODS
+from ..resolve.methods import METHODS
 
 DESCRIPTION = """\
 Show a robot in the meshcat browser view.
@@ -83,7 +83,7 @@ def add_parser(commands: Any) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Build the view; write it out, or serve it until Ctrl-C."""
-    from ..robot import load
+    from ..model.robot import load
     from . import scenes
     from .viewer import Viewer
 

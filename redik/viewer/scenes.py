@@ -20,10 +20,11 @@ from ..experiments.paper import FORCE as PAPER_FORCE
 from ..experiments.paper import PRINTED
 from ..experiments.paper import Q0 as PAPER_Q0
 from ..experiments.paper import TARGET as PAPER_TARGET
-from ..robot import Robot
-from ..solve import Result, solve
+from ..model.robot import Robot
+from ..model.weighting import WeightingLike
+from ..resolve.methods import Method
+from ..solvers.solve import Result, solve
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask
-from ..weighting import WeightingLike
 from .viewer import ARROW_LENGTH, Viewer, frame_positions
 
 # Section 6 of the paper, as redik.experiments reads it. Of its printed
@@ -127,7 +128,7 @@ def self_motion_view(
     start: ArrayLike | None = None,
     load: ArrayLike = (0.0, 0.0, -20.0),
     elbow: str | None = None,
-    method: str = "best",
+    method: Method = "best",
     weighting: WeightingLike = None,
     ks: float = 0.1,
     max_iter: int = 2000,

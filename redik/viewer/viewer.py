@@ -23,8 +23,8 @@ from pinocchio.visualize import MeshcatVisualizer
 from .. import _checks
 from ..ellipsoid import Ellipsoid
 from ..errors import InvalidInput, ViewerError
-from ..robot import Robot
-from ..solve import History, Result
+from ..model.robot import Robot
+from ..solvers.solve import History, Result
 from ..tasks.position import axis_indices
 from . import page, shapes
 

@@ -10,16 +10,17 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+from collections import OrderedDict
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks, limits
-from .errors import ChainError, FrameNotFound, InvalidInput, RobotNotFound, URDFError
+from .. import _checks
+from ..errors import ChainError, FrameNotFound, InvalidInput, RobotNotFound, URDFError
 
 if TYPE_CHECKING:
     from .kinematics import Kinematics
@@ -76,16 +77,18 @@ class Robot:
         self.urdf_path = urdf_path
         self.package_dirs = tuple(package_dirs)
         self.lower, self.upper = _position_limits(model)
-        self.limit_index = limits.limit_index(model, self.lower, self.upper)
-        self.periodic = limits.periodic_mask(model, self.lower, self.upper)
+        self.limit_index = _limit_index(model, self.lower, self.upper)
+        self.periodic = _periodic_mask(model, self.lower, self.upper)
         self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
         # The Kinematics object whose configuration ``data`` currently holds.
         self.current: Kinematics | None = None
+        self.solver_cache: OrderedDict[tuple[object, ...], Any] = OrderedDict()
+        """Solver state built for this robot (the stacks of :func:`redik.step`), which goes with it."""
 
     def __getstate__(self) -> dict[str, object]:
         # Pinocchio data is scratch space: rebuilt on unpickling rather than shipped.
         state = self.__dict__.copy()
-        for scratch in ("data", "dynamics_data", "current"):
+        for scratch in ("data", "dynamics_data", "current", "solver_cache"):
             state.pop(scratch)
         return state
 
@@ -94,6 +97,7 @@ class Robot:
         self.data = self.model.createData()
         self.dynamics_data = self.model.createData()
         self.current = None
+        self.solver_cache = OrderedDict()
 
     def without_geometry(self) -> Robot:
         """A copy sharing this robot's model but no visual or collision geometry.
@@ -214,6 +218,42 @@ def _position_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     lower[lower <= -_UNBOUNDED] = -np.inf
     upper[upper >= _UNBOUNDED] = np.inf
     return lower, upper
+
+
+def _limit_index(model: pin.Model, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """For each tangent coordinate, the q coordinate whose limits bound it, or -1.
+
+    Returns an integer array (nv,). Entry ``v`` is ``-1`` when the joint has no
+    position limit on that coordinate (continuous and free-flyer joints, or an
+    infinite limit), so the step along it is unbounded.
+    """
+    index = np.full(model.nv, -1, dtype=np.int64)
+    for joint in model.joints[1:]:
+        if joint.nq != joint.nv:
+            continue
+        for offset in range(joint.nv):
+            coordinate = joint.idx_q + offset
+            if np.isfinite(lower[coordinate]) or np.isfinite(upper[coordinate]):
+                index[joint.idx_v + offset] = coordinate
+    return index
+
+
+_REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+
+
+def _periodic_mask(model: pin.Model, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Which q coordinates (nq,) are revolute joints whose range spans a full turn or more.
+
+    Such a joint reaches every angle, and the forward kinematics does not
+    change when it turns by 2 pi: its limits constrain the representation of
+    the angle, not the arm's motion. :func:`redik.limits.position.wrap` exploits this.
+    """
+    mask = np.zeros(model.nq, dtype=np.bool_)
+    for joint in model.joints[1:]:
+        if joint.shortname() in _REVOLUTE:
+            i = joint.idx_q
+            mask[i] = bool(upper[i] - lower[i] >= 2.0 * np.pi)
+    return mask
 
 
 def bundled_robots() -> dict[str, Path]:

@@ -4,16 +4,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, overload
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks, methods
-from .limits import clamp
-from .step import Stack, stack_arguments
-from .tasks.base import Task
-from .weighting import WeightingLike
+from .. import _checks
+from ..resolve._kernel import COST, RESIDUAL_NORM
+from ..resolve.methods import Method
+from ..tasks.base import Task
+from .options import OptionKeywords, Options
+from .stack import Stack, stack_arguments
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 
 @dataclass(frozen=True)
@@ -47,39 +52,55 @@ class Result:
     """Number of steps taken."""
     history: History
     """Every iterate with its residual and costs."""
-    method: str
+    method: Method
     """The null-space method used."""
 
 
+@overload
+def solve(
+    primary: Task,
+    secondary: Task | None = None,
+    q0: ArrayLike | None = None,
+    *,
+    options: Options | None = None,
+    max_iter: int = 1000,
+    tol: float = 1e-10,
+    **keywords: Unpack[OptionKeywords],
+) -> Result: ...
+@overload
+def solve(
+    primary: Sequence[Task],
+    secondary: ArrayLike,
+    /,
+    *,
+    options: Options | None = None,
+    max_iter: int = 1000,
+    tol: float = 1e-10,
+    **keywords: Unpack[OptionKeywords],
+) -> Result: ...
 def solve(
     primary: Task | Sequence[Task],
     secondary: Task | ArrayLike | None = None,
     q0: ArrayLike | None = None,
     *,
-    method: str = "best",
-    kp: float = 0.5,
-    ks: float | Sequence[float] = 0.25,
-    weighting: WeightingLike = None,
-    damping: float = 0.0,
+    options: Options | None = None,
     max_iter: int = 1000,
     tol: float = 1e-10,
-    rtol: float = methods.RTOL,
-    limits: bool = False,
+    **keywords: Unpack[OptionKeywords],
 ) -> Result:
     """Iterate :func:`~redik.step` from q0 until it stops moving.
 
     ``solve(P, S, q0)`` or, for a priority stack, ``solve([T1, T2, ...], q0)``;
-    the arguments are those of :func:`~redik.step`. Converged means that the
-    primary residual norm and the step norm are both at most ``tol``: q is a
-    fixed point of the iteration. An unreachable target never converges, and
-    the result still holds the (finite) last iterate. With ``limits=True``
-    every step is saturated at the joint position limits (see
-    :class:`~redik.Stack`), so every iterate after q0 lies within them.
+    ``options`` and the keyword arguments are those of :func:`~redik.step`
+    (:class:`~redik.Options`). Converged means that the primary residual norm
+    and the step norm are both at most ``tol``: q is a fixed point of the
+    iteration. An unreachable target never converges, and the result still
+    holds the (finite) last iterate. With limits every step is saturated at
+    them (see :class:`~redik.Stack`), so that with position limits every
+    iterate after q0 lies within them.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
-    stack = Stack(
-        tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
-    )
+    stack = Stack(tasks, options, **keywords)
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
     tol = _checks.number(tol, "tol", positive=True)
@@ -92,16 +113,15 @@ def solve(
     while True:
         increments, summary = stack.iterate(q)
         dq = increments[0]
-        primary_norms.append(summary[0, 0])
-        level_costs.append(summary[1, 1:].copy())
-        if summary[0, 0] <= tol and stack.step_norm <= tol:
+        primary_norms.append(summary[RESIDUAL_NORM, 0])
+        level_costs.append(summary[COST, 1:].copy())
+        if summary[RESIDUAL_NORM, 0] <= tol and stack.step_norm <= tol:
             converged = True
             break
         if len(iterates) > max_iter:
             break
         q = pin.integrate(model, q, dq)
-        if limits:
-            clamp(q, robot.lower, robot.upper)
+        stack.project(q)
         iterates.append(q)
     history = History(np.array(iterates), np.array(primary_norms), np.array(level_costs))
-    return Result(q, converged, len(iterates) - 1, history, method)
+    return Result(q, converged, len(iterates) - 1, history, stack.method)

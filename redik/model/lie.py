@@ -28,8 +28,6 @@ import math
 import numba as nb
 import numpy as np
 
-from .linalg import matmul
-
 # Below these angles the closed forms lose digits to cancellation: use series.
 _SERIES_BELOW = 0.5
 _SMALL = 0.1
@@ -115,6 +113,18 @@ def _mul3(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
     for i in range(3):
         for j in range(3):
             out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
+
+
+@nb.njit(cache=True)
+def _mul4(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    out = np.zeros((4, 4))
+    for i in range(4):
+        for p in range(4):
+            aip = a[i, p]
+            if aip != 0.0:
+                for j in range(4):
+                    out[i, j] += aip * b[p, j]
+    return out
 
 
 @nb.njit(cache=True)
@@ -210,7 +220,7 @@ def pose_error(
     the local one is its rows rotated by ``R^T``, done here so that a pose
     task and a torque task on one frame share a single Jacobian.
     """
-    twist, jlog = log6_and_jacobian(matmul(target_inverse, placement))
+    twist, jlog = log6_and_jacobian(_mul4(target_inverse, placement))
     residual[:] = twist
     # (Jlog6 diag(R^T, R^T)) J_world, with Jlog6 block upper triangular.
     rotated = np.zeros((6, 6))

@@ -12,8 +12,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import _checks
-from .errors import InvalidInput
+from .. import _checks
+from ..errors import InvalidInput
 from .kinematics import Kinematics
 from .robot import Robot
 

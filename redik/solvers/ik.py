@@ -7,23 +7,29 @@ from __future__ import annotations
 
 import math
 import warnings
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numba as nb
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks, methods
-from .errors import ChainError, InvalidInput, RedundancyWarning
-from .kinematics import Kinematics
-from .limits import clamp, tangent_bounds, wrap
-from .robot import Robot
+from .. import _checks
+from ..errors import ChainError, InvalidInput, RedundancyWarning
+from ..limits.position import clamp, tangent_bounds, wrap
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
+from ..resolve._kernel import COST, RESIDUAL_NORM
+from ..resolve.damped import damped_step
+from ..tasks import PoseTask, PositionTask, Task
+from .options import OptionKeywords, Options
 from .solve import History, Result
-from .step import Stack
-from .tasks import PoseTask, PositionTask, Task
+from .stack import Stack
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 # Levenberg-Marquardt: damping^2 = lambda E; lambda adapts to the trial outcomes.
 _LAMBDA_START = 1e-2
@@ -75,7 +81,7 @@ class _Reach:
 
     Two buffer sets hold the residual and Jacobian of the current point and
     of the trial point, so that a rejected trial costs one kinematics pass and
-    nothing else; the step is one compiled call (:func:`redik.methods.damped_step`).
+    nothing else; the step is one compiled call (:func:`redik.resolve.damped.damped_step`).
 
     The convergence test reads the residual: for a pose, ``r = log6 = (v, w)``
     gives the rotation angle ``|w|`` exactly and bounds the position error,
@@ -97,7 +103,10 @@ class _Reach:
         self._step = np.empty(nv)
         self._step_lower = np.empty(nv)
         self._step_upper = np.empty(nv)
-        self._index = _step_limit_index(self.robot)
+        # Full-turn joints are wrapped by whole turns instead of being stopped at a limit.
+        index = self.robot.limit_index.copy()
+        index[(index >= 0) & self.robot.periodic[np.maximum(index, 0)]] = -1
+        self._index = index
 
     def errors(self, q: np.ndarray) -> tuple[float, float]:
         """The exact position error (m) and rotation angle error (rad) at q."""
@@ -158,22 +167,6 @@ def _within(buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tol2
     return bool(linear.dot(linear) <= tol2 and angular.dot(angular) <= tol2)
 
 
-_STEP_LIMIT_INDEX: weakref.WeakKeyDictionary[Robot, np.ndarray] = weakref.WeakKeyDictionary()
-
-
-def _step_limit_index(robot: Robot) -> np.ndarray:
-    """``robot.limit_index`` with the full-turn joints unbounded: they are wrapped instead.
-
-    Cached per robot, since ``ik`` is called many times on one robot.
-    """
-    index = _STEP_LIMIT_INDEX.get(robot)
-    if index is None:
-        index = robot.limit_index.copy()
-        index[(index >= 0) & robot.periodic[np.maximum(index, 0)]] = -1
-        _STEP_LIMIT_INDEX[robot] = index
-    return index
-
-
 @nb.njit(cache=True)
 def _trial_step(
     jacobian: np.ndarray,
@@ -188,8 +181,10 @@ def _trial_step(
     step: np.ndarray,
 ) -> None:
     """The saturated Levenberg-Marquardt step at q, in one compiled call."""
+    step_lower[:] = -np.inf
+    step_upper[:] = np.inf
     tangent_bounds(q, lower, upper, index, step_lower, step_upper)
-    methods.damped_step(jacobian, residual, damping, step_lower, step_upper, step)
+    damped_step(jacobian, residual, damping, step_lower, step_upper, step)
 
 
 def ik(
@@ -198,13 +193,13 @@ def ik(
     target: pin.SE3 | ArrayLike,
     q0: ArrayLike | None = None,
     secondary: Task | Sequence[Task] | None = None,
-    method: str = "best",
+    *,
+    options: Options | None = None,
     tol: float = 1e-6,
     max_iter: int = 100,
     restarts: int = 200,
     rng: np.random.Generator | int | None = None,
-    *,
-    ks: float = 1.0,
+    **keywords: Unpack[OptionKeywords],
 ) -> IKResult:
     r"""Joint configuration that puts ``frame`` at ``target`` inside the joint limits.
 
@@ -218,7 +213,7 @@ def ik(
     .. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
 
     saturated at the joint limits (below), one compiled call
-    (:func:`redik.methods.damped_step`). A trial is accepted when it lowers E;
+    (:func:`redik.resolve.damped.damped_step`). A trial is accepted when it lowers E;
     ``lambda`` then halves, else it grows eightfold and the step is retried from
     the same point. The damping scales with E, so the iteration turns into
     Gauss-Newton, with its quadratic convergence, near the solution. An attempt
@@ -240,7 +235,7 @@ def ik(
     walk on the configurations that meet the primary: the predictor is the step
     of the stack ``[primary, *secondary]`` by the chosen ``method`` (best
     projection by default, eq. (29)), saturated at the limits
-    (:func:`redik.methods.saturate`) and capped by a trust radius on its largest
+    (:func:`redik.resolve.saturation.saturate`) and capped by a trust radius on its largest
     joint increment; the corrector is the reach phase, without restarts, from the
     predicted point. A step is accepted only if the corrected point meets the
     primary within ``tol`` and lowers the secondary costs (lexicographically,
@@ -262,16 +257,16 @@ def ik(
             range (neutral for unbounded joints).
         secondary: a task, or a priority list of tasks, to serve with the
             redundancy left once the target is met (see :mod:`redik.tasks`).
-        method: how the secondary uses the null space: ``"best"`` (best
-            projection), ``"gradient"`` or ``"priority"``.
         tol: the target is met when the position error (m) and the rotation
             angle error (rad) are both at most ``tol``.
         max_iter: trial steps per attempt; also the number of predictor steps
             of the secondary walk.
         restarts: random restarts allowed when an attempt is stuck.
         rng: seed or generator for the restarts (``None``: fresh entropy).
-        ks: secondary gain, ds = -ks W s; 1 is the Gauss-Newton step of the
-            secondary within the null space (the paper's best ks, Section 6).
+        options: how the secondary walk resolves its predictor steps
+            (:class:`~redik.Options`: the method, the gains, the weighting...);
+            the keyword arguments build one. The position limits always hold.
+        **keywords: fields of :class:`~redik.Options`.
 
     Raises:
         FrameNotFound: ``frame`` is not a frame of the robot.
@@ -286,11 +281,10 @@ def ik(
         raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
     primary = _primary_task(robot, frame, target)
     lower_levels = _secondary_tasks(robot, secondary)
-    _checks.method(method)
+    walk_options = Options.build(options, keywords).replace(limits=True)
     tol = _checks.number(tol, "tol", positive=True)
     max_iter = _checks.count(max_iter, "max_iter", minimum=1)
     restarts = _checks.count(restarts, "restarts")
-    ks = _checks.number(ks, "ks", minimum=0.0)
     _checks.seed(rng)
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
     wrap(start, robot.lower, robot.upper, robot.periodic)
@@ -310,7 +304,7 @@ def ik(
                 stacklevel=2,
             )
         else:
-            stack = Stack([primary, *lower_levels], method=method, kp=1.0, ks=ks, limits=True)
+            stack = Stack([primary, *lower_levels], walk_options)
             walk = _serve(reach, stack, outcome, max_iter)
             iterations += walk.steps
             q, converged = walk.q, walk.converged
@@ -329,7 +323,7 @@ def ik(
         converged=converged,
         iterations=iterations,
         history=History(np.array(qs), np.array(norms), costs),
-        method=method,
+        method=walk_options.method,
         success=outcome.converged,
         restarts=used,
         position_error=errors[0],
@@ -384,7 +378,7 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
     q = start.q
     increments, summary = stack.iterate(q)
     direction = increments[0].copy()
-    costs = summary[1, 1:].copy()
+    costs = summary[COST, 1:].copy()
     radius = _RADIUS_START
     rows: list[tuple[np.ndarray, float, np.ndarray]] = []
     steps = 0
@@ -398,11 +392,11 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
         steps += 1 + corrected.steps
         if corrected.converged:
             increments, summary = stack.iterate(corrected.q)
-            new_costs = summary[1, 1:]
+            new_costs = summary[COST, 1:]
             if _lower(new_costs, costs):
                 settled = bool(np.all(np.abs(new_costs - costs) <= _COST_RTOL * np.abs(costs)))
                 q, direction, costs = corrected.q, increments[0].copy(), new_costs.copy()
-                rows.append((q, float(summary[0, 0]), costs))
+                rows.append((q, float(summary[RESIDUAL_NORM, 0]), costs))
                 if settled:
                     return _Walk(q, steps, True, rows)
                 radius = min(2.0 * radius, _RADIUS_MAX)

@@ -26,20 +26,25 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks, methods
-from .errors import InvalidInput, RedikError
-from .kinematics import Kinematics
-from .limits import clamp, tangent_bounds
-from .robot import Robot
-from .step import Stack, stack_arguments, task_views
-from .tasks.base import Task
-from .weighting import WeightingLike
+from .. import _checks
+from ..errors import InvalidInput, RedikError
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
+from ..resolve import _kernel
+from ..resolve._kernel import COST, RESIDUAL_NORM
+from ..resolve.methods import Method, method_code
+from ..tasks.base import Task
+from .options import OptionKeywords, Options
+from .stack import Stack, stack_arguments, task_views
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 
 @dataclass(frozen=True)
@@ -56,7 +61,7 @@ class BatchResult:
     """(B,) the primary residual norm at the last iterate."""
     cost: np.ndarray
     """(B,) the secondary cost at the last iterate (zeros without one)."""
-    method: str
+    method: Method
     """The null-space method used."""
 
     def __len__(self) -> int:
@@ -69,16 +74,11 @@ def solve_batch(
     q0: ArrayLike | None = None,
     *,
     targets: Sequence[object] | None = None,
-    method: str = "best",
-    kp: float = 0.5,
-    ks: float | Sequence[float] = 0.25,
-    weighting: WeightingLike = None,
-    damping: float = 0.0,
+    options: Options | None = None,
     max_iter: int = 1000,
     tol: float = 1e-10,
-    rtol: float = methods.RTOL,
-    limits: bool = False,
     workers: int = 1,
+    **keywords: Unpack[OptionKeywords],
 ) -> BatchResult:
     """:func:`~redik.solve` for many seeds, or many targets, at once.
 
@@ -91,26 +91,24 @@ def solve_batch(
     :func:`~redik.solve`, and the results equal those of B separate calls.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
-    options: dict[str, Any] = dict(
-        method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
-    )
-    stack = Stack(tasks, **options)
+    stack = Stack(tasks, options, **keywords)
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
     tol = _checks.number(tol, "tol", positive=True)
     workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
     seeds, target_list = _problems(robot, q0, targets, tasks[0])
     if workers > 1 and seeds.shape[0] >= 2 * workers:
-        return _in_processes(tasks, seeds, target_list, options, max_iter, tol, workers)
+        return _in_processes(tasks, seeds, target_list, stack.options, max_iter, tol, workers)
     count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
     rows = int(stack.dims.sum())
     jacobians = np.empty((count, rows, nv))
     residuals = np.empty((count, rows))
     increments = np.empty((count, levels + 1, nv))
-    summary = np.empty((count, 4, levels))
+    summary = np.empty((count, _kernel.SUMMARY_ROWS, levels))
     step_lower = np.full((count, nv), -np.inf)
     step_upper = np.full((count, nv), np.inf)
     weighted = stack.weighting.kind != "identity"
+    limited = bool(stack.limits)
     matrices = np.empty((count, nv, nv) if weighted else (count, 0, 0))
     step_norms = np.zeros(count)
     q = seeds.copy()
@@ -143,32 +141,33 @@ def solve_batch(
                     task.write(kinematics, residual, jacobian)
                 if weighted:
                     matrix_b[:] = stack.weighting.at(kinematics)[0]
-                if limits:
-                    tangent_bounds(q_b, robot.lower, robot.upper, robot.limit_index, lower_b, upper_b)
-            methods.iteration_batch(
-                jacobians, residuals, stack.weights, stack.dims, stack.gains, methods.METHOD_CODES[method],
-                matrices, weighted, stack.damping, stack.rtol, limits, step_lower, step_upper,
+                if limited:
+                    lower_b[:], upper_b[:] = stack.bounds(kinematics)
+            _kernel.iteration_batch(
+                jacobians, residuals, stack.weights, stack.dims, stack.gains, method_code(stack.method),
+                matrices, weighted, stack.damping, stack.rtol, limited, step_lower, step_upper,
                 increments, summary, active, step_norms,
             )  # fmt: skip
             if not np.isfinite(step_norms[active]).all():
                 bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
                 raise stack.not_finite(q[bad])
             # The stopping rule of solve(), for the whole batch at once.
-            done = active & (summary[:, 0, 0] <= tol) & (step_norms <= tol)
+            done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
             converged |= done
             active &= ~done & (iterations < max_iter)
             indices = np.flatnonzero(active).tolist()
             for b in indices:
                 q_b, dq_b = problems[b][0], problems[b][1]
                 q_b[:] = pin.integrate(model, q_b, dq_b)
-                if limits:
-                    clamp(q_b, robot.lower, robot.upper)
+                stack.project(q_b)
             iterations[active] += 1
     finally:
         if target_list is not None:
             tasks[0].target = original_target  # type: ignore[attr-defined]
-    costs = summary[:, 1, 1] if levels > 1 else np.zeros(count)
-    return BatchResult(q, converged, iterations, summary[:, 0, 0].copy(), costs.copy(), method)
+    costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
+    return BatchResult(
+        q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
+    )
 
 
 def _problems(
@@ -211,7 +210,7 @@ def _in_processes(
     tasks: list[Task],
     seeds: np.ndarray,
     target_list: list[object] | None,
-    options: dict[str, Any],
+    options: Options,
     max_iter: int,
     tol: float,
     workers: int,
@@ -219,7 +218,7 @@ def _in_processes(
     chunks = np.array_split(np.arange(seeds.shape[0]), workers)
     payloads = [
         _dumps((tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
-                {**options, "max_iter": max_iter, "tol": tol}))
+                options, max_iter, tol))
         for chunk in chunks
     ]  # fmt: skip
     pool = _pool(workers)
@@ -261,8 +260,8 @@ def _rebuild_robot(state: dict[str, object]) -> Robot:
 
 
 def _solve_chunk(payload: bytes) -> BatchResult:
-    tasks, seeds, targets, options = pickle.loads(payload)
-    return solve_batch(tasks, seeds, targets=targets, workers=1, **options)
+    tasks, seeds, targets, options, max_iter, tol = pickle.loads(payload)
+    return solve_batch(tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol)
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}

@@ -5,17 +5,25 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from collections.abc import Sequence
-from typing import cast
+from typing import TYPE_CHECKING, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import _checks, limits, methods
-from .errors import InvalidInput, NumericalError
-from .kinematics import Kinematics
-from .robot import Robot
-from .tasks.base import Task
-from .weighting import Weighting, WeightingLike
+from .. import _checks
+from ..errors import InvalidInput, NumericalError
+from ..limits import Limit, PositionLimit
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
+from ..model.weighting import Weighting
+from ..resolve import _kernel
+from ..resolve._kernel import NULLITY, RANK
+from ..resolve.methods import method_code
+from ..tasks.base import Task
+from .options import OptionKeywords, Options
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 # What Weighting.at returns for A = I, without the call.
 _UNWEIGHTED = (np.zeros((0, 0)), False)
@@ -57,12 +65,12 @@ class Step:
     @property
     def redundancy(self) -> int:
         """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
-        return int(self._summary[3, 0])
+        return int(self._summary[NULLITY, 0])
 
     @property
     def ranks(self) -> tuple[int, ...]:
         """Numerical rank of each level's Jacobian in the null space of the levels above."""
-        return tuple(int(rank) for rank in self._summary[2])
+        return tuple(int(rank) for rank in self._summary[RANK])
 
     def __repr__(self) -> str:
         return f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks})"
@@ -110,27 +118,21 @@ def stack_arguments(
 class Stack:
     """A validated priority stack, built once and stepped at many configurations.
 
-    ``Stack([P, S], method="best")`` checks its arguments once; :meth:`step`
-    then costs one kinematics pass, one task evaluation each and one compiled
-    call, with every buffer allocated here. Use it in control loops;
-    :func:`step` and :func:`~redik.solve` build one per call.
+    ``Stack([P, S], method="best")`` (or ``Stack([P, S], options)``) checks
+    its arguments once; :meth:`step` then costs one kinematics pass, one task
+    evaluation each and one compiled call, with every buffer allocated here.
+    Use it in control loops; :func:`step` and :func:`~redik.solve` build one
+    per call. The options are those of :class:`~redik.Options`.
 
-    With ``limits=True`` every step is saturated at the joint position limits
-    (:func:`redik.methods.saturate`), so that ``q (+) dq`` stays within
-    ``robot.lower`` and ``robot.upper`` whenever q does.
+    With limits (``limits=True`` for the position limits, or a list of
+    :mod:`redik.limits` objects), every step is saturated at the box of
+    increments that all of them allow (:func:`redik.resolve.saturation.saturate`),
+    so that with position limits ``q (+) dq`` stays within ``robot.lower``
+    and ``robot.upper`` whenever q does.
     """
 
     def __init__(
-        self,
-        tasks: Sequence[Task],
-        *,
-        method: str = "best",
-        kp: float = 1.0,
-        ks: float | Sequence[float] = 1.0,
-        weighting: WeightingLike = None,
-        damping: float = 0.0,
-        rtol: float = methods.RTOL,
-        limits: bool = False,
+        self, tasks: Sequence[Task], options: Options | None = None, **keywords: Unpack[OptionKeywords]
     ) -> None:
         if not isinstance(tasks, Sequence) or isinstance(tasks, str):
             raise InvalidInput(f"a Stack needs a list of redik Tasks, primary first; got {tasks!r}")
@@ -141,24 +143,27 @@ class Stack:
         for task in self.tasks[1:]:
             if task.robot is not self.robot:
                 raise InvalidInput("all tasks must belong to the same Robot object")
-        self._code = _checks.method(method)
-        self.method = method
+        self.options = Options.build(options, keywords)
+        self.method = self.options.method
+        self._code = method_code(self.method)
         lower_levels = len(self.tasks) - 1
-        if np.ndim(ks) == 0:
-            secondary_gains = [_checks.number(ks, "ks", minimum=0.0)] * lower_levels
+        ks = self.options.ks
+        if isinstance(ks, Sequence):
+            if len(ks) != lower_levels:
+                raise InvalidInput(
+                    f"ks must be one gain or a vector of shape ({lower_levels},), one per lower level; "
+                    f"got {len(ks)} gains"
+                )
+            secondary_gains = list(ks)
         else:
-            secondary_gains = list(_checks.vector(ks, lower_levels, "ks"))
-            if min(secondary_gains, default=0.0) < 0.0:
-                raise InvalidInput(f"ks must be >= 0, got {secondary_gains}")
-        self.gains = np.array([_checks.number(kp, "kp", minimum=0.0), *secondary_gains])
-        self.weighting = Weighting(weighting, self.robot)
+            secondary_gains = [float(ks)] * lower_levels
+        self.gains = np.array([float(self.options.kp), *secondary_gains])
+        self.weighting = Weighting(self.options.weighting, self.robot)
         self._weighted = self.weighting.kind != "identity"
-        self.damping = _checks.number(damping, "damping", minimum=0.0)
-        self.rtol = _checks.number(rtol, "rtol", positive=True)
-        if not isinstance(limits, bool):
-            raise InvalidInput(f"limits must be True or False, got {limits!r}")
-        self.limits = limits
-        # Bounds on dq: recomputed at every q with limits, infinite without.
+        self.damping = float(self.options.damping)
+        self.rtol = float(self.options.rtol)
+        self.limits = _robot_limits(self.options.limits, self.robot)
+        # Bounds on dq: narrowed by every limit at each q; infinite without limits.
         self._step_lower = np.full(self.robot.nv, -np.inf)
         self._step_upper = np.full(self.robot.nv, np.inf)
         self.dims = np.array([task.dim for task in self.tasks], dtype=np.int64)
@@ -167,17 +172,30 @@ class Stack:
         self._jacobians = np.empty((rows, self.robot.nv))
         self._residuals = np.empty(rows)
         self._increments = np.empty((len(self.tasks) + 1, self.robot.nv))
-        self._summary = np.empty((4, len(self.tasks)))
+        self._summary = np.empty((_kernel.SUMMARY_ROWS, len(self.tasks)))
         self.step_norm = math.nan
         self._views = task_views(self.tasks, self._jacobians, self._residuals)
 
-    def iterate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(
+        self, kinematics: Kinematics, previous: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The box ``lower <= dq <= upper`` (nv,) that every limit allows at this configuration."""
+        lower, upper = self._step_lower, self._step_upper
+        lower.fill(-np.inf)
+        upper.fill(np.inf)
+        for limit in self.limits:
+            limit.bound(kinematics, lower, upper, previous)
+        return lower, upper
+
+    def iterate(self, q: np.ndarray, previous: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Evaluate every task at a validated q and resolve.
 
         Returns views of this stack's buffers, overwritten by the next call:
         ``increments`` (k + 1, nv), the total then each level, and ``summary``
-        (4, k), each level's residual norm, cost, rank and remaining nullity.
-        ``step_norm`` then holds the norm of the total increment.
+        (4, k), each level's residual norm, cost, rank and remaining nullity
+        (rows named in :mod:`redik.resolve._kernel`). ``step_norm`` then holds
+        the norm of the total increment. ``previous`` (nv,), the increment of
+        the step before, is what rate limits read.
         """
         robot = self.robot
         kinematics = Kinematics(robot, q)
@@ -185,17 +203,20 @@ class Stack:
             task.write(kinematics, residual, jacobian)
         matrix, weighted = self.weighting.at(kinematics) if self._weighted else _UNWEIGHTED
         if self.limits:
-            limits.tangent_bounds(
-                q, robot.lower, robot.upper, robot.limit_index, self._step_lower, self._step_upper
-            )
-        self.step_norm = methods.iteration(
+            self.bounds(kinematics, previous)
+        self.step_norm = _kernel.iteration(
             self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
-            matrix, weighted, self.damping, self.rtol, self.limits, self._step_lower, self._step_upper,
-            self._increments, self._summary,
+            matrix, weighted, self.damping, self.rtol, bool(self.limits), self._step_lower,
+            self._step_upper, self._increments, self._summary,
         )  # fmt: skip
         if not math.isfinite(self.step_norm):
             raise self.not_finite(q)
         return self._increments, self._summary
+
+    def project(self, q: np.ndarray) -> None:
+        """Bring a configuration reached by a step back within every limit, in place (rounding only)."""
+        for limit in self.limits:
+            limit.project(q)
 
     def not_finite(self, q: np.ndarray) -> NumericalError:
         """The error for a step that came out NaN or infinite at q."""
@@ -204,66 +225,82 @@ class Stack:
             "Jacobians hold NaN or inf, or the weighting is not positive definite there"
         )
 
-    def step(self, q: ArrayLike) -> Step:
-        """The :class:`Step` at configuration q."""
+    def step(self, q: ArrayLike, previous: ArrayLike | None = None) -> Step:
+        """The :class:`Step` at configuration q; ``previous`` (nv,) is the last increment, for rate limits."""
         # q is only read during the call: validating it is enough, no copy needed.
-        increments, summary = self.iterate(self.robot.configuration(q, copy=False))
+        configuration = self.robot.configuration(q, copy=False)
+        last = None if previous is None else _checks.vector(previous, self.robot.nv, "previous")
+        increments, summary = self.iterate(configuration, last)
         return Step(increments.copy(), summary.copy())
 
 
+def _robot_limits(limits: bool | Sequence[Limit], robot: Robot) -> tuple[Limit, ...]:
+    if limits is True:
+        return (PositionLimit(robot),)
+    if limits is False:
+        return ()
+    for position, limit in enumerate(limits):
+        if limit.robot is not robot:
+            raise InvalidInput(f"limits[{position}] belongs to another Robot object than the tasks")
+    return tuple(limits)
+
+
 _CACHE_SIZE = 32
-_stacks: OrderedDict[tuple[object, ...], Stack] = OrderedDict()
 
 
-def cached_stack(
-    tasks: Sequence[Task],
-    method: str,
-    kp: float,
-    ks: float | Sequence[float],
-    weighting: WeightingLike,
-    damping: float,
-    rtol: float,
-    limits: bool,
-) -> Stack:
+def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: OptionKeywords) -> Stack:
     """A :class:`Stack` of these tasks and options, reused by later calls with the same.
 
     :func:`step` is often called in a loop with the same tasks; building the
     Stack (validation and buffers) costs more than the step itself. Stacks
-    are keyed by the identity of the tasks and by the options, and never go
-    stale: tasks are read at every step (targets included) and their weights
-    are read-only. Unhashable options (a weighting array, say) get a new
-    Stack. The 32 most recently built stacks are kept. Like the robot's
-    Pinocchio data, a Stack is not meant to be shared between threads.
+    are kept by the robot of the tasks (so they go with it), keyed by the
+    identity of the tasks and of ``options`` and by the keyword arguments
+    with their types (so that ``kp=True`` never finds the Stack of ``kp=1``).
+    They never go stale: tasks are read at every step (targets included) and
+    their weights are read-only. Unhashable options (a weighting array, say)
+    get a new Stack. The 32 most recently built stacks of a robot are kept.
     """
-    key = (*tasks, method, kp, ks, weighting, damping, rtol, limits)
+    key = (*tasks, options, *((name, type(value), value) for name, value in keywords.items()))
+    cache: OrderedDict[tuple[object, ...], Stack] = tasks[0].robot.solver_cache
     try:
-        stack = _stacks.get(key)
+        stack = cache.get(key)
         hashable = True
     except TypeError:
         stack, hashable = None, False
     if stack is None:
-        stack = Stack(
-            tasks, method=method, kp=kp, ks=ks, weighting=weighting, damping=damping, rtol=rtol, limits=limits
-        )
+        stack = Stack(tasks, options, **keywords)
         if hashable:
-            _stacks[key] = stack
-            if len(_stacks) > _CACHE_SIZE:
-                _stacks.popitem(last=False)
+            cache[key] = stack
+            if len(cache) > _CACHE_SIZE:
+                cache.popitem(last=False)
     return stack
 
 
+@overload
+def step(
+    primary: Task,
+    secondary: Task | None = None,
+    q: ArrayLike | None = None,
+    *,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
+) -> Step: ...
+@overload
+def step(
+    primary: Sequence[Task],
+    secondary: ArrayLike,
+    /,
+    *,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
+) -> Step: ...
 def step(
     primary: Task | Sequence[Task],
     secondary: Task | ArrayLike | None = None,
     q: ArrayLike | None = None,
     *,
-    method: str = "best",
-    kp: float = 1.0,
-    ks: float | Sequence[float] = 1.0,
-    weighting: WeightingLike = None,
-    damping: float = 0.0,
-    rtol: float = methods.RTOL,
-    limits: bool = False,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
 ) -> Step:
     """One joint increment that meets the primary and serves the secondary.
 
@@ -273,15 +310,10 @@ def step(
         primary: the primary task, or the whole stack highest first.
         secondary: the secondary task (``None`` for none).
         q: the configuration (nq,).
-        method: ``"best"`` (best projection, eqs. (25)/(29)), ``"gradient"``
-            (gradient projection, eq. (28)) or ``"priority"`` (eq. (16)).
-        kp: primary gain, dp = -kp r_P.
-        ks: secondary gain (or one per lower level), ds = -ks W s.
-        weighting: ``None`` (A = I), ``"inertia"`` (A = M(q)) or an SPD array.
-        damping: lambda of the damped least-squares pseudoinverses.
-        rtol: relative rank tolerance of every decomposition.
-        limits: saturate the step at the joint position limits (see :class:`Stack`).
+        options: a :class:`~redik.Options`; the keyword arguments (``method``,
+            ``kp``, ``ks``, ``weighting``, ``damping``, ``rtol``, ``limits``)
+            build one, or change the given one.
+        **keywords: fields of :class:`~redik.Options`.
     """
     tasks, q = stack_arguments(primary, secondary, q)
-    stack = cached_stack(tasks, method, kp, ks, weighting, damping, rtol, limits)
-    return stack.step(q)
+    return cached_stack(tasks, options, keywords).step(q)

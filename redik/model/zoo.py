@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import InvalidInput, closest
+from ..errors import InvalidInput, closest
 from .robot import Robot, load
 
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from .errors import RedikError
+from ..errors import RedikError
 
 if TYPE_CHECKING:
     from .robot import Robot
