@@ -1,0 +1,163 @@
+"""The import graph draws the data flow: no import goes back up, and no module imports itself in a cycle.
+
+The layers, bottom to top (see the README's layout):
+errors and input checks -> model | resolve -> tasks | limits -> solvers -> ellipsoid -> the
+``redik`` facade -> viewer -> experiments | benchmarks -> cli. A module may import its own
+package and any lower layer; two packages of one layer never import each other (the model and
+the pure linear algebra of ``resolve`` know nothing of each other). Imports under
+``if TYPE_CHECKING:`` are annotations only and are not edges.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+import redik
+
+PACKAGE = Path(redik.__file__).resolve().parent
+
+LAYERS: dict[str, int] = {
+    "redik.errors": 0,
+    "redik._checks": 1,
+    "redik._native": 1,
+    "redik.model": 2,
+    "redik.resolve": 2,
+    "redik.tasks": 3,
+    "redik.limits": 3,
+    "redik.solvers": 4,
+    "redik.ellipsoid": 5,
+    "redik": 6,
+    "redik.viewer": 7,
+    "redik.experiments": 8,
+    "redik.benchmarks": 8,
+    "redik.cli": 9,
+    "redik.__main__": 10,
+}
+
+# The facade's lazy attribute: ``redik.Viewer`` imports the viewer on first use, never at import time.
+LAZY_EXPORTS = {("redik", "redik.viewer")}
+
+
+def module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {module_name(path): path for path in sorted(PACKAGE.rglob("*.py"))}
+
+
+def owner(module: str) -> str:
+    """The entry of LAYERS that a module belongs to: its longest prefix there."""
+    candidates = [name for name in LAYERS if module == name or module.startswith(name + ".")]
+    assert candidates, f"{module} belongs to no layer: add it to LAYERS"
+    return max(candidates, key=len)
+
+
+def _is_type_checking(node: ast.If) -> bool:
+    test = node.test
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
+
+
+def _resolve(importer: str, is_package: bool, node: ast.ImportFrom) -> list[str]:
+    if node.level == 0:
+        base = node.module or ""
+    else:
+        parts = importer.split(".")
+        anchor = parts if is_package else parts[:-1]
+        anchor = anchor[: len(anchor) - (node.level - 1)]
+        base = ".".join(anchor + ([node.module] if node.module else []))
+    if not base.startswith("redik"):
+        return []
+    # ``from pkg import name`` imports the submodule pkg.name when there is one.
+    targets = [f"{base}.{alias.name}" for alias in node.names if f"{base}.{alias.name}" in MODULES]
+    return targets or [base]
+
+
+def imports(module: str) -> set[str]:
+    """The redik modules that ``module`` imports at run time, anywhere in its body."""
+    path = MODULES[module]
+    tree = ast.parse(path.read_text(), filename=str(path))
+    found: set[str] = set()
+
+    def visit(node: ast.AST) -> None:
+        if isinstance(node, ast.If) and _is_type_checking(node):
+            for child in node.orelse:
+                visit(child)
+            return
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names if alias.name.split(".")[0] == "redik")
+        elif isinstance(node, ast.ImportFrom):
+            found.update(_resolve(module, path.name == "__init__.py", node))
+        for child in ast.iter_child_nodes(node):
+            visit(child)
+
+    visit(tree)
+    found.discard(module)
+    return found
+
+
+GRAPH = {module: imports(module) for module in MODULES}
+
+
+def test_every_module_has_a_layer_and_the_layers_exist() -> None:
+    for module in MODULES:
+        owner(module)
+    assert {"redik.model.robot", "redik.resolve.methods", "redik.solvers.stack"} <= set(MODULES)
+
+
+@pytest.mark.parametrize("module", sorted(MODULES))
+def test_no_import_goes_up_or_across(module: str) -> None:
+    home = owner(module)
+    for target in sorted(GRAPH[module]):
+        there = owner(target)
+        if there == home or (home, there) in LAZY_EXPORTS:
+            continue
+        assert LAYERS[there] < LAYERS[home], (
+            f"{module} (layer {LAYERS[home]}, {home}) imports {target} (layer {LAYERS[there]}, {there})"
+        )
+
+
+def test_the_import_graph_has_no_cycle() -> None:
+    done: set[str] = set()
+    path: list[str] = []
+
+    def walk(module: str) -> None:
+        if module in path:
+            cycle = [*path[path.index(module) :], module]
+            pytest.fail("import cycle: " + " -> ".join(cycle))
+        if module in done:
+            return
+        path.append(module)
+        for target in sorted(GRAPH[module]):
+            if target in MODULES:
+                walk(target)
+        path.pop()
+        done.add(module)
+
+    for module in sorted(MODULES):
+        walk(module)
+
+
+def test_the_linear_algebra_knows_nothing_of_pinocchio() -> None:
+    for module, path in MODULES.items():
+        if owner(module) == "redik.resolve":
+            tree = ast.parse(path.read_text())
+            names = set()
+            for node in ast.walk(tree):
+                if isinstance(node, ast.Import):
+                    names.update(alias.name.split(".")[0] for alias in node.names)
+                elif isinstance(node, ast.ImportFrom):
+                    names.add((node.module or "").split(".")[0])
+            assert "pinocchio" not in names, f"{module} imports pinocchio"
+
+
+def test_the_checker_sees_an_upward_edge() -> None:
+    """The graph is real: the known downward edges are there, so an upward one would be too."""
+    assert "redik.model.kinematics" in GRAPH["redik.tasks.base"]
+    assert "redik.resolve._kernel" in GRAPH["redik.solvers.stack"]
+    assert any(target.startswith("redik.solvers") for target in GRAPH["redik"])
