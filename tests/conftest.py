@@ -45,6 +45,25 @@ def so100() -> redik.Robot:
     return redik.load("so100", tip="gripper", base="base")
 
 
+@pytest.fixture(scope="session")
+def talos() -> redik.Robot:
+    """The full humanoid on its free-flyer (nq 39, nv 38)."""
+    return redik.load("talos")
+
+
+@pytest.fixture(scope="session")
+def anymal_kinova() -> redik.Robot:
+    """A quadruped with a 6-joint arm on its back, on its free-flyer."""
+    return redik.load("anymal_kinova")
+
+
+# Frames of the floating-base robots that the whole-body tests hold, reach with and compare.
+WHOLE_BODY_FRAMES = {
+    "talos": ("left_sole_link", "right_sole_link", "gripper_right_base_link", "gripper_left_base_link"),
+    "anymal_kinova": ("LF_FOOT", "RH_FOOT", "j2s6s200_end_effector", "base"),
+}
+
+
 def finite_difference(function, robot: redik.Robot, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
     """Central differences of ``function`` along each tangent direction, on the manifold."""
     columns = []

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import PAPER_FORCE, PAPER_TARGET, finite_difference
+from conftest import PAPER_FORCE, PAPER_TARGET, WHOLE_BODY_FRAMES, finite_difference
 
 import redik
 
@@ -27,7 +27,11 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
             redik.PostureTask(robot, robot.random_configuration(rng)),
             redik.PoseTask(robot, "ee", robot.frame_placement(robot.random_configuration(rng), "ee")),
             redik.JointLimitTask(robot),
+            redik.ComTask(robot, [0.5, 0.2, 0.0]),
+            redik.RelativePoseTask(robot, "link2", "ee", _near(robot, rng, "link2", "ee")),
         ]
+    if robot.name in WHOLE_BODY_FRAMES:
+        return _whole_body_tasks(robot, rng)
     near = robot.random_configuration(rng)
     # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
     target = robot.frame_placement(near, tip) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
@@ -46,10 +50,41 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
         redik.ManipulabilityTask(robot, tip),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
         redik.ManipulabilityTask(robot, tip, rows="angular", weight=3.0),
+        redik.ComTask(robot, rng.standard_normal(3)),
+        redik.ComTask(robot, rng.standard_normal(2), axes="yx", weight=[0.5, 4.0]),
+        redik.RelativePoseTask(robot, elbow, tip, _near(robot, rng, elbow, tip)),
     ]
 
 
-@pytest.mark.parametrize("robot_name", ["planar", "panda", "ur5", "kinova", "so100"])
+def _near(robot: redik.Robot, rng: np.random.Generator, frame_a: str, frame_b: str) -> pin.SE3:
+    """A placement of frame_b in frame_a near one it takes, away from a rotation error of pi."""
+    kinematics = robot.kinematics(robot.random_configuration(rng))
+    a, b = (kinematics.placement(robot.frame_id(frame)) for frame in (frame_a, frame_b))
+    return a.actInv(b) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
+
+
+def _whole_body_tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
+    """The tasks of a floating-base robot: contacts, centre of mass, relative frames, torques."""
+    foot, other_foot, hand, other = WHOLE_BODY_FRAMES[robot.name]
+    q = robot.random_configuration(rng)
+    return [
+        redik.ComTask(robot, rng.standard_normal(3)),
+        redik.ComTask(robot, rng.standard_normal(2), axes="xy"),
+        redik.ContactTask(robot, [foot, other_foot], q),
+        redik.PoseTask(
+            robot, hand, robot.frame_placement(q, hand) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
+        ),
+        redik.RelativePoseTask(robot, other, hand, _near(robot, rng, other, hand)),
+        redik.RelativePoseTask(robot, foot, hand, _near(robot, rng, foot, hand)),
+        redik.StaticTorqueTask(robot, hand, rng.standard_normal(6)),
+        redik.GravityTorqueTask(robot),
+        redik.PostureTask(robot, robot.random_configuration(rng)),
+    ]
+
+
+@pytest.mark.parametrize(
+    "robot_name", ["planar", "panda", "ur5", "kinova", "so100", "talos", "anymal_kinova"]
+)
 def test_task_jacobians_match_finite_differences(robot_name: str, request: pytest.FixtureRequest) -> None:
     robot = request.getfixturevalue(robot_name)
     rng = np.random.default_rng(7)
@@ -104,3 +139,43 @@ def test_manipulability_is_the_product_of_singular_values_and_its_gradient_is_fi
     singular = np.zeros(7)
     assert task.manipulability(panda.kinematics(singular)) < 1e-12
     assert np.all(np.isfinite(task.jacobian(singular)))
+
+
+def _moved(target: np.ndarray | pin.SE3, velocity: np.ndarray, time: float) -> np.ndarray | pin.SE3:
+    """The target after ``time`` at constant ``velocity``: (dp/dt, w) in world axes for a placement."""
+    if isinstance(target, pin.SE3):
+        return pin.SE3(
+            pin.exp3(velocity[3:] * time) @ target.rotation, target.translation + velocity[:3] * time
+        )
+    return target + velocity * time
+
+
+@pytest.mark.parametrize("robot_name", ["planar", "panda", "talos", "anymal_kinova"])
+def test_residual_rates_match_finite_differences_in_time(
+    robot_name: str, request: pytest.FixtureRequest
+) -> None:
+    """dr/dt at fixed q when the target moves: what the tracking controller feeds forward."""
+    robot = request.getfixturevalue(robot_name)
+    rng = np.random.default_rng(11)
+    step = 1e-6
+    checked = set()
+    for task in _tasks(robot, rng):
+        if not hasattr(task, "target"):
+            with pytest.raises(redik.InvalidInput, match="no target"):
+                task.residual_rate(robot.kinematics(robot.neutral()), np.zeros(6))
+            continue
+        q = robot.random_configuration(rng)
+        kinematics = robot.kinematics(q)
+        start = task.target
+        velocity = rng.standard_normal(6 if isinstance(start, pin.SE3) else task.dim)
+        analytic = task.residual_rate(kinematics, velocity)
+        residuals = []
+        for time in (step, -step):
+            task.target = _moved(start, velocity, time)
+            residuals.append(task.residual(q))
+        task.target = start
+        numeric = (residuals[0] - residuals[1]) / (2.0 * step)
+        np.testing.assert_allclose(analytic, numeric, atol=1e-6, err_msg=repr(task))
+        assert np.abs(numeric).max() > 1e-3  # the target's motion does move the residual
+        checked.add(type(task).__name__)
+    assert {"PoseTask", "ComTask", "RelativePoseTask"} <= checked

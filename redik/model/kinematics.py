@@ -2,8 +2,8 @@
 
 A :class:`Kinematics` runs Pinocchio's forward kinematics and joint Jacobians
 when it is created, and everything else (frame placements, frame Jacobians,
-kinematic Hessians, gravity, inertia) the first time a task asks for it.
-Tasks read from it; they never call Pinocchio's passes themselves, so two
+kinematic Hessians, gravity, inertia, the centre of mass) the first time a
+task asks for it. Tasks read from it; they never call Pinocchio's passes themselves, so two
 tasks on one configuration cost one kinematics pass.
 """
 
@@ -112,6 +112,30 @@ class Kinematics:
             jacobian = pin.computeGeneralizedGravityDerivatives(robot.model, robot.dynamics_data, self.q)
             self._dynamics["gravity_jacobian"] = jacobian
         return jacobian
+
+    def com(self) -> np.ndarray:
+        """World position of the centre of mass of the whole robot, shape (3,)."""
+        com = self._dynamics.get("com")
+        if com is None:
+            self._centre_of_mass()
+            com = self._dynamics["com"]
+        return com
+
+    def com_jacobian(self) -> np.ndarray:
+        """D com / d q in the tangent space, shape (3, nv), with world axes."""
+        jacobian = self._dynamics.get("com_jacobian")
+        if jacobian is None:
+            self._centre_of_mass()
+            jacobian = self._dynamics["com_jacobian"]
+        return jacobian
+
+    def _centre_of_mass(self) -> None:
+        # One Pinocchio pass gives both; it runs on the dynamics data, like gravity,
+        # so that it never touches the joint Jacobians the tasks read from ``data``.
+        robot = self.robot
+        data = robot.dynamics_data
+        self._dynamics["com_jacobian"] = pin.jacobianCenterOfMass(robot.model, data, self.q, False)
+        self._dynamics["com"] = np.array(data.com[0])
 
     def mass_matrix(self) -> np.ndarray:
         """Joint-space inertia M(q) from the CRBA, symmetric (nv, nv)."""

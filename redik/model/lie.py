@@ -237,3 +237,78 @@ def pose_error(
             for k in range(3 if i >= 3 else 0, 6):
                 acc += rotated[i, k] * jacobian_world[k, j]
             jacobian[i, j] = acc
+
+
+@nb.njit(cache=True)
+def pose_residual_rate(
+    target_inverse: np.ndarray, placement: np.ndarray, velocity: np.ndarray, rate: np.ndarray
+) -> None:
+    r"""How fast ``log6(T^{-1} M)`` changes (6,) when the target T moves and M stays, into ``rate``.
+
+    ``velocity`` (6,) is the target's ``(dp_T/dt, w_T)``, both in the axes of
+    the frame that T and M are expressed in. With ``E = T^{-1} M``, ``dE/dt =
+    E [xi]`` where ``xi`` is minus the target's motion seen from M, so
+
+    .. math:: \dot r = -J_{log6}(E) \begin{bmatrix} R_M^T (\dot p_T + w_T \times (p_M - p_T)) \\
+              R_M^T w_T \end{bmatrix}.
+    """
+    _, jlog = log6_and_jacobian(_mul4(target_inverse, placement))
+    # p_T = -R_T (R_T^T p_T), from the inverse's blocks.
+    seen = np.empty(6)
+    for i in range(3):
+        target_translation = -(
+            target_inverse[0, i] * target_inverse[0, 3]
+            + target_inverse[1, i] * target_inverse[1, 3]
+            + target_inverse[2, i] * target_inverse[2, 3]
+        )
+        seen[i] = placement[i, 3] - target_translation
+    w = velocity[3:]
+    point = np.empty(3)
+    point[0] = velocity[0] + w[1] * seen[2] - w[2] * seen[1]
+    point[1] = velocity[1] + w[2] * seen[0] - w[0] * seen[2]
+    point[2] = velocity[2] + w[0] * seen[1] - w[1] * seen[0]
+    for i in range(3):
+        seen[i] = placement[0, i] * point[0] + placement[1, i] * point[1] + placement[2, i] * point[2]
+        seen[3 + i] = placement[0, i] * w[0] + placement[1, i] * w[1] + placement[2, i] * w[2]
+    for i in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += jlog[i, k] * seen[k]
+        rate[i] = -acc
+
+
+@nb.njit(cache=True)
+def rigid_inverse(placement: np.ndarray, inverse: np.ndarray) -> bool:
+    """Write the inverse of a homogeneous transform (4, 4) into ``inverse``; whether it is a proper one.
+
+    Proper means finite, with a rotation block R such that ``R^T R = I``
+    (``np.allclose``'s default tolerances, atol 1e-9) and ``det R > 0``.
+    """
+    for i in range(4):
+        for j in range(4):
+            if not math.isfinite(placement[i, j]):
+                return False
+    for i in range(3):
+        for j in range(3):
+            dot = placement[0, i] * placement[0, j] + placement[1, i] * placement[1, j]
+            dot += placement[2, i] * placement[2, j]
+            expected = 1.0 if i == j else 0.0
+            if abs(dot - expected) > 1e-9 + 1e-5 * expected:
+                return False
+    r = placement
+    determinant = (
+        r[0, 0] * (r[1, 1] * r[2, 2] - r[1, 2] * r[2, 1])
+        - r[0, 1] * (r[1, 0] * r[2, 2] - r[1, 2] * r[2, 0])
+        + r[0, 2] * (r[1, 0] * r[2, 1] - r[1, 1] * r[2, 0])
+    )
+    if not determinant > 0.0:
+        return False
+    for i in range(3):
+        acc = 0.0
+        for j in range(3):
+            inverse[i, j] = placement[j, i]
+            acc -= placement[j, i] * placement[j, 3]
+        inverse[i, 3] = acc
+        inverse[3, i] = 0.0
+    inverse[3, 3] = 1.0
+    return True

@@ -1,20 +1,26 @@
 """Tasks: functions of the configuration with analytic Jacobians."""
 
 from .base import Task, TaskValue
+from .com import ComTask
+from .contact import ContactTask
 from .joint_limits import JointLimitTask
 from .manipulability import ManipulabilityTask
 from .pose import PoseTask
 from .position import PositionTask
 from .posture import PostureTask
+from .relative import RelativePoseTask
 from .torque import GravityTorqueTask, StaticTorqueTask
 
 __all__ = [
+    "ComTask",
+    "ContactTask",
     "GravityTorqueTask",
     "JointLimitTask",
     "ManipulabilityTask",
     "PoseTask",
     "PositionTask",
     "PostureTask",
+    "RelativePoseTask",
     "StaticTorqueTask",
     "Task",
     "TaskValue",

@@ -81,6 +81,19 @@ class Task(ABC):
         """The Jacobian d r / d q in the tangent space, shape (dim, nv)."""
         return self.evaluate(self.robot.kinematics(q)).jacobian
 
+    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
+        r"""How fast the residual changes, (dim,), when the target moves at ``velocity`` and q stays.
+
+        This is :math:`\partial r / \partial t`, what a tracking controller
+        feeds forward (:class:`~redik.Controller`): ``dp = -kp r - dt dr/dt``.
+        Only tasks with a target that a trajectory can move have one; the
+        ``velocity`` each expects is documented with its ``target``.
+
+        Raises:
+            InvalidInput: the task has no target to move.
+        """
+        raise InvalidInput(f"{type(self).__name__} has no target that a trajectory can move")
+
     def cost(self, q: ArrayLike) -> float:
         """The secondary cost c(q) = 1/2 r^T W r."""
         return self.cost_at(self.robot.kinematics(q))

@@ -8,15 +8,12 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from .. import _checks
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
-from ..model.lie import pose_error
+from ..model.lie import pose_error, pose_residual_rate, rigid_inverse
 from ..model.robot import Robot
 from .base import Task
-
-_IDENTITY = np.eye(3)
-# np.allclose(R^T R, I, atol=1e-9) written out: a fifth of its cost, and redik.ik builds a task per call.
-_ORTHONORMAL = 1e-9 + 1e-5 * _IDENTITY
 
 
 class PoseTask(Task):
@@ -42,18 +39,7 @@ class PoseTask(Task):
 
     @target.setter
     def target(self, value: pin.SE3) -> None:
-        if not isinstance(value, pin.SE3):
-            raise InvalidInput(f"target must be a pinocchio.SE3 placement, got {type(value).__name__}")
-        homogeneous = value.homogeneous
-        rotation = homogeneous[:3, :3]
-        if not (
-            math.isfinite(homogeneous.sum())
-            and bool((np.abs(rotation.T @ rotation - _IDENTITY) <= _ORTHONORMAL).all())
-            and _determinant(rotation) > 0.0
-        ):
-            raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
-        self._target = value.copy()
-        self._target_inverse = value.inverse().homogeneous
+        self._target, self._target_inverse = placement_target(value)
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
         """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local (compiled, :mod:`redik.lie`)."""
@@ -64,6 +50,24 @@ class PoseTask(Task):
             residual,
             jacobian,
         )
+
+    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
+        """How fast the residual changes (6,) when the target moves at ``velocity`` (6,).
+
+        ``velocity`` is ``(dp/dt, w)`` of the target, the velocity of its
+        origin and its angular velocity, both in world axes (what
+        :mod:`redik.trajectory` returns for poses). The residual lives in the
+        frame's axes, so the rate is the target's motion seen from the frame,
+        through ``Jlog6`` (:func:`redik.model.lie.pose_residual_rate`).
+        """
+        rate = np.empty(6)
+        pose_residual_rate(
+            self._target_inverse,
+            kinematics.placement(self.frame_id).homogeneous,
+            _checks.vector(velocity, 6, "velocity", copy=False),
+            rate,
+        )
+        return rate
 
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""
@@ -76,7 +80,11 @@ class PoseTask(Task):
         return f"PoseTask(frame={self.frame!r})"
 
 
-def _determinant(matrix: np.ndarray) -> float:
-    """Determinant of a 3x3 matrix, written out: a tenth of ``np.linalg.det``'s cost."""
-    (a, b, c), (d, e, f), (g, h, i) = matrix.tolist()
-    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+def placement_target(value: pin.SE3, name: str = "target") -> tuple[pin.SE3, np.ndarray]:
+    """A copy of a target placement and its inverse (4, 4), checked to be a finite proper SE3."""
+    if not isinstance(value, pin.SE3):
+        raise InvalidInput(f"{name} must be a pinocchio.SE3 placement, got {type(value).__name__}")
+    inverse = np.empty((4, 4))
+    if not rigid_inverse(value.homogeneous, inverse):
+        raise InvalidInput(f"{name} must be a finite SE3 with a proper rotation matrix")
+    return value.copy(), inverse

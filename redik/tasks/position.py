@@ -64,5 +64,9 @@ class PositionTask(Task):
         np.subtract(position[self._rows], self._target, out=residual)
         jacobian[:] = kinematics.jacobian(self.frame_id)[self._rows]
 
+    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
+        """``-velocity`` (dim,), the target's velocity along ``axes``: r = p - target falls as it moves."""
+        return -_checks.vector(velocity, self.dim, "velocity", copy=False)
+
     def __repr__(self) -> str:
         return f"PositionTask(frame={self.frame!r}, axes={self.axes!r}, target={self._target.tolist()})"
