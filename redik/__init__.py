@@ -9,6 +9,7 @@ projection, beside the gradient-projection and task-priority baselines.
 from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
+from . import trajectory
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
@@ -26,16 +27,19 @@ from .model import Kinematics, Robot, load, zoo
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
+    Controller,
     History,
     IKResult,
     Options,
     Result,
     Stack,
     Step,
+    TrackResult,
     ik,
     solve,
     solve_batch,
     step,
+    track,
 )
 from .tasks import (
     ComTask,
@@ -66,6 +70,7 @@ __all__ = [
     "ChainError",
     "ComTask",
     "ContactTask",
+    "Controller",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -94,6 +99,7 @@ __all__ = [
     "Step",
     "Task",
     "TaskValue",
+    "TrackResult",
     "URDFError",
     "VelocityLimit",
     "Viewer",
@@ -105,6 +111,8 @@ __all__ = [
     "solve",
     "solve_batch",
     "step",
+    "track",
+    "trajectory",
     "zoo",
 ]
 

@@ -44,6 +44,15 @@ def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.n
     return array
 
 
+def point(value: ArrayLike, name: str) -> np.ndarray:
+    """A finite float vector of any non-zero size."""
+    array = _as_float_array(value, name, "a finite vector")
+    if array.ndim != 1 or array.size == 0:
+        raise InvalidInput(f"{name} must be a finite vector, got shape {array.shape}")
+    finite(array, name)
+    return array
+
+
 def matrix(value: ArrayLike, shape: tuple[int, int], name: str) -> np.ndarray:
     """A finite float matrix of the given shape."""
     expected = f"a finite array of shape {shape}"

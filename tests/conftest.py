@@ -57,6 +57,14 @@ def anymal_kinova() -> redik.Robot:
     return redik.load("anymal_kinova")
 
 
+@pytest.fixture(scope="session")
+def half_sitting() -> np.ndarray:
+    """Talos standing on bent knees (example-robot-data's reference posture), shape (39,)."""
+    from example_robot_data.robots_loader import ROBOTS
+
+    return np.array(ROBOTS["talos"]().robot.q0)
+
+
 # Frames of the floating-base robots that the whole-body tests hold, reach with and compare.
 WHOLE_BODY_FRAMES = {
     "talos": ("left_sole_link", "right_sole_link", "gripper_right_base_link", "gripper_left_base_link"),

@@ -1,7 +1,7 @@
 """The import graph draws the data flow: no import goes back up, and no module imports itself in a cycle.
 
 The layers, bottom to top (see the README's layout):
-errors and input checks -> model | resolve -> tasks | limits -> solvers -> ellipsoid -> the
+errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers -> ellipsoid -> the
 ``redik`` facade -> viewer -> experiments | benchmarks -> cli. A module may import its own
 package and any lower layer; two packages of one layer never import each other (the model and
 the pure linear algebra of ``resolve`` know nothing of each other). Imports under
@@ -27,6 +27,7 @@ LAYERS: dict[str, int] = {
     "redik.resolve": 2,
     "redik.tasks": 3,
     "redik.limits": 3,
+    "redik.trajectory": 3,
     "redik.solvers": 4,
     "redik.ellipsoid": 5,
     "redik": 6,

@@ -303,3 +303,84 @@ def test_a_directory_is_not_a_urdf(tmp_path: Path) -> None:
     folder = tmp_path / "robot.urdf"
     folder.mkdir()
     _raises(redik.URDFError, lambda: redik.load(folder), "directory")
+
+
+# -- tracking ---------------------------------------------------------------
+
+
+def _tracking(panda: redik.Robot):
+    q = np.array([0.0, -0.4, 0.0, -2.2, 0.0, 1.8, 0.8])
+    hand = redik.PositionTask(panda, "panda_hand_tcp", panda.frame_placement(q, "panda_hand_tcp").translation)
+    torque = redik.StaticTorqueTask(panda, "panda_hand_tcp", [0.0, 0.0, -20.0])
+    return redik.Stack([hand, torque]), hand, torque, q
+
+
+@pytest.mark.parametrize(
+    ("sample", "needles"),
+    [
+        (lambda t: ([0.3, np.nan, 0.5], np.zeros(3)), ["PositionTask", "t=0.25", "target[1] is nan"]),
+        (
+            lambda t: ([0.3, 0.5], np.zeros(3)),
+            ["t=0.25", "target must be a finite vector of shape (3,)", "(2,)"],
+        ),
+        (lambda t: (pin.SE3.Identity(), np.zeros(6)), ["target must be a finite vector of shape (3,)"]),
+        (lambda t: ([0.3, 0.0, 0.5], [0.0, np.inf, 0.0]), ["t=0.25", "velocity[1] is inf"]),
+        (
+            lambda t: ([0.3, 0.0, 0.5], np.zeros(6)),
+            ["velocity must be a finite vector of shape (3,)", "(6,)"],
+        ),
+        (lambda t: [0.3, 0.0, 0.5], ["must return (target, velocity)"]),
+        (lambda t: None, ["must return (target, velocity)"]),
+    ],
+)
+def test_a_bad_trajectory_sample_is_named_with_its_time(
+    panda: redik.Robot, sample, needles: list[str]
+) -> None:
+    stack, _, _, q = _tracking(panda)
+    controller = redik.Controller(stack, 1e-3, sample)
+    _raises(redik.InvalidInput, lambda: controller.update(q, 0.25), *needles)
+
+
+def test_bad_periods_times_and_trajectories(panda: redik.Robot) -> None:
+    from redik.trajectory import Circle
+
+    stack, hand, torque, q = _tracking(panda)
+    circle = Circle(hand.target, 0.1, 1.0, duration=1.0)
+    for dt in (0.0, -1e-3, np.nan, "1"):
+        _raises(redik.InvalidInput, lambda dt=dt: redik.Controller(stack, dt, circle), "dt must be")
+        _raises(redik.InvalidInput, lambda dt=dt: redik.track(stack, circle, q, dt), "dt must be")
+    controller = redik.Controller(stack, 1e-3, circle)
+    _raises(
+        redik.InvalidInput,
+        lambda: controller.update(q, 1.5),
+        "t=1.5 is outside the span [0.0, 1.0] of this Circle",
+    )
+    _raises(redik.InvalidInput, lambda: controller.update(q, np.nan), "t must be finite")
+    _raises(
+        redik.InvalidInput,
+        lambda: redik.track(stack, circle, q, 1e-3, duration=1.0, start_time=0.5),
+        "updates from t=0.5 to t=1.499 leave the span [0.0, 1.0]",
+    )
+    _raises(
+        redik.InvalidInput,
+        lambda: redik.track(stack, circle, q, 0.1, duration=0.05),
+        "shorter than one period",
+    )
+    _raises(
+        redik.InvalidInput,
+        lambda: redik.Controller(stack, 1e-3, {torque: circle}),
+        "StaticTorqueTask",
+        "no target",
+    )
+    other = redik.PositionTask(panda, "panda_link4", [0.0, 0.0, 0.0])
+    _raises(
+        redik.InvalidInput, lambda: redik.Controller(stack, 1e-3, {other: circle}), "not a task of the stack"
+    )
+    _raises(
+        redik.InvalidInput,
+        lambda: redik.Controller(stack, 1e-3, [1.0, 2.0]),
+        "callable t -> (target, velocity)",
+    )
+    _raises(redik.InvalidInput, lambda: redik.Controller([hand, torque], 1e-3, circle), "needs a redik.Stack")
+    limited = redik.Stack([hand, torque], limits=[redik.VelocityLimit(panda, 0.01)])
+    _raises(redik.InvalidInput, lambda: redik.Controller(limited, 1e-3, circle), "dt=0.01", "dt=0.001")

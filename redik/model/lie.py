@@ -27,6 +27,9 @@ import math
 
 import numba as nb
 import numpy as np
+import pinocchio as pin
+
+from ..errors import InvalidInput
 
 # Below these angles the closed forms lose digits to cancellation: use series.
 _SERIES_BELOW = 0.5
@@ -312,3 +315,18 @@ def rigid_inverse(placement: np.ndarray, inverse: np.ndarray) -> bool:
         inverse[3, i] = 0.0
     inverse[3, 3] = 1.0
     return True
+
+
+def checked_placement(value: object, name: str = "target") -> tuple[pin.SE3, np.ndarray]:
+    """A copy of a placement and its inverse (4, 4), checked to be a finite proper SE3.
+
+    Raises:
+        InvalidInput: ``value`` is not a ``pinocchio.SE3``, or not a finite one
+            with a rotation matrix.
+    """
+    if not isinstance(value, pin.SE3):
+        raise InvalidInput(f"{name} must be a pinocchio.SE3 placement, got {type(value).__name__}")
+    inverse = np.empty((4, 4))
+    if not rigid_inverse(value.homogeneous, inverse):
+        raise InvalidInput(f"{name} must be a finite SE3 with a proper rotation matrix")
+    return value.copy(), inverse

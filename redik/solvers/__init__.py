@@ -1,21 +1,25 @@
-"""Solvers: one step, an iteration to convergence, many problems at once, and IK."""
+"""Solvers: one step, an iteration to convergence, many problems at once, IK, and tracking in time."""
 
 from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
 from .options import Options
 from .solve import History, Result, solve
 from .stack import Stack, Step, step
+from .track import Controller, TrackResult, track
 
 __all__ = [
     "BatchResult",
+    "Controller",
     "History",
     "IKResult",
     "Options",
     "Result",
     "Stack",
     "Step",
+    "TrackResult",
     "ik",
     "solve",
     "solve_batch",
     "step",
+    "track",
 ]

@@ -9,9 +9,8 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
-from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
-from ..model.lie import pose_error, pose_residual_rate, rigid_inverse
+from ..model.lie import checked_placement, pose_error, pose_residual_rate
 from ..model.robot import Robot
 from .base import Task
 
@@ -39,7 +38,7 @@ class PoseTask(Task):
 
     @target.setter
     def target(self, value: pin.SE3) -> None:
-        self._target, self._target_inverse = placement_target(value)
+        self._target, self._target_inverse = checked_placement(value)
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
         """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local (compiled, :mod:`redik.lie`)."""
@@ -78,13 +77,3 @@ class PoseTask(Task):
 
     def __repr__(self) -> str:
         return f"PoseTask(frame={self.frame!r})"
-
-
-def placement_target(value: pin.SE3, name: str = "target") -> tuple[pin.SE3, np.ndarray]:
-    """A copy of a target placement and its inverse (4, 4), checked to be a finite proper SE3."""
-    if not isinstance(value, pin.SE3):
-        raise InvalidInput(f"{name} must be a pinocchio.SE3 placement, got {type(value).__name__}")
-    inverse = np.empty((4, 4))
-    if not rigid_inverse(value.homogeneous, inverse):
-        raise InvalidInput(f"{name} must be a finite SE3 with a proper rotation matrix")
-    return value.copy(), inverse

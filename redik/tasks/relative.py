@@ -8,10 +8,9 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..model.kinematics import Kinematics
-from ..model.lie import pose_error, pose_residual_rate
+from ..model.lie import checked_placement, pose_error, pose_residual_rate
 from ..model.robot import Robot
 from .base import Task
-from .pose import placement_target
 
 
 class RelativePoseTask(Task):
@@ -52,7 +51,7 @@ class RelativePoseTask(Task):
 
     @target.setter
     def target(self, value: pin.SE3) -> None:
-        self._target, self._target_inverse = placement_target(value)
+        self._target, self._target_inverse = checked_placement(value)
 
     def relative_placement(self, kinematics: Kinematics) -> pin.SE3:
         """``X = M_a^{-1} M_b``, the placement of frame b in frame a."""

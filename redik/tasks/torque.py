@@ -65,15 +65,32 @@ class StaticTorqueTask(Task):
 
 
 class GravityTorqueTask(Task):
-    """``s(q) = g(q)``: the joint torques that hold the robot against gravity."""
+    """``s(q) = g(q)``: the joint torques that hold the robot against gravity.
+
+    On a floating base the six rows of the free-flyer are left out (``dim =
+    nv - 6``): they are the net weight and moment on the base, which the
+    contacts carry and no motor can change. What is left are the torques of
+    the joints with the base held still, the usual proxy of a standing
+    robot's effort.
+    """
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
-        super().__init__(robot, robot.nv, weight)
+        self._rows = actuated_rows(robot)
+        super().__init__(robot, len(self._rows), weight)
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """g(q) and d g / d q from Pinocchio's gravity derivatives."""
-        residual[:] = kinematics.gravity()
-        jacobian[:] = kinematics.gravity_jacobian()
+        """g(q) and d g / d q from Pinocchio's gravity derivatives, actuated rows."""
+        residual[:] = kinematics.gravity()[self._rows]
+        jacobian[:] = kinematics.gravity_jacobian()[self._rows]
+
+
+def actuated_rows(robot: Robot) -> np.ndarray:
+    """The tangent coordinates (nv,) that a motor drives: all but those of free-flyer joints."""
+    floating = np.zeros(robot.nv, dtype=np.bool_)
+    for joint in robot.model.joints[1:]:
+        if joint.shortname() == "JointModelFreeFlyer":
+            floating[joint.idx_v : joint.idx_v + joint.nv] = True
+    return np.flatnonzero(~floating)
 
 
 @nb.njit(cache=True)
