@@ -87,7 +87,7 @@ def test_pose_targets_and_priority_stacks(panda_problem) -> None:
     elbow = redik.PositionTask(robot, "panda_link4", [0.1, 0.2], axes="xy")
     posture = redik.PostureTask(robot, robot.neutral())
     batch = redik.solve_batch([primary, elbow, posture], seeds, targets=goals, max_iter=30)
-    assert batch.converged.sum() >= 0 and np.all(np.isfinite(batch.q))
+    assert np.all(np.isfinite(batch.q)) and len(batch) == len(seeds)
     for index in (0, 7):
         task = redik.PoseTask(robot, "panda_hand_tcp", goals[index])
         single = redik.solve([task, elbow, posture], seeds[index], max_iter=30)

@@ -14,7 +14,9 @@ from conftest import PAPER_FORCE, PAPER_TARGET, finite_difference
 
 import redik
 
-TOLERANCE = 1e-6  # central differences with h = 1e-6 are good to ~1e-9 here
+# The README's claim: every task Jacobian matches central differences (h = 1e-6) to 1e-8,
+# relative to the largest entry of the Jacobian (the worst measured is 9e-9, ManipulabilityTask).
+TOLERANCE = 1e-8
 
 
 def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
@@ -60,7 +62,7 @@ def test_task_jacobians_match_finite_differences(robot_name: str, request: pytes
             analytic = task.jacobian(q)
             numeric = finite_difference(task.residual, robot, q)
             assert analytic.shape == (task.dim, robot.nv)
-            error = float(np.abs(analytic - numeric).max()) / max(1.0, float(np.abs(numeric).max()))
+            error = float(np.abs(analytic - numeric).max()) / float(np.abs(numeric).max())
             worst = max(worst, error)
             assert error < TOLERANCE, f"{task!r} at q={q.tolist()}: relative error {error:.2e}"
     print(f"{robot_name}: worst relative finite-difference error {worst:.2e}")

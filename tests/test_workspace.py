@@ -128,8 +128,9 @@ def test_the_study_runs_on_any_executor_and_keeps_target_order(small_study: work
     runs = small_study.runs
     assert runs.indices.tolist() == list(range(6))
     assert runs.torque_norm.shape == (len(workspace.PAPER_GAINS), 6, 2)
+    # Each target's ground truth is where that target is: its minimiser reaches it.
     for index, target in enumerate(small_study.targets):
-        assert runs.minimum[index] == pytest.approx(ground_truth.torque_extremum(target).torque_norm)
+        np.testing.assert_allclose(ground_truth.joint_positions(runs.minimiser[index])[-1], target, atol=1e-9)
 
 
 def test_no_run_ends_below_the_ground_truth(small_study: workspace.WorkspaceStudy) -> None:
@@ -143,6 +144,7 @@ def test_no_run_ends_below_the_ground_truth(small_study: workspace.WorkspaceStud
 
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,
     reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.4 % of the starts of the full study; "
     "at 32.5 % of its targets the global minimum is an unstable fixed point of (a) and runs circle",
 )
