@@ -110,6 +110,17 @@ def self_motion(
         relative angle >= 0 first), and ``feasible`` (..., 2), where the pair
         reaches; q is NaN elsewhere.
     """
+    branches = [_branch(target, free_angles, pair, links, bend) for bend in (1.0, -1.0)]
+    return np.stack([q for q, _ in branches], axis=-2), np.stack([ok for _, ok in branches], axis=-1)
+
+
+def _branch(
+    target: ArrayLike, free_angles: ArrayLike, pair: int, links: ArrayLike, bend: ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
+    """One elbow branch of :func:`self_motion`: ``bend`` is +1 or -1, or an array of them.
+
+    Returns ``q`` (..., 4) and ``feasible`` (...).
+    """
     lengths = np.asarray(links, dtype=float)
     free_angles = np.asarray(free_angles, dtype=float)
     free = [link for link in range(4) if link not in (pair, pair + 1)]
@@ -121,17 +132,14 @@ def self_motion(
     cos_elbow = (np.sum(span**2, axis=-1) - first**2 - second**2) / (2.0 * first * second)
     # A hair of slack keeps the exact folds (cos = +-1 up to rounding) on the manifold.
     reachable = np.abs(cos_elbow) <= 1.0 + 1e-12
-    elbow = np.arccos(np.clip(np.where(reachable, cos_elbow, np.nan), -1.0, 1.0))
+    angle = np.asarray(bend) * np.arccos(np.clip(np.where(reachable, cos_elbow, np.nan), -1.0, 1.0))
     heading = np.arctan2(span[..., 1], span[..., 0])
-    branches = []
-    for bend in (elbow, -elbow):
-        directions = [np.empty(0)] * 4
-        directions[free[0]], directions[free[1]] = free_angles[..., 0], free_angles[..., 1]
-        directions[pair] = heading - np.arctan2(second * np.sin(bend), first + second * np.cos(bend))
-        directions[pair + 1] = directions[pair] + bend
-        absolute = np.stack(directions, axis=-1)
-        branches.append(np.concatenate([absolute[..., :1], np.diff(absolute, axis=-1)], axis=-1))
-    return np.stack(branches, axis=-2), np.stack([reachable, reachable], axis=-1)
+    directions = [np.empty(0)] * 4
+    directions[free[0]], directions[free[1]] = free_angles[..., 0], free_angles[..., 1]
+    directions[pair] = heading - np.arctan2(second * np.sin(angle), first + second * np.cos(angle))
+    directions[pair + 1] = directions[pair] + angle
+    absolute = np.stack(directions, axis=-1)
+    return np.concatenate([absolute[..., :1], np.diff(absolute, axis=-1)], axis=-1), reachable
 
 
 def reach(links: ArrayLike = PAPER_LINKS) -> tuple[float, float]:
@@ -167,7 +175,97 @@ def torque_extremum(
     Raises:
         InvalidInput: the target is outside the reachable annulus.
     """
-    target = np.asarray(target, dtype=float)
+    return torque_extrema(np.asarray(target, dtype=float)[None], force, links, maximum=maximum, grid=grid, candidates=candidates)[0]
+
+
+def torque_extrema(
+    targets: ArrayLike,
+    force: ArrayLike = (0.0, 1.0),
+    links: ArrayLike = PAPER_LINKS,
+    *,
+    maximum: bool = False,
+    grid: int = 256,
+    candidates: int = 6,
+) -> list[Extremum]:
+    """:func:`torque_extremum` of several targets (T, 2), with their refinements run together.
+
+    Each target gets exactly the result it gets alone: every refinement step is
+    elementwise, a target stops changing charts when its own candidates stop
+    improving, and batching only shares the cost of each numpy call between
+    targets.
+    """
+    points = [_checked_target(target, links) for target in np.asarray(targets, dtype=float)]
+    sign = -1.0 if maximum else 1.0
+
+    def objective(
+        pair: int, free_angles: np.ndarray, where: np.ndarray, bend: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """sign |tau| (inf where the pair does not reach) and q: both branches, or the ``bend`` one."""
+        if bend is None:
+            q, feasible = self_motion(where, free_angles, pair, links)
+        else:
+            q, feasible = _branch(where, free_angles, pair, links, bend)
+        value = sign * np.linalg.norm(static_torques(q, force, links), axis=-1)
+        return np.where(feasible, value, np.inf), q
+
+    # A grid over the directions of links 1 and 2 (the chart that closes links 3, 4).
+    spacing = 2.0 * np.pi / grid
+    axis = -np.pi + spacing * np.arange(grid)
+    mesh = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1)
+    seeds, owners = [], []
+    for index, target in enumerate(points):
+        values, configurations = objective(2, mesh, target)  # (grid, grid, 2), (grid, grid, 2, 4)
+        # Local extrema of the grid, neighbours taken around the torus.
+        neighbours = [np.roll(values, (di, dj), axis=(0, 1)) for di in (-1, 0, 1) for dj in (-1, 0, 1)]
+        local = np.isfinite(values) & (values <= np.min(neighbours, axis=0))
+        found = 0
+        for side in (0, 1):
+            rows, cols = np.nonzero(local[..., side])
+            for k in np.argsort(values[rows, cols, side])[:candidates]:
+                seeds.append(configurations[rows[k], cols[k], side])
+                found += 1
+        if not found:  # the manifold is thinner than the grid everywhere
+            raise InvalidInput(
+                f"target {target.tolist()} is too close to the workspace boundary for grid={grid}"
+            )
+        owners += [index] * found
+    # Refine each seed in the chart whose closed-form pair is farthest from a fold,
+    # where |tau| is smooth in the chart's two angles. A search that ends on a fold
+    # of its chart has met the other branch there: it goes on in another chart.
+    q = np.array(seeds)
+    owner = np.array(owners)
+    where = np.array(points)[owner]
+    values = np.full(len(q), np.inf)
+    spacings = np.full(len(q), spacing)
+    searching = np.ones(len(points), dtype=bool)
+    for _ in range(_MAX_CHART_CHANGES):
+        rows = np.flatnonzero(searching[owner])
+        charts = np.argmax(np.abs(np.sin(q[rows, 1:])), axis=1)
+        improved = np.zeros(len(q), dtype=bool)
+        for pair in np.unique(charts):
+            group = rows[charts == pair]
+            free = [link for link in range(4) if link not in (pair, pair + 1)]
+            branch = (wrap(q[group, pair + 1]) < 0).astype(int)
+            centers = np.cumsum(q[group], axis=1)[:, free]
+            new_values, new_q = _pattern_search(
+                objective, int(pair), centers, branch, spacings[group], where[group]
+            )
+            improved[group] = new_values < values[group] - _FINAL_SPACING**2
+            values[group], q[group] = new_values, new_q
+        # Later rounds start from a finished point: a small window is enough.
+        spacings[rows] = _RESTART_SPACING
+        searching &= np.bincount(owner, weights=improved, minlength=len(points)) > 0
+        if not searching.any():
+            break
+    extrema = []
+    for index in range(len(points)):
+        mine = np.flatnonzero(owner == index)
+        winner = mine[int(np.argmin(values[mine]))]
+        extrema.append(Extremum(wrap(q[winner]), float(sign * values[winner])))
+    return extrema
+
+
+def _checked_target(target: np.ndarray, links: ArrayLike) -> np.ndarray:
     if target.shape != (2,) or not np.all(np.isfinite(target)):
         raise InvalidInput(f"target must be a finite planar point (x, y), got {target!r}")
     inner, outer = reach(links)
@@ -176,80 +274,36 @@ def torque_extremum(
             f"target {target.tolist()} is at distance {np.hypot(*target):.4f} from the base, "
             f"outside the reachable annulus [{inner:.4f}, {outer:.4f}]"
         )
-    sign = -1.0 if maximum else 1.0
-
-    def objective(pair: int, free_angles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        q, feasible = self_motion(target, free_angles, pair, links)
-        value = sign * np.linalg.norm(static_torques(q, force, links), axis=-1)
-        return np.where(feasible, value, np.inf), q
-
-    # A grid over the directions of links 1 and 2 (the chart that closes links 3, 4).
-    spacing = 2.0 * np.pi / grid
-    axis = -np.pi + spacing * np.arange(grid)
-    mesh = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1)
-    values, configurations = objective(2, mesh)  # (grid, grid, 2), (grid, grid, 2, 4)
-    # Local extrema of the grid, neighbours taken around the torus.
-    neighbours = [np.roll(values, (di, dj), axis=(0, 1)) for di in (-1, 0, 1) for dj in (-1, 0, 1)]
-    local = np.isfinite(values) & (values <= np.min(neighbours, axis=0))
-    seeds = []
-    for side in (0, 1):
-        rows, cols = np.nonzero(local[..., side])
-        for k in np.argsort(values[rows, cols, side])[:candidates]:
-            seeds.append(configurations[rows[k], cols[k], side])
-    if not seeds:  # the manifold is thinner than the grid everywhere
-        raise InvalidInput(f"target {target.tolist()} is too close to the workspace boundary for grid={grid}")
-    # Refine each seed in the chart whose closed-form pair is farthest from a fold,
-    # where |tau| is smooth in the chart's two angles. A search that ends on a fold
-    # of its chart has met the other branch there: it goes on in another chart.
-    q = np.array(seeds)
-    values = np.full(len(q), np.inf)
-    spacings = np.full(len(q), spacing)
-    for _ in range(_MAX_CHART_CHANGES):
-        charts = np.argmax(np.abs(np.sin(q[:, 1:])), axis=1)
-        improved = np.zeros(len(q), dtype=bool)
-        for pair in np.unique(charts):
-            group = np.flatnonzero(charts == pair)
-            free = [link for link in range(4) if link not in (pair, pair + 1)]
-            branch = (wrap(q[group, pair + 1]) < 0).astype(int)
-            new_values, new_q = _pattern_search(
-                objective, int(pair), np.cumsum(q[group], axis=1)[:, free], branch, spacings[group]
-            )
-            improved[group] = new_values < values[group] - _FINAL_SPACING**2
-            values[group], q[group] = new_values, new_q
-        # Later rounds start from a finished point: a small window is enough.
-        spacings[:] = _RESTART_SPACING
-        if not improved.any():
-            break
-    winner = int(np.argmin(values))
-    return Extremum(wrap(q[winner]), float(sign * values[winner]))
+    return target
 
 
 def _pattern_search(
-    objective: Callable[[int, np.ndarray], tuple[np.ndarray, np.ndarray]],
+    objective: Callable[..., tuple[np.ndarray, np.ndarray]],
     pair: int,
     centers: np.ndarray,
     branch: np.ndarray,
     spacings: np.ndarray,
+    targets: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Refine (k, 2) chart points on given branches (k,) from window half-widths (k,).
+    """Refine (k, 2) chart points on given branches (k,) from window half-widths (k,), at targets (k, 2).
 
-    Returns the k refined values and configurations (k, 4).
+    Returns the k refined values and configurations (k, 4). Each step looks
+    only at the candidates still refining, on their own branch.
     """
-    index = np.arange(len(centers))
-    spacings = spacings.copy()
+    centers, spacings = centers.copy(), spacings.copy()
+    bends = np.where(branch == 0, 1.0, -1.0)
     offsets = np.linspace(-1.0, 1.0, _ZOOM_POINTS)
     window = np.stack(np.meshgrid(offsets, offsets, indexing="ij"), axis=-1).reshape(-1, 2)
     window = np.concatenate([np.zeros((1, 2)), window])  # the center first: argmin keeps it on ties
     for _ in range(_MAX_ZOOMS):
-        active = spacings > _FINAL_SPACING
-        if not active.any():
+        active = np.flatnonzero(spacings > _FINAL_SPACING)
+        if not active.size:
             break
-        points = centers[:, None, :] + spacings[:, None, None] * window[None]
-        values, _ = objective(pair, points)  # (k, points, 2)
-        best = np.argmin(values[index, :, branch], axis=1)
-        moved = active & (best > 0)
-        centers = np.where(moved[:, None], points[index, best], centers)
+        points = centers[active, None, :] + spacings[active, None, None] * window[None]
+        values, _ = objective(pair, points, targets[active, None, :], bends[active, None])  # (a, points)
+        best = np.argmin(values, axis=1)
+        moved = best > 0
         # Move while a window point improves; halve the window when the center is best.
-        spacings = np.where(active & ~moved, spacings / 2.0, spacings)
-    values, q = objective(pair, centers)
-    return values[index, branch], q[index, branch]
+        centers[active[moved]] = points[np.flatnonzero(moved), best[moved]]
+        spacings[active[~moved]] /= 2.0
+    return objective(pair, centers, targets, bends)

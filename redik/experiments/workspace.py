@@ -30,8 +30,8 @@ from numpy.typing import ArrayLike
 
 import redik
 
-from .ground_truth import PAPER_LINKS, reach
-from .paper import Gains, paper_tasks, torque_minimum
+from .ground_truth import PAPER_LINKS, reach, torque_extrema
+from .paper import FORCE, Gains, paper_tasks
 
 #: Each method with the paper's gains: (a) and task priority at the first pair
 #: of Fig. 3, (b) at the first pair of Fig. 4, and (a) again at (b)'s gains,
@@ -174,8 +174,8 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
     final_q = np.empty((*shape, 4))
     minimum, minimiser = np.empty(len(indices)), np.empty((len(indices), 4))
     spectral_radius = np.empty((len(setting.gains), len(indices)))
-    for t, index in enumerate(indices):
-        truth = torque_minimum(targets[index])
+    truths = torque_extrema(targets[list(indices)], FORCE[:2], PAPER_LINKS)
+    for t, (index, truth) in enumerate(zip(indices, truths, strict=True)):
         minimum[t], minimiser[t] = truth.torque_norm, truth.q
         hand.target = targets[index]
         for g, gains in enumerate(setting.gains):
