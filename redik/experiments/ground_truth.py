@@ -175,7 +175,9 @@ def torque_extremum(
     Raises:
         InvalidInput: the target is outside the reachable annulus.
     """
-    return torque_extrema(np.asarray(target, dtype=float)[None], force, links, maximum=maximum, grid=grid, candidates=candidates)[0]
+    return torque_extrema(
+        np.asarray(target, dtype=float)[None], force, links, maximum=maximum, grid=grid, candidates=candidates
+    )[0]
 
 
 def torque_extrema(
