@@ -72,6 +72,8 @@ def _convergence(title: str, study: PaperStudy, pairs: Sequence[Gains]) -> Figur
             axis.plot(normalised(getattr(run, name)), style, color=COLORS[method], lw=2, label=label)
         axis.plot(normalised(twin.e_tau), ":", color="black", lw=1.3, label=r"task priority, $e_\tau$")
         axis.set_ylim(-0.03, 1.05)
+        # The panel spans this method's run; a longer task-priority twin is cut at its edge.
+        axis.set_xlim(0, 1.05 * run.result.iterations)
         stop = "converged" if run.result.converged else "stopped"
         _finish(
             axis,
@@ -91,6 +93,7 @@ def _convergence(title: str, study: PaperStudy, pairs: Sequence[Gains]) -> Figur
     if method != "best":
         shape.plot([], [], ":", color="black", lw=1.3, label="task priority, same gains")
     shape.set_ylim(-0.03, 1.05)
+    shape.set_xlim(0, 1.05 * max(study.runs[gains.label].pseudo_time[-1] for gains in pairs))
     _finish(
         shape,
         f"form of $e_q$ against $r\\,k_S$: the curves are at most {study.gap(method):.3f} apart",
