@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import sys
+import time
 from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any
@@ -146,7 +148,10 @@ def write_report(
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    stage = _Stages(progress, total=4)
+    stage("Section 6: the runs from q0, the printed configurations, the ground truth at p0")
     paper = paper_study()
+    stage("Figs. 3-6")
     for name, figure in (
         ("fig3.png", figures.fig3(paper)),
         ("fig4.png", figures.fig4(paper)),
@@ -154,8 +159,43 @@ def write_report(
         ("fig6.png", figures.fig6(paper)),
     ):
         figure.savefig(out / name, dpi=110)
-    workspace = run_study(QUICK if quick else FULL, executor=executor, progress=progress)
+    setting = QUICK if quick else FULL
+    stage(
+        f"the workspace study: {setting.targets} targets x {setting.starts} starts x "
+        f"{len(setting.gains)} method settings"
+    )
+    workspace = run_study(setting, executor=executor, progress=progress)
+    stage("the workspace map and summary.json")
     figures.workspace(workspace).savefig(out / "workspace.png", dpi=110)
     summary = {**paper_summary(paper), "quick": quick, "workspace": workspace_summary(workspace)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    stage.done()
     return summary
+
+
+class _Stages:
+    """One line on stderr per stage of the report, with the time the one before took."""
+
+    def __init__(self, enabled: bool, total: int) -> None:
+        self.enabled = enabled
+        self.total = total
+        self.count = 0
+        self.began = time.perf_counter()
+        self.last = self.began
+
+    def __call__(self, message: str) -> None:
+        self._report()
+        self.count += 1
+        if self.enabled:
+            print(f"[{self.count}/{self.total}] {message} ...", file=sys.stderr, flush=True)
+
+    def done(self) -> None:
+        self._report()
+        if self.enabled:
+            print(f"done in {time.perf_counter() - self.began:.1f} s", file=sys.stderr, flush=True)
+
+    def _report(self) -> None:
+        now = time.perf_counter()
+        if self.enabled and self.count:
+            print(f"      ({now - self.last:.1f} s)", file=sys.stderr, flush=True)
+        self.last = now
