@@ -19,7 +19,13 @@ import redik
 TOLERANCE = 1e-8
 
 
-def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
+def _tasks(robot: redik.Robot, rng: np.random.Generator, extra: np.random.Generator) -> list[Entry]:
+    """The tasks to check, each alone (checked at a random q) or with the q to check it at.
+
+    The whole-body tasks draw from ``extra``, so that the draws of the others stay those
+    their tolerance was measured with; they come with a q near the one their target
+    was built at, away from a rotation error of pi.
+    """
     tip = robot.tip or "ee"
     if robot.name == "planar_4r":
         return [
@@ -29,11 +35,11 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
             redik.PostureTask(robot, robot.random_configuration(rng)),
             redik.PoseTask(robot, "ee", robot.frame_placement(robot.random_configuration(rng), "ee")),
             redik.JointLimitTask(robot),
-            redik.ComTask(robot, [0.5, 0.2, 0.0]),
-            redik.RelativePoseTask(robot, "link2", "ee", _near(robot, rng, "link2", "ee")),
+            (redik.ComTask(robot, [0.5, 0.2, 0.0]), robot.random_configuration(extra)),
+            _relative(robot, extra, "link2", "ee"),
         ]
     if robot.name in WHOLE_BODY_FRAMES:
-        return _whole_body_tasks(robot, rng)
+        return _whole_body_tasks(robot, extra)
     near = robot.random_configuration(rng)
     # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
     target = robot.frame_placement(near, tip) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
@@ -52,35 +58,48 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
         redik.ManipulabilityTask(robot, tip),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
         redik.ManipulabilityTask(robot, tip, rows="angular", weight=3.0),
-        redik.ComTask(robot, rng.standard_normal(3)),
-        redik.ComTask(robot, rng.standard_normal(2), axes="yx", weight=[0.5, 4.0]),
-        redik.RelativePoseTask(robot, elbow, tip, _near(robot, rng, elbow, tip)),
+        (redik.ComTask(robot, extra.standard_normal(3)), robot.random_configuration(extra)),
+        (
+            redik.ComTask(robot, extra.standard_normal(2), axes="yx", weight=[0.5, 4.0]),
+            robot.random_configuration(extra),
+        ),
+        _relative(robot, extra, elbow, tip),
     ]
 
 
-def _near(robot: redik.Robot, rng: np.random.Generator, frame_a: str, frame_b: str) -> pin.SE3:
-    """A placement of frame_b in frame_a near one it takes, away from a rotation error of pi."""
-    kinematics = robot.kinematics(robot.random_configuration(rng))
+Entry = redik.Task | tuple[redik.Task, np.ndarray]
+
+
+def _perturbed(robot: redik.Robot, rng: np.random.Generator, q: np.ndarray) -> np.ndarray:
+    """A configuration near q: a random tangent step of 0.3 rad (or m) per coordinate at most."""
+    return pin.integrate(robot.model, q, rng.uniform(-0.3, 0.3, robot.nv))
+
+
+def _relative(robot: redik.Robot, rng: np.random.Generator, frame_a: str, frame_b: str) -> Entry:
+    """frame_b held relative to frame_a near where it is at a random q, checked near that q."""
+    q = robot.random_configuration(rng)
+    kinematics = robot.kinematics(q)
     a, b = (kinematics.placement(robot.frame_id(frame)) for frame in (frame_a, frame_b))
-    return a.actInv(b) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
+    target = a.actInv(b) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
+    return redik.RelativePoseTask(robot, frame_a, frame_b, target), _perturbed(robot, rng, q)
 
 
-def _whole_body_tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
+def _whole_body_tasks(robot: redik.Robot, rng: np.random.Generator) -> list[Entry]:
     """The tasks of a floating-base robot: contacts, centre of mass, relative frames, torques."""
     foot, other_foot, hand, other = WHOLE_BODY_FRAMES[robot.name]
     q = robot.random_configuration(rng)
+    near = _perturbed(robot, rng, q)
+    reach = robot.frame_placement(q, hand) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
     return [
-        redik.ComTask(robot, rng.standard_normal(3)),
-        redik.ComTask(robot, rng.standard_normal(2), axes="xy"),
-        redik.ContactTask(robot, [foot, other_foot], q),
-        redik.PoseTask(
-            robot, hand, robot.frame_placement(q, hand) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
-        ),
-        redik.RelativePoseTask(robot, other, hand, _near(robot, rng, other, hand)),
-        redik.RelativePoseTask(robot, foot, hand, _near(robot, rng, foot, hand)),
-        redik.StaticTorqueTask(robot, hand, rng.standard_normal(6)),
-        redik.GravityTorqueTask(robot),
-        redik.PostureTask(robot, robot.random_configuration(rng)),
+        (redik.ComTask(robot, rng.standard_normal(3)), robot.random_configuration(rng)),
+        (redik.ComTask(robot, rng.standard_normal(2), axes="xy"), robot.random_configuration(rng)),
+        (redik.ContactTask(robot, [foot, other_foot], q), near),
+        (redik.PoseTask(robot, hand, reach), near),
+        _relative(robot, rng, other, hand),
+        _relative(robot, rng, foot, hand),
+        (redik.StaticTorqueTask(robot, hand, rng.standard_normal(6)), robot.random_configuration(rng)),
+        (redik.GravityTorqueTask(robot), robot.random_configuration(rng)),
+        (redik.PostureTask(robot, robot.random_configuration(rng)), robot.random_configuration(rng)),
     ]
 
 
@@ -89,11 +108,11 @@ def _whole_body_tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redi
 )
 def test_task_jacobians_match_finite_differences(robot_name: str, request: pytest.FixtureRequest) -> None:
     robot = request.getfixturevalue(robot_name)
-    rng = np.random.default_rng(7)
+    rng, extra = np.random.default_rng(7), np.random.default_rng(8)
     worst = 0.0
     for _ in range(5):
-        for task in _tasks(robot, rng):
-            q = robot.random_configuration(rng)
+        for entry in _tasks(robot, rng, extra):
+            task, q = entry if isinstance(entry, tuple) else (entry, robot.random_configuration(rng))
             analytic = task.jacobian(q)
             numeric = finite_difference(task.residual, robot, q)
             assert analytic.shape == (task.dim, robot.nv)
@@ -161,12 +180,12 @@ def test_residual_rates_match_finite_differences_in_time(
     rng = np.random.default_rng(11)
     step = 1e-6
     checked = set()
-    for task in _tasks(robot, rng):
+    for entry in _tasks(robot, rng, np.random.default_rng(12)):
+        task, q = entry if isinstance(entry, tuple) else (entry, robot.random_configuration(rng))
         if not hasattr(task, "target"):
             with pytest.raises(redik.InvalidInput, match="no target"):
-                task.residual_rate(robot.kinematics(robot.neutral()), np.zeros(6))
+                task.residual_rate(robot.kinematics(q), np.zeros(6))
             continue
-        q = robot.random_configuration(rng)
         kinematics = robot.kinematics(q)
         start = task.target
         velocity = rng.standard_normal(6 if isinstance(start, pin.SE3) else task.dim)
