@@ -39,6 +39,15 @@ def test_step_stage_times_every_method_against_the_floor(report: dict) -> None:
     assert math.isfinite(step["ratios"]["redik.step best / gradient"])
 
 
+def test_controller_stage_times_each_method_against_the_floor(report: dict) -> None:
+    controller = report["controller"]
+    for method in ("best", "gradient", "priority"):
+        assert controller[f"Controller.update {method}"]["median_us"] > 0
+        assert controller["ratios"][f"Controller.update {method} / floor"] > 0.0
+    assert math.isfinite(controller["ratios"]["Controller.update best / Stack.step best"])
+    assert controller["budget_us"] == 30.0
+
+
 def test_scaling_stage_fits_a_slope(report: dict) -> None:
     assert {"4", "8", "16"} <= set(report["scaling"])
     assert math.isfinite(report["scaling"]["slopes"]["Stack.step best"])

@@ -21,7 +21,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Register ``redik bench``."""
     parser = commands.add_parser(
         "bench",
-        help="time the step, its scaling, batched solving, the IK benchmark and the peers",
+        help="time the step, the controller, the scaling, batched solving, the IK benchmark and the peers",
         description=__doc__.split("\n\n")[0],
     )
     parser.add_argument("--out", type=Path, default=Path("bench"), help="output folder (default: bench)")
@@ -42,6 +42,7 @@ def run(arguments: argparse.Namespace) -> int:
 
     from . import ik, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
+    from .tracking import controller_times
 
     quick = arguments.quick
     rounds = 5 if quick else 15
@@ -51,7 +52,7 @@ def run(arguments: argparse.Namespace) -> int:
     workers = arguments.workers or throughput.default_workers()
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
-    stages = ["step", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
+    stages = ["step", "controller", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
     report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
@@ -59,6 +60,8 @@ def run(arguments: argparse.Namespace) -> int:
             bar.set_postfix_str(stage)
             if stage == "step":
                 report["step"] = _step_report(step_times(scene, rounds=rounds))
+            elif stage == "controller":
+                report["controller"] = _controller_report(controller_times(scene, rounds=rounds))
             elif stage == "scaling":
                 times = scaling(joints, rounds=max(3, rounds // 2))
                 report["scaling"] = _scaling_report(times, slope)
@@ -128,6 +131,23 @@ def _step_report(times: dict[str, Any]) -> dict[str, Any]:
     return report
 
 
+def _controller_report(times: dict[str, Any]) -> dict[str, Any]:
+    from .tracking import BUDGET_US
+
+    floor = times["pinocchio floor"].median
+    report: dict[str, Any] = {name: timing.summary() for name, timing in times.items()}
+    report["ratios"] = {
+        f"{name} / floor": timing.median / floor
+        for name, timing in times.items()
+        if name != "pinocchio floor"
+    }
+    report["ratios"]["Controller.update best / Stack.step best"] = (
+        times["Controller.update best"].median / times["Stack.step best"].median
+    )
+    report["budget_us"] = BUDGET_US
+    return report
+
+
 def _scaling_report(times: dict[int, dict[str, Any]], slope: Any) -> dict[str, Any]:
     joints = sorted(times)
     report: dict[str, Any] = {
@@ -169,6 +189,25 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         f"best / gradient: {ratios['redik.step best / gradient']:.2f} (redik.step), "
         f"{ratios['Stack.step best / gradient']:.2f} (Stack.step)",
+    ]
+    controller_report = report["controller"]
+    lines += [
+        "",
+        "## Controller.update on the Panda (pose on a circle at 1 kHz, static-torque secondary)",
+        "",
+        "| subject | median (µs) | × floor |",
+        "| --- | --- | --- |",
+    ]
+    floor = controller_report["pinocchio floor"]["median_us"]
+    for name, figures in controller_report.items():
+        if isinstance(figures, dict) and "median_us" in figures:
+            lines.append(f"| {name} | {figures['median_us']:.2f} | {figures['median_us'] / floor:.2f} |")
+    best = controller_report["Controller.update best"]["median_us"]
+    budget = controller_report["budget_us"]
+    lines += [
+        "",
+        f"update / step: {controller_report['ratios']['Controller.update best / Stack.step best']:.2f}; "
+        f"budget {budget:.0f} µs: {'met' if best <= budget else 'missed'} ({best:.1f} µs)",
     ]
     scaling_report = report["scaling"]
     joints = [key for key in scaling_report if key != "slopes"]
