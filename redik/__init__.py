@@ -24,6 +24,7 @@ from .errors import (
 )
 from .limits import Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
+from .plotting import plot_tracking
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -107,6 +108,7 @@ __all__ = [
     "__version__",
     "ik",
     "load",
+    "plot_tracking",
     "secondary_ellipsoid",
     "solve",
     "solve_batch",

@@ -1,11 +1,11 @@
 """The import graph draws the data flow: no import goes back up, and no module imports itself in a cycle.
 
 The layers, bottom to top (see the README's layout):
-errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers -> ellipsoid -> the
-``redik`` facade -> viewer -> experiments | benchmarks -> cli. A module may import its own
-package and any lower layer; two packages of one layer never import each other (the model and
-the pure linear algebra of ``resolve`` know nothing of each other). Imports under
-``if TYPE_CHECKING:`` are annotations only and are not edges.
+errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers ->
+ellipsoid | plotting -> the ``redik`` facade -> viewer -> experiments | benchmarks -> cli.
+A module may import its own package and any lower layer; two packages of one layer never
+import each other (the model and the pure linear algebra of ``resolve`` know nothing of each
+other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ LAYERS: dict[str, int] = {
     "redik.trajectory": 3,
     "redik.solvers": 4,
     "redik.ellipsoid": 5,
+    "redik.plotting": 5,
     "redik": 6,
     "redik.viewer": 7,
     "redik.experiments": 8,
