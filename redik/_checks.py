@@ -135,3 +135,15 @@ def spd_matrix(value: ArrayLike, size: int, name: str) -> np.ndarray:
             f"{name} must be symmetric positive definite; it is not positive definite"
         ) from exc
     return 0.5 * (array + array.T)
+
+
+def axis_indices(axes: str) -> np.ndarray:
+    """Rows 0, 1, 2 of world x, y, z named by ``axes`` (distinct letters, such as ``"xy"``)."""
+    if (
+        not isinstance(axes, str)
+        or not axes
+        or any(a not in "xyz" for a in axes)
+        or len(set(axes)) != len(axes)
+    ):
+        raise InvalidInput(f"axes must be distinct letters among 'x', 'y', 'z' (such as 'xy'), got {axes!r}")
+    return np.array(["xyz".index(a) for a in axes])

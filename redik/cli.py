@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
-from collections.abc import Sequence
+import signal
+import threading
+from collections.abc import Iterator, Sequence
 
 from . import __version__
 
@@ -28,7 +31,6 @@ def _info(arguments: argparse.Namespace) -> int:
 # it must import nothing heavy at module level, so that ``redik --help`` stays fast.
 SUBCOMMAND_MODULES: tuple[str, ...] = (
     "redik.experiments.cli",
-    "redik.viewer.command",
     "redik.benchmarks.command",
 )
 
@@ -49,11 +51,22 @@ def build_parser() -> argparse.ArgumentParser:
     info.set_defaults(run=_info)
     for module in SUBCOMMAND_MODULES:
         importlib.import_module(module).add_parser(commands)
+    # redik view knows no study; the studies that own a view hand it over here.
+    from .experiments.cli import PAPER_VIEW
+    from .viewer.command import add_parser as add_view
+
+    add_view(commands, views=[PAPER_VIEW])
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status.
+
+    A :class:`~redik.RedikError` or an ``OSError`` ends the command with one
+    line on stderr and status 2; Ctrl-C and SIGTERM end it with status 130
+    (after ``with`` blocks and ``finally`` clauses have run: worker pools and
+    meshcat servers stop with it).
+    """
     from .errors import RedikError
 
     parser = build_parser()
@@ -61,7 +74,33 @@ def main(argv: Sequence[str] | None = None) -> int:
     if arguments.command is None:
         parser.print_help()
         return 0
+    with _sigterm_as_interrupt():
+        try:
+            return int(arguments.run(arguments))
+        except (RedikError, OSError) as error:
+            parser.exit(2, f"redik {arguments.command}: error: {_one_line(error)}\n")
+        except KeyboardInterrupt:
+            parser.exit(130, f"redik {arguments.command}: interrupted\n")
+
+
+def _one_line(error: Exception) -> str:
+    if isinstance(error, OSError) and error.filename is not None and error.strerror:
+        return f"{error.filename}: {error.strerror}"
+    return " ".join(str(error).split()) or type(error).__name__
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Let SIGTERM raise KeyboardInterrupt, as Ctrl-C does, so that the command cleans up."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
     try:
-        return int(arguments.run(arguments))
-    except RedikError as error:
-        parser.exit(2, f"redik {arguments.command}: error: {error}\n")
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)

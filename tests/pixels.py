@@ -20,7 +20,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
-from redik.viewer.viewer import CAMERA_FOV
+from redik.viewer.camera import CAMERA_FOV
 
 PIXEL_THRESHOLD = 8
 """A pixel differs when a colour channel moves by more than this (of 255).

@@ -94,7 +94,7 @@ def test_robot_is_hidden_until_shown_then_placed_as_pinocchio_places_it(
 
 
 def test_a_viewer_can_draw_into_a_running_meshcat_server(viewer: redik.Viewer, planar: redik.Robot) -> None:
-    second = redik.Viewer(planar, zmq_url=viewer._meshcat.window.zmq_url)
+    second = redik.Viewer(planar, zmq_url=viewer.zmq_url)
     assert second.url == viewer.url
     second.show(Q2)
     second.close()  # it did not start the server, so the server keeps running

@@ -32,16 +32,12 @@ import pytest
 from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET, PLANAR_4R, ROOT
 
 import redik
+from redik.experiments.view import paper_view
 from redik.viewer import browser as chromium
 from redik.viewer import scenes, shapes
-from redik.viewer.viewer import (
-    ARROW_LENGTH,
-    ARROW_RADIUS,
-    BACKGROUND,
-    SKELETON_RADIUS,
-    TARGET_RADIUS,
-    frame_positions,
-)
+from redik.viewer.camera import frame_positions
+from redik.viewer.canvas import BACKGROUND, SKELETON_RADIUS
+from redik.viewer.markers import ARROW_LENGTH, ARROW_RADIUS, TARGET_RADIUS
 
 WIDTH, HEIGHT = 800, 600
 RECALL, PRECISION = 0.95, 0.99
@@ -336,7 +332,7 @@ def test_redik_view_serves_the_paper_view_until_ctrl_c(
     browser: chromium.Chromium, planar: redik.Robot, tmp_path: Path
 ) -> None:
     with redik.Viewer(planar) as view:  # the same view, built here, as a static page
-        scenes.paper_view(view)
+        paper_view(view)
         expected = command_count(view)
         page = view.save(tmp_path / "paper.html")
     at_end = "viewer.animator.pause(); viewer.animator.seek(viewer.animator.duration)"

@@ -11,6 +11,7 @@ from conftest import PAPER_FORCE, PAPER_TARGET, PLANAR_4R
 
 import redik
 from redik import cli
+from redik.experiments.view import paper_view
 from redik.viewer import scenes
 
 PRINTED_Q_MIN = np.array([0.08, 1.142, 0.24, -3.15])
@@ -30,7 +31,7 @@ def distance_to_target(robot: redik.Robot, q: np.ndarray) -> float:
 def test_paper_view_draws_configurations_on_the_target(
     planar_view: redik.Viewer, planar: redik.Robot
 ) -> None:
-    scene = scenes.paper_view(planar_view)
+    scene = paper_view(planar_view)
     shown = {s.label: s for s in scene.shown}
     assert list(shown) == ["q_M", "q_m", "q′", "q″", "(b) kp=0.05"]
     for label in ("q_M", "q″"):  # printed to two decimals
@@ -56,7 +57,7 @@ def test_paper_view_draws_configurations_on_the_target(
 
 def test_paper_view_needs_the_planar_arm(panda: redik.Robot) -> None:
     with redik.Viewer(panda) as view, pytest.raises(redik.InvalidInput, match="planar 4R"):
-        scenes.paper_view(view)
+        paper_view(view)
 
 
 def test_self_motion_holds_the_hand_lowers_the_torque_and_explains_its_ellipsoid(panda: redik.Robot) -> None:

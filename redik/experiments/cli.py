@@ -1,9 +1,15 @@
-"""``redik paper``: reproduce Section 6 of the paper and the workspace study."""
+"""``redik paper``: reproduce Section 6 of the paper and the workspace study; and ``redik view --paper``."""
 
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+from ..viewer.command import NamedView
+
+if TYPE_CHECKING:
+    from ..viewer import Viewer
+    from ..viewer.scenes import Scene
 
 
 def add_parser(commands: Any) -> None:
@@ -13,7 +19,8 @@ def add_parser(commands: Any) -> None:
         help="reproduce the paper's 4R study (Figs. 3-6) and the workspace study",
         description=(
             "Run the paper's Section 6 on the planar 4R arm and the study over its workspace; "
-            "write fig3.png, fig4.png, fig5.png, fig6.png, workspace.png and summary.json."
+            "write fig3.png, fig4.png, fig5.png, fig6.png, workspace.png and summary.json. "
+            "Ctrl-C (or SIGTERM) stops it and its worker processes."
         ),
     )
     parser.add_argument("--out", default="paper", help="output directory (default: %(default)s)")
@@ -26,23 +33,16 @@ def add_parser(commands: Any) -> None:
 
 
 def _run(arguments: argparse.Namespace) -> int:
-    from pathlib import Path
-
+    from .._paths import output_folder
     from ..errors import InvalidInput
     from .report import OUTPUTS, write_report
-    from .workspace import default_executor
+    from .workspace import worker_pool
 
     if arguments.workers is not None and arguments.workers < 1:
         raise InvalidInput(f"--workers must be at least 1, got {arguments.workers}")
-    executor = None if arguments.workers is None else default_executor(arguments.workers)
-    try:
-        summary = write_report(
-            arguments.out, quick=arguments.quick, executor=executor, progress=not arguments.no_progress
-        )
-    finally:
-        if executor is not None:
-            executor.shutdown()
-    out = Path(arguments.out)
+    out = output_folder(arguments.out, "--out")
+    with worker_pool(arguments.workers) as pool:
+        summary = write_report(out, quick=arguments.quick, executor=pool, progress=not arguments.no_progress)
     print(f"wrote {', '.join(str(out / name) for name in OUTPUTS)}")
     workspace = summary["workspace"]
     print(f"workspace: {workspace['targets']} targets x {workspace['starts_per_target']} starts")
@@ -53,3 +53,29 @@ def _run(arguments: argparse.Namespace) -> int:
             f"median cost ratio {stats['median_cost_ratio']:.4f}"
         )
     return 0
+
+
+def _paper_view(viewer: Viewer) -> Scene:
+    from .view import paper_view
+
+    return paper_view(viewer)
+
+
+PAPER_VIEW = NamedView(
+    flag="paper",
+    help="the paper's Fig. 5 and approach (a) on the planar 4R",
+    description="""\
+With --paper (the planar 4R of robots/planar_4r.urdf): the configurations of
+the paper's Fig. 5 as ghosts, seen from above, while the arm replays
+approach (a), best projection at kp=0.5, ks=0.25 from q0 = (2.43, -2.18,
+0.70, -1.57) to the target p0 = (1.2, 0.9) under the load f = (0, 1). q_M
+and q'' are drawn as printed (both lie on p0; the paper calls q_M the
+absolute maximum of |tau|, but the true maximum on p0 is 2.988, elsewhere);
+the printed q_m and q' do not lie on p0, so the view draws where redik's
+runs end instead: q_m from approach (a), q' from approach (b) at kp=0.005,
+ks=0.0025 (it matches the printed q' except q3), and the end of (b) at
+kp=0.05, ks=0.025. The terminal lists them all.
+""",
+    draw=_paper_view,
+)
+"""``redik view robots/planar_4r.urdf --paper``: the paper study's own view."""

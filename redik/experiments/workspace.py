@@ -17,11 +17,15 @@ worse than any run that does).
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import math
 import multiprocessing
 import os
+import signal
+import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
@@ -307,10 +311,44 @@ def default_executor(workers: int | None = None) -> ProcessPoolExecutor:
 
     Spawn rather than fork: a process that has run numba's parallel kernels
     (``solve_batch``) holds OpenMP threads, which a fork cannot carry over.
+    On Linux each worker ends with the process that started it, even when
+    that one is killed outright (SIGKILL), instead of living on as an orphan.
     """
     return ProcessPoolExecutor(
-        max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn")
+        max_workers=workers or os.cpu_count(),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_end_with_parent,
+        initargs=(os.getpid(),),
     )
+
+
+@contextlib.contextmanager
+def worker_pool(workers: int | None = None) -> Iterator[ProcessPoolExecutor]:
+    """A :func:`default_executor` for the ``with`` block, whose workers end with it.
+
+    When the block ends by an exception (Ctrl-C among them), the running work
+    units are not waited for: the workers are terminated.
+    """
+    pool = default_executor(workers)
+    try:
+        yield pool
+    except BaseException:
+        # ProcessPoolExecutor has no public way to stop running work before Python 3.14
+        # (terminate_workers); shutdown alone would wait for every running unit.
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+def _end_with_parent(parent: int) -> None:
+    """Ask Linux to send this worker SIGTERM when its parent dies (prctl PR_SET_PDEATHSIG)."""
+    if sys.platform.startswith("linux"):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # 1 = PR_SET_PDEATHSIG
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
 
 
 def run_study(
@@ -335,10 +373,8 @@ def run_study(
         list(range(start, min(start + setting.chunk, setting.targets)))
         for start in range(0, setting.targets, setting.chunk)
     ]
-    owned = executor is None
-    pool = default_executor() if executor is None else executor
     begin = time.perf_counter()
-    try:
+    with contextlib.nullcontext(executor) if executor is not None else worker_pool() as pool:
         futures: dict[Future[TargetRuns], int] = {
             pool.submit(solve_targets, setting, unit): len(unit) for unit in units
         }
@@ -347,7 +383,4 @@ def run_study(
             for future in as_completed(futures):
                 parts.append(future.result())
                 bar.update(futures[future])
-    finally:
-        if owned:
-            pool.shutdown(cancel_futures=True)
     return WorkspaceStudy(setting, targets, _merge(parts), time.perf_counter() - begin)

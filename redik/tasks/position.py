@@ -6,24 +6,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _checks
-from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Task
-
-_AXES = "xyz"
-
-
-def axis_indices(axes: str) -> np.ndarray:
-    """Rows 0, 1, 2 of world x, y, z named by ``axes`` (distinct letters, such as ``"xy"``)."""
-    if (
-        not isinstance(axes, str)
-        or not axes
-        or any(a not in _AXES for a in axes)
-        or len(set(axes)) != len(axes)
-    ):
-        raise InvalidInput(f"axes must be distinct letters among 'x', 'y', 'z' (such as 'xy'), got {axes!r}")
-    return np.array([_AXES.index(a) for a in axes])
 
 
 class PositionTask(Task):
@@ -45,7 +30,7 @@ class PositionTask(Task):
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         self.axes = axes
-        self._rows = axis_indices(axes)
+        self._rows = _checks.axis_indices(axes)
         super().__init__(robot, len(self._rows), weight)
         self.target = target
 

@@ -4,24 +4,22 @@ from __future__ import annotations
 
 import argparse
 import time
-from typing import Any
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
-from ..errors import InvalidInput
+from .._paths import output_file
+from ..errors import InvalidInput, ViewerError
 from ..resolve.methods import METHODS
+
+if TYPE_CHECKING:
+    from .scenes import Scene
+    from .viewer import Viewer
 
 DESCRIPTION = """\
 Show a robot in the meshcat browser view.
 
-With --paper (the planar 4R of robots/planar_4r.urdf): the configurations of
-the paper's Fig. 5 as ghosts, while the arm replays approach (a), best
-projection at kp=0.5, ks=0.25 from q0 = (2.43, -2.18, 0.70, -1.57) to the
-target p0 = (1.2, 0.9) under the load f = (0, 1). q_M and q'' are drawn as
-printed (both lie on p0); the printed q_m and q' do not lie on p0, so the
-view draws where redik's runs end instead: q_m from approach (a), q' from
-approach (b) at kp=0.005, ks=0.0025 (it matches the printed q' except q3),
-and the end of (b) at kp=0.05, ks=0.025. The terminal lists them all.
-
-Otherwise (needs --tip): a self-motion. A PoseTask holds the hand (--tip)
+By default (needs --tip): a self-motion. A PoseTask holds the hand (--tip)
 where it is at the start while a StaticTorqueTask lowers the joint torques of
 a load at the hand, resolved by --method. The view shows the start as a
 ghost, replays the motion, draws the load's arrow and, at the elbow in the
@@ -30,18 +28,41 @@ position under the hand position, beside the full one of J_S. On the Panda
 the elbow (panda_link4) stays on a sphere about the shoulder, so both
 ellipsoids are flat discs tangent to it; --elbow panda_link5 (the wrist)
 shows a full 3-D ellipsoid of J_S around a flat secondary one.
+"""
 
+EPILOG = """\
 Without --html or --screenshot it prints the URL of the live view and serves
-it until Ctrl-C.
+it until Ctrl-C. Output paths are checked, and Chromium looked for, before
+anything is computed.
 """
 
 
-def add_parser(commands: Any) -> None:
-    """Add ``redik view`` to the ``redik`` command line."""
+@dataclass(frozen=True)
+class NamedView:
+    """A fixed view that ``redik view ROBOT --<flag>`` draws instead of the self-motion.
+
+    Studies built on redik offer one (the paper's ``--paper``); the command
+    line that assembles ``redik`` hands them to :func:`add_parser`, so the
+    viewer itself knows none of them.
+    """
+
+    flag: str
+    """The option without its dashes, such as ``"paper"``."""
+    help: str
+    """One line for the option's help."""
+    description: str
+    """A paragraph for ``redik view --help``."""
+    draw: Callable[[Viewer], Scene]
+    """Draws the view on a viewer and says what it drew; imports what it needs when called."""
+
+
+def add_parser(commands: Any, views: Sequence[NamedView] = ()) -> None:
+    """Add ``redik view`` to the ``redik`` command line, with the named ``views``."""
     parser = commands.add_parser(
         "view",
         help="show a robot, a replayed optimisation, loads and ellipsoids in the browser",
-        description=DESCRIPTION,
+        description="\n".join([DESCRIPTION, *(view.description for view in views)]),
+        epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("robot", help="a URDF file or an example-robot-data name")
@@ -49,9 +70,10 @@ def add_parser(commands: Any) -> None:
         "--tip", help="the hand: the frame that ends the chain and that the self-motion holds"
     )
     parser.add_argument("--base", help="frame that starts the chain")
-    parser.add_argument(
-        "--paper", action="store_true", help="the paper's Fig. 5 and approach (a) on the planar 4R"
-    )
+    for view in views:
+        parser.add_argument(
+            f"--{view.flag}", dest="named_view", action="store_const", const=view, help=view.help
+        )
     parser.add_argument("--elbow", help="frame whose ellipsoid is drawn (default: panda_link4 on the Panda)")
     parser.add_argument(
         "--load", nargs=3, type=float, default=(0.0, 0.0, -20.0), metavar=("FX", "FY", "FZ"),
@@ -78,26 +100,37 @@ def add_parser(commands: Any) -> None:
         "--size", default="1280x800", help="screenshot size, WIDTHxHEIGHT (default: 1280x800)"
     )
     parser.add_argument("--open", action="store_true", help="open the live view in the web browser")
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, named_view=None)
 
 
 def run(arguments: argparse.Namespace) -> int:
     """Build the view; write it out, or serve it until Ctrl-C."""
+    named: NamedView | None = arguments.named_view
+    width, height = _size(arguments.size)
+    if named is None and arguments.tip is None:
+        raise InvalidInput(
+            "redik view needs --tip FRAME, the hand that the self-motion holds still "
+            "(for example: redik view panda --tip panda_hand_tcp), or a named view such as --paper"
+        )
+    html = None if arguments.html is None else output_file(arguments.html, "--html")
+    screenshot = None if arguments.screenshot is None else output_file(arguments.screenshot, "--screenshot")
+    if screenshot is not None:
+        from .browser import find_chromium
+
+        if find_chromium() is None:
+            raise ViewerError(
+                "--screenshot needs Chromium: install it (apt-get install chromium) or set REDIK_CHROMIUM"
+            )
+
     from ..model.robot import load
     from . import scenes
     from .viewer import Viewer
 
-    width, height = _size(arguments.size)
-    if not arguments.paper and arguments.tip is None:
-        raise InvalidInput(
-            "redik view needs --tip FRAME, the hand that the self-motion holds still "
-            "(for example: redik view panda --tip panda_hand_tcp), or --paper on the planar 4R"
-        )
     robot = load(arguments.robot, tip=arguments.tip, base=arguments.base)
-    serve = not (arguments.html or arguments.screenshot)
+    serve = html is None and screenshot is None
     with Viewer(robot, open=arguments.open and serve) as viewer:
-        if arguments.paper:
-            scene = scenes.paper_view(viewer)
+        if named is not None:
+            scene = named.draw(viewer)
         else:
             scene = scenes.self_motion_view(
                 viewer, arguments.tip, start=arguments.start, load=arguments.load, elbow=arguments.elbow,
@@ -107,10 +140,10 @@ def run(arguments: argparse.Namespace) -> int:
         print(scene.title)
         print(scene.table())
         print(scene.caption)
-        if arguments.html:
-            print(f"wrote {viewer.save(arguments.html, scene.title, scene.caption)}")
-        if arguments.screenshot:
-            print(f"wrote {viewer.screenshot(arguments.screenshot, width, height, caption=scene.caption)}")
+        if html is not None:
+            print(f"wrote {viewer.save(html, scene.title, scene.caption)}")
+        if screenshot is not None:
+            print(f"wrote {viewer.screenshot(screenshot, width, height, caption=scene.caption)}")
         if serve:
             print(f"live view: {viewer.url}  (Ctrl-C to stop)", flush=True)
             try:

@@ -32,6 +32,14 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 })(%s);
 """
 
+STILL = (
+    "viewer.animator.pause(); viewer.animator.seek(viewer.animator.duration);"
+    ' viewer.set_property(["Grid"], "visible", false);'
+    ' viewer.set_property(["Axes"], "visible", false);'
+    ' for (const panel of document.querySelectorAll(".dg.main")) panel.style.display = "none";'
+)
+"""JavaScript that turns a page into a still: the animation's last frame; no control panel, grid or axes."""
+
 _STYLE = """
 body { margin: 0; font-family: sans-serif; }
 #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }

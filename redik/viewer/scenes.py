@@ -1,8 +1,9 @@
-"""The two views of ``redik view``: the paper's planar 4R, and a self-motion of any arm.
+"""Views that ``redik view`` draws: a self-motion of any arm, and the :class:`Scene` they return.
 
-Each function computes what it shows with redik, draws it on a
+A view function computes what it shows with redik, draws it on a
 :class:`~redik.viewer.Viewer`, and returns a :class:`Scene` whose caption and
-table say what is drawn and where every configuration comes from.
+table say what is drawn and where every configuration comes from. Studies
+on top of redik that own a view of their own return the same :class:`Scene`.
 """
 
 from __future__ import annotations
@@ -16,22 +17,14 @@ from numpy.typing import ArrayLike
 from .. import _checks
 from ..ellipsoid import Ellipsoid, secondary_ellipsoid
 from ..errors import InvalidInput
-from ..experiments.paper import FORCE as PAPER_FORCE
-from ..experiments.paper import PRINTED
-from ..experiments.paper import Q0 as PAPER_Q0
-from ..experiments.paper import TARGET as PAPER_TARGET
 from ..model.robot import Robot
 from ..model.weighting import WeightingLike
 from ..resolve.methods import Method
 from ..solvers.solve import Result, solve
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask
-from .viewer import ARROW_LENGTH, Viewer, frame_positions
-
-# Section 6 of the paper, as redik.experiments reads it. Of its printed
-# configurations, the torque maximum and q'' lie on p0 (|p(q) - p0| < 0.01).
-_PRINTED = {printed.name: printed.q for printed in PRINTED}
-PAPER_Q_MAX = _PRINTED["q_M"]
-PAPER_Q_SECOND = _PRINTED["q''"]
+from .camera import frame_positions
+from .markers import ARROW_LENGTH
+from .viewer import Viewer
 
 # Starts that give a visible self-motion which stays within the joint limits.
 SELF_MOTION_STARTS = {"panda": np.array([0.8, -0.3, -0.9, -2.2, 0.4, 1.9, 0.2])}
@@ -66,59 +59,6 @@ class Scene:
             f"|tau| = {s.torque:.4f}  {s.source}"
             for s in self.shown
         )
-
-
-def paper_view(viewer: Viewer) -> Scene:
-    """Fig. 5 of the paper on the planar 4R, with approach (a) replayed.
-
-    Ghosts: q_M and q'' as printed (both lie on p0), and the ends of redik's
-    runs: q_m from approach (a) (best projection, kp = 0.5, ks = 0.25) and
-    the two runs of approach (b) (gradient projection) at the paper's gains.
-    The printed q_m and q' do not lie on p0 (typos); the kp = 0.005 run of
-    (b) ends at the printed q' but for q3.
-    """
-    robot = viewer.robot
-    if robot.nq != 4 or "ee" not in robot.frame_names:
-        raise InvalidInput(
-            f"--paper needs the paper's planar 4R (robots/planar_4r.urdf, tip frame 'ee'), got {robot!r}"
-        )
-    hand = PositionTask(robot, "ee", PAPER_TARGET, axes="xy")
-    torque = StaticTorqueTask(robot, "ee", PAPER_FORCE)
-    best = solve(hand, torque, PAPER_Q0, method="best", kp=0.5, ks=0.25)
-    fast = solve(hand, torque, PAPER_Q0, method="gradient", kp=0.05, ks=0.025, max_iter=5000)
-    slow = solve(hand, torque, PAPER_Q0, method="gradient", kp=0.005, ks=0.0025, max_iter=20000)
-
-    def shown(label: str, q: np.ndarray, source: str) -> Shown:
-        return Shown(label, q, source, float(np.linalg.norm(torque.residual(q))))
-
-    def run(result: Result, name: str) -> str:
-        state = "converged" if result.converged else "stopped"
-        return f"redik {name}: {state} after {result.iterations} iterations"
-
-    configurations = [
-        shown("q_M", PAPER_Q_MAX, "as printed (on p0): the torque maximum"),
-        shown("q_m", best.q, run(best, "(a) best, kp=0.5 ks=0.25")),
-        shown("q′", slow.q, run(slow, "(b) gradient, kp=0.005 ks=0.0025") + "; printed q3 = 1.22"),
-        shown("q″", PAPER_Q_SECOND, "as printed (on p0); neither (b) run ends here"),
-        shown("(b) kp=0.05", fast.q, run(fast, "(b) gradient, kp=0.05 ks=0.025")),
-    ]
-    viewer.clear()
-    viewer.ghosts([c.q for c in configurations], labels=[c.label for c in configurations])
-    viewer.target([*PAPER_TARGET, 0.0])
-    viewer.force("ee", PAPER_FORCE)
-    viewer.play(best, fps=30)
-    arrow_tip = robot.frame_placement(best.q, "ee").translation + ARROW_LENGTH * viewer.size * PAPER_FORCE
-    points = np.vstack(
-        [arrow_tip, *(frame_positions(robot, q) for q in [PAPER_Q0, *(c.q for c in configurations)])]
-    )
-    viewer.fit(points, direction=(0.0, -0.3, 1.0), margin=1.15)
-    caption = (
-        "Planar 4R (Lenarčič, Section 6, Fig. 5). Ghosts: q_M and q″ as printed, both on p0; "
-        "q_m, q′ and (b) kp=0.05 where redik's runs end (the printed q_m and q′ are not on p0).\n"
-        f"The arm replays approach (a), best projection at kp=0.5, ks=0.25, from q⁰ to q_m "
-        f"({best.iterations} iterations). Red ball: p0 = (1.2, 0.9). Arrow: f = (0, 1) at the tip."
-    )
-    return Scene("redik: the paper's planar 4R", caption, configurations, best)
 
 
 def self_motion_view(

@@ -6,7 +6,7 @@ Pure geometry in, meshcat objects (or Pinocchio geometry models) out; the
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import coal
@@ -65,8 +65,16 @@ class Part:
     name: str
     geometry: mg.Geometry
     material: mg.GenericMaterial
-    placement: np.ndarray
+    placement: np.ndarray = field(default_factory=lambda: np.eye(4))
     """(4, 4) pose of the mesh in the shape's frame."""
+    order: int | None = None
+    """Draw order of an :class:`Overlay` (with an overlay material); None for an ordinary mesh."""
+
+    def mesh(self) -> mg.Mesh:
+        """The meshcat object to draw."""
+        if self.order is None:
+            return mg.Mesh(self.geometry, self.material)
+        return Overlay(self.geometry, self.material, self.order)
 
 
 def arrow(length: float, radius: float, rgb: np.ndarray) -> list[Part]:
@@ -83,14 +91,18 @@ def arrow(length: float, radius: float, rgb: np.ndarray) -> list[Part]:
     return parts
 
 
-def rod(start: np.ndarray, stop: np.ndarray, radius: float, paint: mg.GenericMaterial, name: str) -> Part:
-    """A cylinder from ``start`` to ``stop`` (3,), for principal axes."""
+def rod(
+    start: np.ndarray, stop: np.ndarray, radius: float, paint: mg.GenericMaterial, name: str,
+    order: int | None = None,
+) -> Part:  # fmt: skip
+    """A cylinder from ``start`` to ``stop`` (3,), for axes and segments."""
     span = stop - start
     return Part(
         name,
         mg.Cylinder(float(np.linalg.norm(span)), radius),
         paint,
         homogeneous(rotation_between(Y_AXIS, span), 0.5 * (start + stop)),
+        order,
     )
 
 
