@@ -84,8 +84,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _one_line(error: Exception) -> str:
+    """The error's message on one line; a file name (which may be URDF text given as a path) abridged."""
     if isinstance(error, OSError) and error.filename is not None and error.strerror:
-        return f"{error.filename}: {error.strerror}"
+        name = " ".join(str(error.filename).split())
+        name = name if len(name) <= 80 else f"{name[:60]}... ({len(name)} characters)"
+        return f"{name}: {error.strerror}"
     return " ".join(str(error).split()) or type(error).__name__
 
 

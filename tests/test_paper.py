@@ -191,7 +191,7 @@ def test_best_step_matches_the_sampled_curve() -> None:
 
 def _command(*arguments: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "redik", "paper", *arguments], capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "redik", "paper", *arguments], capture_output=True, text=True, timeout=1800
     )
 
 

@@ -102,6 +102,23 @@ def test_a_viewer_can_draw_into_a_running_meshcat_server(viewer: redik.Viewer, p
     np.testing.assert_allclose(ee[:3, 3], planar.frame_placement(Q2, "ee").translation, atol=1e-6)
 
 
+def test_a_viewer_gives_up_on_a_meshcat_server_that_does_not_answer() -> None:
+    # In a subprocess, so that a regression (meshcat waits forever) fails instead of hanging the suite.
+    code = (
+        "import socket, redik\n"
+        "probe = socket.socket(); probe.bind(('127.0.0.1', 0))\n"
+        "port = probe.getsockname()[1]; probe.close()\n"
+        "try:\n"
+        "    redik.Viewer(redik.load('planar_4r'), zmq_url=f'tcp://127.0.0.1:{port}')\n"
+        "except redik.ViewerError as error:\n"
+        "    print('ViewerError:', error)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("ViewerError: no meshcat server answered at tcp://127.0.0.1:")
+    assert "within 5 s" in done.stdout
+
+
 def test_static_page_is_self_contained_and_replays_in_order(viewer: redik.Viewer) -> None:
     viewer.show(Q1)
     page = viewer.static_html(title="a <title>", caption="first line\nsecond & last")
@@ -343,6 +360,8 @@ def test_bad_input_gets_redik_errors_and_leaves_the_view_unchanged(
     elbow = redik.PositionTask(planar, "link3", [0.0, 0.0], axes="xy")
     planar_ellipsoid = redik.secondary_ellipsoid(hand, elbow, Q1)
     nan = np.array([0.1, np.nan, 0.0, 0.0])
+    sheared = pin.SE3(np.array([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]), np.zeros(3))
+    mirrored = pin.SE3(np.diag([1.0, 1.0, -1.0]), np.zeros(3))  # orthonormal, but a reflection
     viewer.show(Q1)
     cases = [
         (redik.InvalidInput, lambda: viewer.show([0.1, 0.2]), "shape (4,)"),
@@ -358,6 +377,8 @@ def test_bad_input_gets_redik_errors_and_leaves_the_view_unchanged(
         (redik.InvalidInput, lambda: viewer.play("q"), "motion[0]"),
         (redik.InvalidInput, lambda: viewer.target([1.0, 2.0]), "shape (3,)"),
         (redik.InvalidInput, lambda: viewer.target([1.0, np.inf, 0.0]), "target"),
+        (redik.InvalidInput, lambda: viewer.target(sheared), "rigid placement"),
+        (redik.InvalidInput, lambda: viewer.target(mirrored), "determinant +1"),
         (redik.FrameNotFound, lambda: viewer.force("hand", [0, 1, 0]), "hand", "link4"),
         (redik.InvalidInput, lambda: viewer.force("ee", [0, 1]), "shape (3,)"),
         (redik.InvalidInput, lambda: viewer.force("ee", [0, 1, 0], scale=-1.0), "scale"),

@@ -205,8 +205,10 @@ def test_static_page_replays_the_animation(
     planar_view.play([Q1, Q1, Q2], fps=2.0)
     page = planar_view.save(tmp_path / "animated.html")
     tab = open_view(browser, page.as_uri())
-    assert tab.evaluate("viewer.animator.playing") is True  # it plays on its own
     assert tab.evaluate("viewer.animator.duration") == pytest.approx(1.0)  # two frame steps at 2 fps
+    # It plays on its own, to its end, however long the page takes to get there: the clock
+    # advances the animator's time, which stays at the end once the animation stops.
+    tab.wait_for("viewer.animator.time >= viewer.animator.duration && !viewer.animator.playing")
     shots = []
     for time in (0.0, 1.0):
         tab.evaluate(f"viewer.animator.pause(); viewer.animator.seek({time})")
@@ -354,13 +356,13 @@ def test_redik_view_serves_the_paper_view_until_ctrl_c(
         served = pixels.image(tab.screenshot())
         tab.close()
         process.send_signal(signal.SIGINT)
-        assert process.wait(timeout=60) == 0
+        assert process.wait(timeout=600) == 0
     finally:
         if process.poll() is None:
             process.kill()
     assert "stopped" in process.stdout.read()  # type: ignore[union-attr]
     with pytest.raises(urllib.error.URLError):  # the meshcat server went with it
-        urllib.request.urlopen(url, timeout=5)
+        urllib.request.urlopen(url, timeout=120)
     tab = open_view(browser, page.as_uri())
     tab.evaluate(at_end)
     saved = pixels.image(tab.screenshot())

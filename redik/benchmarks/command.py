@@ -16,13 +16,24 @@ import platform
 from pathlib import Path
 from typing import Any
 
+DESCRIPTION = """\
+Every performance figure of redik from one run on one machine: the step on
+the Panda, its scaling over planar chains, batched solving, the IK benchmark
+over the zoo and, with the [bench] extra, Pink and Robotics Toolbox beside it.
+
+Prints a Markdown report and writes bench.json, step_times.png and scaling.png
+into --out, which is checked before anything runs. Timings interleave their
+subjects, so the ratios hold even where the absolute times drift.
+"""
+
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Register ``redik bench``."""
     parser = commands.add_parser(
         "bench",
         help="time the step, its scaling, batched solving, the IK benchmark and the peers",
-        description=__doc__.split("\n\n")[0],
+        description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--out", type=Path, default=Path("bench"), help="output folder (default: bench)")
     parser.add_argument("--quick", action="store_true", help="a small version of everything, for tests")
@@ -40,9 +51,11 @@ def run(arguments: argparse.Namespace) -> int:
     """Run every stage, print the report, write the files."""
     from tqdm import tqdm
 
+    from .._paths import output_folder
     from . import ik, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
 
+    out = output_folder(arguments.out, "--out")
     quick = arguments.quick
     rounds = 5 if quick else 15
     targets = arguments.targets or (20 if quick else 1000)
@@ -79,8 +92,6 @@ def run(arguments: argparse.Namespace) -> int:
                 )
             elif stage == "roboticstoolbox":
                 report["roboticstoolbox"] = peers.rtb_ik(targets=targets).summary()
-    out = Path(arguments.out)
-    out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps(report, indent=2) + "\n")
     _plots(report, out)
     print(markdown(report))
