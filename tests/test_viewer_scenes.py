@@ -11,6 +11,7 @@ from conftest import PAPER_FORCE, PAPER_TARGET, PLANAR_4R
 
 import redik
 from redik import cli
+from redik.experiments.paper import torque_maximum
 from redik.experiments.view import paper_view
 from redik.viewer import scenes
 
@@ -51,6 +52,10 @@ def test_paper_view_draws_configurations_on_the_target(
         assert entry.torque == pytest.approx(np.linalg.norm(torque.residual(entry.q)))
     assert min(scene.shown, key=lambda s: s.torque).label == "q_m"
     assert max(scene.shown, key=lambda s: s.torque).label == "q_M"
+    # The paper calls q_M the absolute maximum; the view says what the ground truth finds.
+    maximum = torque_maximum()
+    assert maximum.torque_norm > shown["q_M"].torque + 0.4
+    assert "maximum" in shown["q_M"].source and f"{maximum.torque_norm:.3f}" in shown["q_M"].source
     assert scene.motion is not None and scene.motion.converged and scene.motion.method == "best"
     assert "q_m" in scene.table() and "not on p0" in scene.caption
 

@@ -118,6 +118,11 @@ class Canvas:
         for path, pose in self._followers.items():
             self.meshcat[path].set_transform(pose(self.view.data))
 
+    @property
+    def robot_shown(self) -> bool:
+        """Whether the robot itself is visible (after a show or a play)."""
+        return self._visible
+
     def show_robot(self, visible: bool) -> None:
         """Show or hide the robot itself; ghosts and markers stay as they are."""
         if visible != self._visible:

@@ -50,18 +50,24 @@ def draw(
 
 
 def label_places(canvas: Canvas, configurations: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Each ghost's anchor (its joint farthest from the other ghosts') and its label's place beside it."""
+    """Each ghost's anchor and its label's place beside it.
+
+    The anchor is the ghost's joint farthest from the other ghosts and from
+    the robot, if it is shown: the part of the ghost that a reader tells apart.
+    """
     model = canvas.robot.model
     data = model.createData()
-    joints = []
-    for q in configurations:
+
+    def joints(q: np.ndarray) -> np.ndarray:
         pin.forwardKinematics(model, data, q)
-        joints.append(np.array([data.oMi[j].translation for j in range(1, model.njoints)]))
-    points = np.array(joints)  # (ghosts, joints, 3)
+        return np.array([data.oMi[j].translation for j in range(1, model.njoints)])
+
+    points = np.array([joints(q) for q in configurations])  # (ghosts, joints, 3)
+    robot = [joints(canvas.q)] if canvas.q is not None and canvas.robot_shown else []
     center = points.reshape(-1, 3).mean(axis=0)
     places = []
     for index, own in enumerate(points):
-        others = np.delete(points, index, axis=0)
+        others = np.array([*np.delete(points, index, axis=0), *robot])
         spread = np.linalg.norm(others - own, axis=2).min(axis=0) if len(others) else np.ones(len(own))
         anchor = own[int(np.argmax(spread))]
         outward = anchor - center

@@ -29,6 +29,8 @@ from .viewer import Viewer
 # Starts that give a visible self-motion which stays within the joint limits.
 SELF_MOTION_STARTS = {"panda": np.array([0.8, -0.3, -0.9, -2.2, 0.4, 1.9, 0.2])}
 ELBOWS = {"panda": "panda_link4"}
+SELF_MOTION_VIEW = (0.3, -1.0, 0.6)
+"""Camera direction: from the front left and above, where the Panda's elbow swing and its load both show."""
 
 
 @dataclass(frozen=True)
@@ -103,11 +105,12 @@ def self_motion_view(
     final = result.q
     ellipsoid = elbow_ellipsoid(robot, tip, elbow, final)
     viewer.clear()
-    viewer.ghosts([start], labels=["start"])
     viewer.target(hold.target)
     viewer.force(tip, force)
     viewer.play(result, fps=60)
-    scale = 0.6
+    # After play: the label goes where the start stands out from the final pose (the elbow).
+    viewer.ghosts([start], opacity=0.25, labels=["start"])
+    scale = 0.3
     viewer.ellipsoid(ellipsoid, at=elbow, scale=scale)
     center = robot.frame_placement(final, elbow).translation
     reach = scale * ellipsoid.full_axes * ellipsoid.full_lengths
@@ -122,14 +125,14 @@ def self_motion_view(
             arrow_tip,
         ]
     )
-    viewer.fit(points, direction=(0.7, -1.4, 1.0), margin=1.25)
+    viewer.fit(points, direction=SELF_MOTION_VIEW, margin=1.2)
     drift = float(np.max(result.history.primary))
     tau = [float(np.sqrt(2.0 * c)) for c in result.history.cost[[0, -1]]]
     newtons = float(np.linalg.norm(force))
     caption = (
         f"{robot.name}: the hand ({tip}) holds its pose while the arm lowers the joint torques of "
         f"a {newtons:g} N load (arrow): {method} projection, {result.iterations} iterations, "
-        f"|τ| {tau[0]:.2f} → {tau[1]:.2f} N·m, largest pose error {drift:.1e}. Ghost: the start; red ball "
+        f"|τ| {tau[0]:.2f} → {tau[1]:.2f} N·m, largest pose error {drift:.1e}. Purple ghost: the start; red ball "
         "and axes: the hand's target pose.\n"
         f"At {elbow}, {scale:g}× the manipulability ellipsoids of its position: orange, what it "
         f"can do while the hand keeps its position (rank {ellipsoid.lengths.size}); "

@@ -144,7 +144,7 @@ class Viewer:
         Replaces the previous ghosts. Each ghost has one colour (``colors``:
         any matplotlib colour, default a palette unlike the planar arm's links)
         and, optionally, a text label beside the part of it that stands out
-        most from the others.
+        most from the other ghosts and from the robot, if it is shown.
         """
         ghosts.draw(self._canvas, configurations(self.robot, qs, "qs"), opacity, colors, labels)
 
