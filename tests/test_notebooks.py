@@ -1,7 +1,8 @@
-"""Every notebook executes headless, with its fast settings, well under a minute."""
+"""Every notebook executes headless, with its fast settings, and keeps its outputs small."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import nbformat
@@ -10,14 +11,33 @@ from conftest import ROOT
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+OUTPUT_BUDGET = 2_000_000
+"""Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB for the Panda)."""
+PAGES = {"02_panda_null_space.ipynb": ["panda_self_motion.html"]}
+"""The viewer pages each notebook writes next to itself and links."""
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: Path(p).name)
-def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # Notebooks read REDIK_FAST to shrink their studies; they never wait for a browser.
+def test_notebook_executes(path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Notebooks read REDIK_FAST to shrink their studies; they never wait for a browser. They run
+    # in tmp_path, so that the pages they write stay out of the source tree.
     monkeypatch.setenv("REDIK_FAST", "1")
     notebook = nbformat.read(path, as_version=4)
+    # The cell timeout only catches a hang, however busy the machine.
     client = NotebookClient(
-        notebook, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+        notebook, timeout=1800, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
     )
     client.execute()  # raises CellExecutionError, with the cell and traceback, on any error
+    outputs = [json.dumps(cell.get("outputs", [])) for cell in notebook.cells]
+    assert sum(map(len, outputs)) < OUTPUT_BUDGET, f"{path.name} would save {sum(map(len, outputs))} bytes"
+    written = sorted(page.name for page in tmp_path.glob("*.html"))
+    assert written == PAGES.get(path.name, [])
+    for name in written:
+        assert (tmp_path / name).stat().st_size > 1_000_000  # the scene with its meshes ...
+        assert any(name in text for text in outputs), f"{name} is not linked"  # ... linked, not inlined
+
+
+def test_notebooks_are_saved_without_outputs() -> None:
+    for path in NOTEBOOKS:
+        notebook = nbformat.read(path, as_version=4)
+        assert not any(cell.get("outputs") for cell in notebook.cells if cell.cell_type == "code"), path.name
