@@ -12,7 +12,7 @@ from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 OUTPUT_BUDGET = 2_000_000
-"""Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB for the Panda)."""
+"""Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB)."""
 PAGES = {"02_panda_null_space.ipynb": ["panda_self_motion.html"]}
 """The viewer pages each notebook writes next to itself and links."""
 
