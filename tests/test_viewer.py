@@ -6,6 +6,7 @@ commands that the page replays and compare them with Pinocchio.
 
 from __future__ import annotations
 
+import ast
 import base64
 import json
 import subprocess
@@ -17,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
-from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET
+from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET, ROOT
 
 import redik
 from redik.viewer import shapes
@@ -75,6 +76,25 @@ def test_import_redik_does_not_load_the_viewer() -> None:
     code = "import sys, redik; print('meshcat' in sys.modules, 'redik.viewer.viewer' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.split() == ["False", "False"]
+
+
+def test_the_viewer_imports_nothing_above_it() -> None:
+    # The viewer sits under the studies and the command line: it may not import them.
+    above = ("redik.experiments", "redik.benchmarks", "redik.cli")
+    for path in sorted((ROOT / "redik" / "viewer").glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                name = node.module or ""
+                if node.level:  # relative to redik.viewer
+                    name = ".".join(["redik", "viewer"][: 3 - node.level] + ([name] if name else []))
+                names = [name]
+            elif isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            else:
+                continue
+            for name in names:
+                assert not name.startswith(above), f"{path.name} imports {name}"
 
 
 def test_robot_is_hidden_until_shown_then_placed_as_pinocchio_places_it(
@@ -196,6 +216,24 @@ def test_ghosts_are_tinted_see_through_copies_with_labels(viewer: redik.Viewer, 
     assert not any(
         path.startswith("/meshcat/ghosts/1") or path.startswith("/meshcat/labels") for path in nodes
     )
+
+
+def test_a_label_marks_where_its_ghost_differs_from_the_robot_shown(
+    viewer: redik.Viewer, planar: redik.Robot
+) -> None:
+    # Q1 and Q3 share their first two joints: only the last two joints tell the ghost apart.
+    q3 = np.array([0.3, 0.6, 0.9, -1.0])
+    viewer.show(q3)
+    viewer.ghosts([Q1], labels=["one"])
+    ball = matrix(scene(viewer)["/meshcat/labels/0/ball"]["set_transform"])[:3, 3]
+    data = planar.model.createData()
+    joints = {}
+    for name, q in (("ghost", Q1), ("robot", q3)):
+        pin.forwardKinematics(planar.model, data, q)
+        joints[name] = np.array([data.oMi[j].translation for j in range(1, planar.model.njoints)])
+    farthest = int(np.argmax(np.linalg.norm(joints["ghost"] - joints["robot"], axis=1)))
+    assert farthest == 3
+    np.testing.assert_allclose(ball, joints["ghost"][farthest], atol=1e-9)
 
 
 def test_play_animates_every_geometry_through_every_configuration(
