@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
+    CollisionError,
     FrameNotFound,
     InvalidInput,
     NumericalError,
@@ -23,6 +24,7 @@ from .errors import (
 )
 from .limits import Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
+from .model.collision import Obstacle
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -61,6 +63,7 @@ __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "CollisionError",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -73,6 +76,7 @@ __all__ = [
     "ManipulabilityTask",
     "Method",
     "NumericalError",
+    "Obstacle",
     "Options",
     "PoseTask",
     "PositionLimit",

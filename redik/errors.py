@@ -36,6 +36,20 @@ class NumericalError(RedikError, ArithmeticError):
     """A computation produced a non-finite value; raised instead of returning it."""
 
 
+class CollisionError(InvalidInput):
+    """A configuration has two bodies closer than the clearance they must keep.
+
+    Attributes:
+        pair: the names of the two bodies (links, or an obstacle's name).
+        distance: their signed distance in metres, negative when they overlap.
+    """
+
+    def __init__(self, message: str, pair: tuple[str, str], distance: float) -> None:
+        self.pair = pair
+        self.distance = distance
+        super().__init__(message)
+
+
 class RedundancyWarning(UserWarning):
     """A secondary task was given, but the primary leaves no redundancy to serve it."""
 

@@ -77,6 +77,21 @@ class Kinematics:
             self._jacobians[key] = jacobian
         return jacobian
 
+    def joint_jacobians(self) -> np.ndarray:
+        """Every joint's Jacobian in the world frame, side by side, shape (6, nv): Pinocchio's ``data.J``.
+
+        Column i is the twist of the body moved by joint coordinate i, seen
+        at the world origin: the velocity of the point fixed to that body
+        that passes through the origin, then the angular velocity, in world
+        axes. It is a view into Pinocchio's data: use it before another
+        configuration is computed.
+        """
+        return self._data().J
+
+    def place_geometry(self, geometry_model: pin.GeometryModel, geometry_data: pin.GeometryData) -> None:
+        """Place every object of a geometry model at q: ``geometry_data.oMg`` from this pass's joints."""
+        pin.updateGeometryPlacements(self.robot.model, self._data(), geometry_model, geometry_data)
+
     def jacobian_derivative(self, frame_id: int) -> np.ndarray:
         """Derivative of the world-aligned frame Jacobian, shape (nv, nv, 6).
 

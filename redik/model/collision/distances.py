@@ -1,0 +1,269 @@
+r"""Signed distances between pairs of bodies, with their analytic gradients.
+
+For two convex bodies with witness points :math:`p_1` and :math:`p_2` (the
+closest points, or the deepest ones when they overlap) and the unit normal
+:math:`n` from the first body to the second, the signed distance is
+:math:`d = n^T (p_2 - p_1)`. Moving the bodies moves the witness points
+along the surfaces, which changes d only to second order (they are optimal),
+so to first order d changes with the velocities of the two points fixed to
+the bodies where the witness points are:
+
+.. math:: \frac{\partial d}{\partial q} = n^T \big(J_{p_2}(q) - J_{p_1}(q)\big),
+          \qquad J_p = J_v - [p]_\times J_\omega,
+
+with the linear Jacobians at the witness points, in world axes (this is
+:math:`\hat n^T (J_{p_1} - J_{p_2})` with :math:`\hat n = -n` pointing from
+the second body to the first). From the world-frame joint Jacobian
+:math:`J = (J_v; J_\omega)` that the kinematics pass already holds, each
+gradient is one row: :math:`n^T J_{p} = (n;\ p \times n)^T J` over the
+joints that move the body. The formula holds wherever the witness points are
+unique, which is everywhere for a strictly convex body (a sphere, a capsule)
+and almost everywhere for polytopes (boxes, convex hulls): d has a kink
+where two faces turn parallel.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import Counter
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+import pinocchio as pin
+
+from ... import _checks
+from ...errors import InvalidInput
+from ..kinematics import Kinematics
+from ..robot import Robot
+from .obstacle import Obstacle
+from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
+
+#: GJK and EPA stop when the distance is known to this (in metres). Far below
+#: coal's default (1e-6): at 1e-10 distances still jitter by ~1e-10 m from one
+#: configuration to the next, which finite differences (and the solver's
+#: line searches) see; at 1e-12 they are smooth to rounding. The shapes here
+#: are polytopes or swept spheres, on which GJK stops after a few more
+#: iterations at no measurable cost.
+TOLERANCE = 1e-12
+
+
+class Distances(NamedTuple):
+    """The signed distances of pairs of bodies at one configuration, with their gradients.
+
+    ``r`` is the number of pairs reported: all of them, or those closer than
+    the ``within`` of :meth:`CollisionPairs.distances`.
+    """
+
+    pair: np.ndarray
+    """(r,) the index of each pair in :attr:`CollisionPairs.names`."""
+    distance: np.ndarray
+    """(r,) the signed distance d in metres; minus the penetration depth when the bodies overlap."""
+    point1: np.ndarray
+    """(r, 3) the witness point on the first body, in the world frame."""
+    point2: np.ndarray
+    """(r, 3) the witness point on the second body."""
+    normal: np.ndarray
+    """(r, 3) the unit normal from the first body to the second: ``d = normal . (point2 - point1)``."""
+    gradient: np.ndarray
+    """(r, nv) the gradient dd/dq, in the tangent space."""
+
+
+class CollisionPairs:
+    """The pairs of bodies whose distances redik watches: the robot's own, and the robot's with obstacles.
+
+    The first body of a pair is always a link of the robot; the second is
+    another link (a self-collision pair, see :mod:`.pairs`) or an obstacle.
+    Every link that moves is paired with every obstacle; the links fixed to
+    the world are not, since no motion changes their distance to it.
+
+    Args:
+        robot: the robot.
+        obstacles: an :class:`Obstacle` or a list of them. They are read at
+            every evaluation, so moving one moves it here.
+        self_collisions: ``True`` for the robot's self-collision pairs
+            (every pair of links minus the adjacent ones minus those its
+            SRDF disables), ``False`` for none, or a list of link pairs.
+        srdf: an SRDF file whose disabled pairs to drop (default: the one
+            example-robot-data ships for the robot, if any).
+        convex: replace the robot's meshes by their convex hulls (see
+            :func:`~.pairs.robot_geometry`).
+        geometry: the robot's collision geometry (default: ``robot.collision_model``).
+
+    Attributes:
+        names: (first, second) for each pair: link names, or an obstacle's
+            name (followed by its index in ``obstacles`` when two share it).
+        model, data: the Pinocchio ``GeometryModel`` (the robot's objects,
+            then one per obstacle) and its ``GeometryData``.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        obstacles: Obstacle | Sequence[Obstacle] = (),
+        *,
+        self_collisions: bool | LinkPairs = True,
+        srdf: str | os.PathLike[str] | None = None,
+        convex: bool = True,
+        geometry: pin.GeometryModel | None = None,
+    ) -> None:
+        if not isinstance(robot, Robot):
+            raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
+        self.robot = robot
+        self.obstacles = _obstacle_list(obstacles)
+        if not self.obstacles and self_collisions is False:
+            raise InvalidInput("there is nothing to keep apart: give obstacles, or self_collisions")
+        if geometry is None and robot.collision_model is None:
+            raise InvalidInput(
+                f"{robot.name!r} has no collision geometry (its meshes could not be loaded, or it "
+                "was stripped of it): pass a GeometryModel as geometry="
+            )
+        model = robot_geometry(robot, geometry, convex=convex)
+        links = [link_name(robot, item) for item in model.geometryObjects]
+        pairs = self_pairs(robot, model, self_collisions, srdf)
+        moving = [index for index, item in enumerate(model.geometryObjects) if item.parentJoint != 0]
+        if self.obstacles and not moving:
+            raise InvalidInput(
+                f"{robot.name!r} has no collision geometry on a moving link to keep away from the obstacles"
+            )
+        self._obstacle_ids = []
+        for label, obstacle in zip(_labels(self.obstacles), self.obstacles, strict=True):
+            index = model.addGeometryObject(
+                pin.GeometryObject(label, 0, 0, obstacle._pose, obstacle.geometry)
+            )
+            self._obstacle_ids.append(index)
+            links.append(label)
+            pairs.extend((link, index) for link in moving)
+        for first, second in pairs:
+            model.addCollisionPair(pin.CollisionPair(first, second))
+        self.model = model
+        self.data = model.createData()
+        for request in self.data.distanceRequests:
+            request.gjk_tolerance = TOLERANCE
+            request.epa_tolerance = TOLERANCE
+        # The result objects point into ``data``; listing them once saves a
+        # binding call per pair and evaluation.
+        self._results = list(self.data.distanceResults)
+        self.names = [(links[first], links[second]) for first, second in pairs]
+        self._joints = np.array(
+            [[model.geometryObjects[g].parentJoint for g in pair] for pair in pairs], dtype=np.int64
+        ).reshape(-1, 2)
+        self._supports = _supports(robot.model)
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
+        """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
+
+        One coal pass over every pair (GJK, then EPA where bodies overlap),
+        on the joint placements and Jacobians that ``kinematics`` already holds.
+        """
+        if kinematics.robot is not self.robot:
+            raise InvalidInput("kinematics belongs to another Robot object than these collision pairs")
+        kinematics.place_geometry(self.model, self.data)
+        placements = self.data.oMg
+        for index, obstacle in zip(self._obstacle_ids, self.obstacles, strict=True):
+            placements[index] = obstacle._pose
+        pin.computeDistances(self.model, self.data)
+        results = self._results
+        distance = np.fromiter((result.min_distance for result in results), np.float64, len(results))
+        if within == np.inf:
+            pair = np.arange(len(results))
+        else:
+            pair = np.flatnonzero(distance < _checks.number(within, "within"))
+        count = len(pair)
+        point1, point2, normal = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 3))
+        for row, index in enumerate(pair.tolist()):
+            result = results[index]
+            point1[row] = result.getNearestPoint1()
+            point2[row] = result.getNearestPoint2()
+            normal[row] = result.normal
+        gradient = np.empty((count, self.robot.nv))
+        _gradients(
+            kinematics.joint_jacobians(), self._supports, self._joints, pair, point1, point2, normal, gradient
+        )
+        return Distances(pair, distance[pair], point1, point2, normal, gradient)
+
+    def __getstate__(self) -> None:
+        # coal's convex hulls and Pinocchio's GeometryData do not pickle.
+        raise InvalidInput(
+            "collision pairs cannot be pickled (coal geometry does not serialise): "
+            "build them in the process that uses them, e.g. solve_batch(..., workers=1)"
+        )
+
+    def __repr__(self) -> str:
+        return f"CollisionPairs({self.robot.name!r}, pairs={len(self)}, obstacles={len(self.obstacles)})"
+
+
+def _obstacle_list(obstacles: Obstacle | Sequence[Obstacle]) -> list[Obstacle]:
+    if isinstance(obstacles, Obstacle):
+        return [obstacles]
+    if isinstance(obstacles, (str, bytes)) or not isinstance(obstacles, Sequence):
+        raise InvalidInput(f"obstacles must be an Obstacle or a list of them, got {obstacles!r}")
+    for position, obstacle in enumerate(obstacles):
+        if not isinstance(obstacle, Obstacle):
+            raise InvalidInput(
+                f"obstacles[{position}] must be a redik.Obstacle, got {type(obstacle).__name__}"
+            )
+    return list(obstacles)
+
+
+def _labels(obstacles: list[Obstacle]) -> list[str]:
+    """Each obstacle's name, followed by its index when another obstacle has the same one."""
+    counts = Counter(obstacle.name for obstacle in obstacles)
+    return [
+        obstacle.name if counts[obstacle.name] == 1 else f"{obstacle.name}[{index}]"
+        for index, obstacle in enumerate(obstacles)
+    ]
+
+
+def _supports(model: pin.Model) -> np.ndarray:
+    """(njoints, nv) which tangent coordinates move each joint's body; none for the world (joint 0)."""
+    supports = np.zeros((model.njoints, model.nv), dtype=np.bool_)
+    for joint in range(1, model.njoints):
+        for ancestor in model.supports[joint][1:]:
+            start = model.joints[ancestor].idx_v
+            supports[joint, start : start + model.joints[ancestor].nv] = True
+    return supports
+
+
+@nb.njit(cache=True)
+def _gradients(
+    jacobian: np.ndarray,
+    supports: np.ndarray,
+    joints: np.ndarray,
+    pair: np.ndarray,
+    point1: np.ndarray,
+    point2: np.ndarray,
+    normal: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """``out[i] = (n; p2 x n)^T J_2 - (n; p1 x n)^T J_1`` for each reported pair i, see the module.
+
+    ``jacobian`` is the world-frame joint Jacobian (6, nv); ``J_k`` is its
+    columns that move body k (``supports[joints[pair[i], k]]``), the others zero.
+    """
+    for i in range(pair.shape[0]):
+        n = normal[i]
+        moment1 = np.cross(point1[i], n)
+        moment2 = np.cross(point2[i], n)
+        support1 = supports[joints[pair[i], 0]]
+        support2 = supports[joints[pair[i], 1]]
+        for v in range(jacobian.shape[1]):
+            value = 0.0
+            if support2[v]:
+                value += _dual(jacobian, v, n, moment2)
+            if support1[v]:
+                value -= _dual(jacobian, v, n, moment1)
+            out[i, v] = value
+
+
+@nb.njit(cache=True, inline="always")
+def _dual(jacobian: np.ndarray, v: int, force: np.ndarray, moment: np.ndarray) -> float:
+    """``(force; moment)^T J[:, v]``: the power of a wrench on the twist of column v."""
+    return (
+        force[0] * jacobian[0, v] + force[1] * jacobian[1, v] + force[2] * jacobian[2, v]
+        + moment[0] * jacobian[3, v] + moment[1] * jacobian[4, v] + moment[2] * jacobian[5, v]
+    )  # fmt: skip

@@ -1,0 +1,163 @@
+"""Obstacles: rigid bodies of the world that the robot keeps away from."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from ... import _checks
+from ...errors import InvalidInput
+
+# How far R^T R may be from I before a rotation is called non-rigid: far above
+# the rounding of a product of rotations, far below any real shear or scaling.
+_ORTHONORMAL = 1e-9
+
+
+class Obstacle:
+    """A rigid body of the world, described by coal geometry at a pose.
+
+    Build one with :meth:`sphere`, :meth:`box`, :meth:`capsule` or
+    :meth:`mesh`, or from any coal ``CollisionGeometry``. An obstacle is read
+    afresh at every evaluation by the collision pairs, tasks and limits that
+    hold it, so setting :attr:`pose` between two steps moves it for all of
+    them.
+
+    Args:
+        geometry: the shape, in its own frame.
+        pose: where that frame is in the world: a ``pinocchio.SE3`` or a
+            (4, 4) homogeneous matrix; for a sphere, also its centre (3,).
+        name: how errors and reports call it (default: the kind of shape).
+    """
+
+    __slots__ = ("_pose", "geometry", "name")
+
+    def __init__(self, geometry: coal.CollisionGeometry, pose: pin.SE3 | ArrayLike, name: str | None = None):
+        if not isinstance(geometry, coal.CollisionGeometry):
+            raise InvalidInput(f"geometry must be a coal CollisionGeometry, got {type(geometry).__name__}")
+        if name is not None and not isinstance(name, str):
+            raise InvalidInput(f"name must be a string, got {name!r}")
+        self.geometry = geometry
+        """The coal shape, in the obstacle's frame."""
+        self.name = name or _KINDS.get(type(geometry), type(geometry).__name__.lower())
+        """The obstacle's name in errors and reports."""
+        self._pose = pin.SE3.Identity()
+        self.pose = pose
+
+    @classmethod
+    def sphere(cls, center: ArrayLike, radius: float, name: str | None = None) -> Obstacle:
+        """A ball of ``radius`` (m) around ``center`` (3,), in world coordinates."""
+        return cls(coal.Sphere(_checks.number(radius, "radius", positive=True)), center, name)
+
+    @classmethod
+    def box(cls, pose: pin.SE3 | ArrayLike, size: ArrayLike, name: str | None = None) -> Obstacle:
+        """A box centred on ``pose``, with side lengths ``size`` (3,) along its x, y, z axes (one: a cube)."""
+        return cls(coal.Box(*_checks.weights(size, 3, "size")), pose, name)
+
+    @classmethod
+    def capsule(
+        cls, pose: pin.SE3 | ArrayLike, radius: float, length: float, name: str | None = None
+    ) -> Obstacle:
+        """The points within ``radius`` of a segment of ``length`` centred on ``pose``, along its z axis."""
+        radius = _checks.number(radius, "radius", positive=True)
+        length = _checks.number(length, "length", positive=True)
+        return cls(coal.Capsule(radius, length), pose, name)
+
+    @classmethod
+    def mesh(
+        cls,
+        path: str | os.PathLike[str],
+        pose: pin.SE3 | ArrayLike | None = None,
+        *,
+        scale: float | ArrayLike = 1.0,
+        convex: bool = False,
+        name: str | None = None,
+    ) -> Obstacle:
+        """A triangle mesh read from a file (STL, OBJ, DAE, ... anything assimp reads).
+
+        Args:
+            path: the mesh file.
+            pose: where the mesh's frame is (default: the world frame).
+            scale: a factor for the vertex coordinates, one or one per axis (3,).
+            convex: replace the mesh by its convex hull. Distances to a
+                hull are smooth and signed (a penetration depth inside), but
+                the hull fills the mesh's concavities: a shelf becomes a block.
+                Without it, distances are to the nearest triangle, which are
+                exact outside the mesh but not smooth across its edges.
+            name: its name in errors and reports (default: the file's stem).
+        """
+        if not isinstance(path, (str, os.PathLike)):
+            raise InvalidInput(f"path must be a mesh file path, got {path!r}")
+        where = Path(path)
+        if not where.is_file():
+            raise InvalidInput(
+                f"mesh file {os.fspath(where)!r} does not exist"
+                if not where.exists()
+                else f"mesh path {os.fspath(where)!r} is not a file"
+            )
+        factors = _checks.weights(scale, 3, "scale")
+        try:
+            geometry = coal.MeshLoader().load(os.fspath(where), factors)
+        except Exception as exc:  # Boost.Python: assimp cannot read the file.
+            raise InvalidInput(f"coal cannot read the mesh file {os.fspath(where)!r}: {exc}") from exc
+        if geometry.num_tris == 0:
+            raise InvalidInput(f"mesh file {os.fspath(where)!r} holds no triangle")
+        if convex:
+            geometry = convex_hull(geometry)
+        return cls(geometry, pin.SE3.Identity() if pose is None else pose, name or where.stem)
+
+    @property
+    def pose(self) -> pin.SE3:
+        """The placement of the obstacle's frame in the world (a copy: assign a new pose to move it)."""
+        return self._pose.copy()
+
+    @pose.setter
+    def pose(self, pose: pin.SE3 | ArrayLike) -> None:
+        self._pose = rigid_pose(pose, f"{self.name}'s pose", point=isinstance(self.geometry, coal.Sphere))
+
+    def __repr__(self) -> str:
+        return f"Obstacle({self.name!r}, position={self._pose.translation.tolist()})"
+
+
+_KINDS = {coal.Sphere: "sphere", coal.Box: "box", coal.Capsule: "capsule"}
+
+
+def convex_hull(mesh: coal.BVHModelBase) -> coal.ConvexBase:
+    """The convex hull of a triangle mesh, as a coal convex shape (built once, kept by the mesh)."""
+    if mesh.convex is None:
+        mesh.buildConvexHull(False, "Qt")
+    return mesh.convex
+
+
+def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:
+    """A rigid placement from a ``pinocchio.SE3``, a (4, 4) homogeneous matrix or (``point``) a point (3,)."""
+    if isinstance(pose, pin.SE3):
+        rotation, translation = np.array(pose.rotation), np.array(pose.translation)
+    else:
+        expected = "a pinocchio.SE3 or a (4, 4) homogeneous matrix" + (", or a point (3,)" if point else "")
+        try:
+            array = np.array(pose, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInput(f"{name} must be {expected}, got {pose!r}") from exc
+        if point and array.shape == (3,):
+            rotation, translation = np.eye(3), array
+        elif array.shape == (4, 4):
+            _checks.finite(array, name)
+            if not np.array_equal(array[3], [0.0, 0.0, 0.0, 1.0]):
+                raise InvalidInput(f"{name} must be a homogeneous matrix, whose last row is [0, 0, 0, 1]")
+            rotation, translation = array[:3, :3], array[:3, 3]
+        else:
+            raise InvalidInput(f"{name} must be {expected}, got shape {array.shape}")
+    _checks.finite(translation, f"{name} (translation)")
+    _checks.finite(rotation, f"{name} (rotation)")
+    shear = float(np.abs(rotation.T @ rotation - np.eye(3)).max())
+    if shear > _ORTHONORMAL or np.linalg.det(rotation) < 0.0:
+        raise InvalidInput(
+            f"{name} is not rigid: its rotation must be orthonormal with determinant +1 "
+            f"(|R^T R - I| = {shear:.1e}, det R = {np.linalg.det(rotation):.3f})"
+        )
+    return pin.SE3(rotation, translation)
