@@ -40,6 +40,7 @@ from .solvers import (
     step,
 )
 from .tasks import (
+    ClearanceTask,
     GravityTorqueTask,
     JointLimitTask,
     ManipulabilityTask,
@@ -63,6 +64,7 @@ __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "ClearanceTask",
     "CollisionError",
     "Ellipsoid",
     "FrameNotFound",

@@ -32,6 +32,13 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
     # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
     target = robot.frame_placement(near, tip) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
     elbow = robot.model.names[robot.model.njoints // 2]
+    # Spheres beside where the arm's elbow and tip were at another configuration.
+    spheres = [
+        redik.Obstacle.sphere(
+            robot.frame_placement(near, frame).translation + 0.1 * rng.standard_normal(3), 0.05
+        )
+        for frame in (elbow, tip)
+    ]
     return [
         redik.PoseTask(robot, tip, target),
         redik.PositionTask(robot, tip, rng.standard_normal(3)),
@@ -46,6 +53,9 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
         redik.ManipulabilityTask(robot, tip),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
         redik.ManipulabilityTask(robot, tip, rows="angular", weight=3.0),
+        # s = sum of squared gaps within the influence distance: gradients from coal's witness points
+        redik.ClearanceTask(robot, spheres, influence=0.3),
+        redik.ClearanceTask(robot, influence=0.1, self_collisions=True, weight=2.0),
     ]
 
 

@@ -1,6 +1,7 @@
 """Tasks: functions of the configuration with analytic Jacobians."""
 
 from .base import Task, TaskValue
+from .clearance import ClearanceTask
 from .joint_limits import JointLimitTask
 from .manipulability import ManipulabilityTask
 from .pose import PoseTask
@@ -9,6 +10,7 @@ from .posture import PostureTask
 from .torque import GravityTorqueTask, StaticTorqueTask
 
 __all__ = [
+    "ClearanceTask",
     "GravityTorqueTask",
     "JointLimitTask",
     "ManipulabilityTask",

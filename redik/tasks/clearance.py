@@ -1,0 +1,82 @@
+r"""Clearance: a scalar cost that grows as bodies come within an influence distance of each other."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from .. import _checks
+from ..model.collision import CollisionPairs, Obstacle
+from ..model.collision.pairs import LinkPairs
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
+from .base import Task
+
+
+class ClearanceTask(Task):
+    r"""``s(q) = sum_k ((d_i - d_k) / d_i)^2`` over the pairs closer than the influence distance d_i.
+
+    The sum runs over the robot's pairs with the obstacles (and its
+    self-collision pairs with ``self_collisions``) whose signed distance
+    :math:`d_k` is below :math:`d_i`; s is 0 when every pair is at least
+    :math:`d_i` apart, 1 for one pair in contact, and keeps growing if the
+    bodies overlap. It is dimensionless, and C\ :sup:`1`: its gradient
+
+    .. math:: \frac{\partial s}{\partial q}
+              = -\frac{2}{d_i} \sum_k \frac{d_i - d_k}{d_i}\, \frac{\partial d_k}{\partial q}
+
+    from the analytic distance gradients (:mod:`redik.model.collision.distances`)
+    is continuous, and vanishes as a pair leaves the influence distance.
+
+    As a secondary task (the paper's obstacle avoidance) its cost
+    ``c = 1/2 w s^2`` falls as the pairs move apart, and a step asks for
+    ``ds = -ks s``. Where no pair is within :math:`d_i` the task's residual
+    and Jacobian are zero, and it asks for nothing. With every method this
+    scalar level moves along the projected gradient of s in the null space
+    of the levels above it.
+
+    Args:
+        robot: the robot.
+        obstacles: an :class:`~redik.Obstacle` or a list of them; moving one
+            (setting its ``pose``) moves it for this task.
+        influence: the influence distance d_i in metres.
+        self_collisions: also keep the robot's links apart: ``True`` for its
+            self-collision pairs (see :mod:`redik.model.collision.pairs`),
+            or a list of link pairs.
+        srdf, convex, geometry: as for :class:`~redik.model.collision.CollisionPairs`.
+        weight: the positive weight w.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        obstacles: Obstacle | Sequence[Obstacle] = (),
+        influence: float = 0.10,
+        *,
+        self_collisions: bool | LinkPairs = False,
+        srdf: str | os.PathLike[str] | None = None,
+        convex: bool = True,
+        geometry: pin.GeometryModel | None = None,
+        weight: ArrayLike | None = None,
+    ) -> None:
+        self.influence = _checks.number(influence, "influence", positive=True)
+        """The influence distance d_i, in metres."""
+        self.pairs = CollisionPairs(
+            robot, obstacles, self_collisions=self_collisions, srdf=srdf, convex=convex, geometry=geometry
+        )
+        """The pairs of bodies whose distances enter s."""
+        super().__init__(robot, 1, weight)
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """s = sum_k g_k^2 with g_k = (d_i - d_k) / d_i over the near pairs; ds/dq = -(2/d_i) g^T dd/dq."""
+        near = self.pairs.distances(kinematics, self.influence)
+        gap = (self.influence - near.distance) / self.influence
+        residual[0] = gap @ gap
+        np.matmul((-2.0 / self.influence) * gap, near.gradient, out=jacobian[0])
+
+    def __repr__(self) -> str:
+        return f"ClearanceTask(pairs={len(self.pairs)}, influence={self.influence})"
