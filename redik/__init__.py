@@ -22,7 +22,7 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .limits import Limit, PositionLimit, VelocityLimit
+from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
 from .model.collision import Obstacle
 from .resolve import METHODS, Method
@@ -66,6 +66,7 @@ __all__ = [
     "ChainError",
     "ClearanceTask",
     "CollisionError",
+    "Collisions",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",

@@ -7,7 +7,8 @@ Each limit is an object with one interface (:class:`Limit`), passed as
 """
 
 from .base import Limit
+from .collision import Collisions
 from .position import PositionLimit
 from .velocity import VelocityLimit
 
-__all__ = ["Limit", "PositionLimit", "VelocityLimit"]
+__all__ = ["Collisions", "Limit", "PositionLimit", "VelocityLimit"]
