@@ -361,3 +361,15 @@ def test_collision_pairs_refuse_to_pickle_with_a_clear_error(panda: redik.Robot)
     import pickle
 
     _raises(lambda: pickle.dumps(CollisionPairs(panda)), "cannot be pickled", "workers=1")
+
+
+def test_the_timing_scene_is_collision_free_with_pairs_near(capsys: pytest.CaptureFixture[str]) -> None:
+    """``python -m redik.benchmarks.collision`` runs and prints its figures (never asserted on)."""
+    from redik.benchmarks import collision
+
+    robot, pairs, q = collision.panda_scene()
+    near = pairs.distances(robot.kinematics(q), collision.INFLUENCE)
+    assert near.pair.size > 0 and near.distance.min() > 0.02
+    collision.main(["--rounds", "1"])
+    out = capsys.readouterr().out
+    assert f"{len(pairs)} pairs, {near.pair.size} within" in out and "coal" in out
