@@ -47,21 +47,14 @@ def run(rounds: int = 15) -> dict[str, float]:
     robot, pairs, q = panda_scene()
     kinematics = robot.kinematics(q)
     near = pairs.distances(kinematics, INFLUENCE)
-    obstacles = list(zip(pairs._obstacle_ids, pairs.obstacles, strict=True))
     # The kinematics pass on its own data, so that ``kinematics`` above stays current.
     model, data = robot.model, robot.model.createData()
-
-    def placements() -> None:
-        kinematics.place_geometry(pairs.model, pairs.data)
-        for index, obstacle in obstacles:
-            pairs.data.oMg[index] = obstacle._pose
-
     timings = measure(
         {
             "kinematics": lambda: pin.computeJointJacobians(model, data, q),
             "near pairs": lambda: pairs.distances(kinematics, INFLUENCE),
             "all pairs": lambda: pairs.distances(kinematics),
-            "placements": placements,
+            "placements": lambda: pairs.place(kinematics),
             "coal": lambda: pin.computeDistances(pairs.model, pairs.data),
         },
         rounds=rounds,

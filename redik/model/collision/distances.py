@@ -154,18 +154,22 @@ class CollisionPairs:
     def __len__(self) -> int:
         return len(self.names)
 
-    def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
-        """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
-
-        One coal pass over every pair (GJK, then EPA where bodies overlap),
-        on the joint placements and Jacobians that ``kinematics`` already holds.
-        """
+    def place(self, kinematics: Kinematics) -> None:
+        """Place every body in ``data``: the robot at the q of ``kinematics``, obstacles at their poses."""
         if kinematics.robot is not self.robot:
             raise InvalidInput("kinematics belongs to another Robot object than these collision pairs")
         kinematics.place_geometry(self.model, self.data)
         placements = self.data.oMg
         for index, obstacle in zip(self._obstacle_ids, self.obstacles, strict=True):
             placements[index] = obstacle._pose
+
+    def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
+        """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
+
+        One coal pass over every pair (GJK, then EPA where bodies overlap),
+        on the joint placements and Jacobians that ``kinematics`` already holds.
+        """
+        self.place(kinematics)
         pin.computeDistances(self.model, self.data)
         results = self._results
         distance = np.fromiter((result.min_distance for result in results), np.float64, len(results))

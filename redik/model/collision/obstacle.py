@@ -36,7 +36,9 @@ class Obstacle:
 
     __slots__ = ("_pose", "geometry", "name")
 
-    def __init__(self, geometry: coal.CollisionGeometry, pose: pin.SE3 | ArrayLike, name: str | None = None):
+    def __init__(
+        self, geometry: coal.CollisionGeometry, pose: pin.SE3 | ArrayLike, name: str | None = None
+    ) -> None:
         if not isinstance(geometry, coal.CollisionGeometry):
             raise InvalidInput(f"geometry must be a coal CollisionGeometry, got {type(geometry).__name__}")
         if name is not None and not isinstance(name, str):
