@@ -35,6 +35,12 @@ def ur5() -> redik.Robot:
 
 
 @pytest.fixture(scope="session")
+def panda_capsules() -> redik.Robot:
+    """example-robot-data's Panda whose collision geometry is capsules and spheres."""
+    return redik.load("panda_collision", tip="panda_hand_tcp")
+
+
+@pytest.fixture(scope="session")
 def kinova() -> redik.Robot:
     return redik.load("kinova", tip="j2s6s200_end_effector")
 

@@ -15,20 +15,15 @@ import redik
 from redik.model.collision import CollisionPairs, Obstacle
 from redik.model.collision.pairs import link_name, srdf_path
 
-STEP = 1e-6
-# Central differences with h = 1e-6 on distances that GJK resolves to 1e-10 m:
-# good to ~1e-8 here; the analytic gradients are O(1) m/rad.
-TOLERANCE = 1e-6
+# GJK leaves distances good to ~1e-13 m (distances.TOLERANCE), which central differences
+# amplify by 1/(2h): ~1e-8 with h = 1e-5, as is the truncation error h^2 |d'''| / 6.
+# The analytic gradients are O(1) m/rad.
+STEP = 1e-5
+TOLERANCE = 1e-7
 # Where one-sided differences disagree by this much, d has a kink inside
 # [q - h, q + h] (two faces of polytopes turning parallel): no gradient to check.
-# On smooth stretches they differ by h |d''| < 1e-4.
-KINK = 1e-3
-
-
-@pytest.fixture(scope="module")
-def panda_capsules() -> redik.Robot:
-    """example-robot-data's Panda whose collision geometry is capsules and spheres."""
-    return redik.load("panda_collision", tip="panda_hand_tcp")
+# On smooth stretches they differ by h |d''| < 1e-3.
+KINK = 1e-2
 
 
 def _obstacles() -> list[Obstacle]:
@@ -207,6 +202,23 @@ def test_within_reports_only_the_near_pairs(panda: redik.Robot) -> None:
     np.testing.assert_allclose(near.gradient, every.gradient[near.pair], atol=1e-12)
     assert 0 < near.pair.size < len(pairs)
     assert pairs.distances(kinematics, within=-1.0).gradient.shape == (0, panda.nv)
+
+
+def test_a_failed_coal_query_raises_instead_of_returning_its_marker(
+    panda: redik.Robot, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """coal marks a failed GJK/EPA with -DBL_MAX (seen at GJK tolerances of 1e-14)."""
+    pairs = CollisionPairs(panda, _obstacles())
+    compute = pin.computeDistances
+
+    def failing(model: pin.GeometryModel, data: pin.GeometryData) -> int:
+        result = compute(model, data)
+        data.distanceResults[5].min_distance = -np.finfo(float).max
+        return result
+
+    monkeypatch.setattr(pin, "computeDistances", failing)
+    with pytest.raises(redik.NumericalError, match="GJK/EPA failed on the pair"):
+        pairs.distances(panda.kinematics(panda.neutral()))
 
 
 # -- self-collision pairs ----------------------------------------------------

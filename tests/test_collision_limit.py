@@ -11,11 +11,6 @@ import redik
 SPHERE = 0.05
 
 
-@pytest.fixture(scope="module")
-def panda_capsules() -> redik.Robot:
-    return redik.load("panda_collision", tip="panda_hand_tcp")
-
-
 Q = np.array([0.2, -0.4, 0.1, -2.0, 0.1, 1.8, 0.6])
 
 

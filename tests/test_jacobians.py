@@ -34,13 +34,6 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
     # A target near the arm keeps the rotation error away from pi, where log6 is not smooth.
     target = robot.frame_placement(near, tip) * pin.exp6(pin.Motion(0.2 * rng.standard_normal(6)))
     elbow = robot.model.names[robot.model.njoints // 2]
-    # Spheres beside where the arm's elbow and tip were at another configuration.
-    spheres = [
-        redik.Obstacle.sphere(
-            robot.frame_placement(near, frame).translation + 0.1 * rng.standard_normal(3), 0.05
-        )
-        for frame in (elbow, tip)
-    ]
     return [
         redik.PoseTask(robot, tip, target),
         redik.PositionTask(robot, tip, rng.standard_normal(3)),
@@ -55,9 +48,6 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator) -> list[redik.Task]:
         redik.ManipulabilityTask(robot, tip),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
         redik.ManipulabilityTask(robot, tip, rows="angular", weight=3.0),
-        # s = sum of squared gaps within the influence distance: gradients from coal's witness points
-        redik.ClearanceTask(robot, spheres, influence=0.3),
-        redik.ClearanceTask(robot, influence=0.1, self_collisions=True, weight=2.0),
     ]
 
 
@@ -76,6 +66,46 @@ def test_task_jacobians_match_finite_differences(robot_name: str, request: pytes
             worst = max(worst, error)
             assert error < TOLERANCE, f"{task!r} at q={q.tolist()}: relative error {error:.2e}"
     print(f"{robot_name}: worst relative finite-difference error {worst:.2e}")
+
+
+def test_clearance_jacobian_matches_finite_differences(panda_capsules: redik.Robot) -> None:
+    """ClearanceTask on a Panda of capsules and spheres, against spheres and a capsule, and itself.
+
+    coal computes the distances of these shapes in closed form, exact to
+    rounding, so the loop's tolerance holds. (Between the convex hulls of
+    meshes, GJK stops at ~1e-13 m, which a central difference with h = 1e-6
+    turns into ~1e-7: tests/test_collision.py checks those with h = 1e-5.) Apart
+    from the loop, whose configurations (one random stream for all tasks) it
+    leaves as they were, and at configurations where pairs lie within the
+    influence distance, so that s > 0.
+    """
+    robot = panda_capsules
+    rng = np.random.default_rng(13)
+    worst = 0.0
+    for _ in range(8):
+        q = robot.random_configuration(rng)
+        # 5 cm obstacles 10 cm from where the elbow, the wrist and the hand are at q.
+        offsets = rng.standard_normal((3, 3))
+        offsets *= 0.1 / np.linalg.norm(offsets, axis=1, keepdims=True)
+        centres = [robot.frame_placement(q, f"panda_link{link}").translation for link in (4, 6, 7)]
+        obstacles = [
+            redik.Obstacle.sphere(centres[0] + offsets[0], 0.05),
+            redik.Obstacle.sphere(centres[1] + offsets[1], 0.05),
+            redik.Obstacle.capsule(
+                pin.SE3(pin.exp3(rng.standard_normal(3)), centres[2] + offsets[2]), 0.05, 0.1
+            ),
+        ]
+        for task in (
+            redik.ClearanceTask(robot, obstacles, influence=0.3),
+            redik.ClearanceTask(robot, influence=0.3, self_collisions=True, weight=2.0),
+        ):
+            assert task.residual(q)[0] > 0.0
+            analytic = task.jacobian(q)
+            numeric = finite_difference(task.residual, robot, q)
+            error = float(np.abs(analytic - numeric).max()) / float(np.abs(numeric).max())
+            worst = max(worst, error)
+            assert error < TOLERANCE, f"{task!r} at q={q.tolist()}: relative error {error:.2e}"
+    print(f"worst relative finite-difference error of ClearanceTask {worst:.2e}")
 
 
 def test_static_torque_jacobian_is_eq_32_on_the_paper_arm(planar: redik.Robot) -> None:

@@ -88,7 +88,11 @@ class Collisions(Limit):
             pairs, ``False`` for none, or a list of link pairs.
         allow_start_in_collision: let :meth:`check_start` accept a start
             with a pair closer than the margin (the damper then pushes it out).
-        srdf, convex, geometry: as for :class:`~redik.model.collision.CollisionPairs`.
+        srdf: an SRDF whose disabled pairs to drop (default: the one
+            example-robot-data ships for the robot, if any).
+        convex: replace the robot's meshes by their convex hulls (see
+            :class:`~redik.model.collision.CollisionPairs`).
+        geometry: the robot's collision geometry (default: ``robot.collision_model``).
     """
 
     def __init__(

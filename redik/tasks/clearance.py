@@ -47,7 +47,11 @@ class ClearanceTask(Task):
         self_collisions: also keep the robot's links apart: ``True`` for its
             self-collision pairs (see :mod:`redik.model.collision.pairs`),
             or a list of link pairs.
-        srdf, convex, geometry: as for :class:`~redik.model.collision.CollisionPairs`.
+        srdf: an SRDF whose disabled pairs to drop (default: the one
+            example-robot-data ships for the robot, if any).
+        convex: replace the robot's meshes by their convex hulls (see
+            :class:`~redik.model.collision.CollisionPairs`).
+        geometry: the robot's collision geometry (default: ``robot.collision_model``).
         weight: the positive weight w.
     """
 

@@ -34,19 +34,22 @@ import numpy as np
 import pinocchio as pin
 
 from ... import _checks
-from ...errors import InvalidInput
+from ...errors import InvalidInput, NumericalError
 from ..kinematics import Kinematics
 from ..robot import Robot
 from .obstacle import Obstacle
 from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
 
-#: GJK and EPA stop when the distance is known to this (in metres). Far below
-#: coal's default (1e-6): at 1e-10 distances still jitter by ~1e-10 m from one
-#: configuration to the next, which finite differences (and the solver's
-#: line searches) see; at 1e-12 they are smooth to rounding. The shapes here
-#: are polytopes or swept spheres, on which GJK stops after a few more
-#: iterations at no measurable cost.
+#: GJK and EPA stop when the distance is known to this, relative to it. With
+#: coal's default (1e-6) the witness points, hence the gradients, can be off by
+#: tens of percent; at 1e-10 distances still jitter by ~1e-10 m from one
+#: configuration to the next; at 1e-12 by ~1e-13 m, at no measurable cost.
+#: Tighter is not safe: at 1e-14, GJK fails on about one pair in ten thousand
+#: (Panda, UR5, Kinova at random configurations), returning 0 or -DBL_MAX for
+#: bodies decimetres apart; at 1e-12 none did in 77,600.
 TOLERANCE = 1e-12
+# coal's marker of a failed GJK/EPA: -DBL_MAX; no real distance is near it.
+_FAILED = 1e300
 
 
 class Distances(NamedTuple):
@@ -173,6 +176,12 @@ class CollisionPairs:
         pin.computeDistances(self.model, self.data)
         results = self._results
         distance = np.fromiter((result.min_distance for result in results), np.float64, len(results))
+        if not (distance > -_FAILED).all():
+            failed = int(np.flatnonzero(~(distance > -_FAILED))[0])
+            raise NumericalError(
+                f"coal's GJK/EPA failed on the pair {self.names[failed]} at q={kinematics.q.tolist()} "
+                f"(it returned the distance {distance[failed]})"
+            )
         if within == np.inf:
             pair = np.arange(len(results))
         else:
