@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
+    CollisionError,
     FrameNotFound,
     InvalidInput,
     NumericalError,
@@ -21,8 +22,9 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .limits import Limit, PositionLimit, VelocityLimit
+from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
+from .model.collision import Obstacle
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -38,6 +40,7 @@ from .solvers import (
     step,
 )
 from .tasks import (
+    ClearanceTask,
     GravityTorqueTask,
     JointLimitTask,
     ManipulabilityTask,
@@ -61,6 +64,9 @@ __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "ClearanceTask",
+    "CollisionError",
+    "Collisions",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -73,6 +79,7 @@ __all__ = [
     "ManipulabilityTask",
     "Method",
     "NumericalError",
+    "Obstacle",
     "Options",
     "PoseTask",
     "PositionLimit",

@@ -1,4 +1,7 @@
-"""Every notebook executes headless, with its fast settings, and keeps its outputs small."""
+"""Every notebook executes headless with its default (small) settings and keeps its outputs small.
+
+No cell depends on speed.
+"""
 
 from __future__ import annotations
 
@@ -19,13 +22,17 @@ PAGES = {"02_panda_null_space.ipynb": ["panda_self_motion.html"]}
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: Path(p).name)
 def test_notebook_executes(path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # Notebooks read REDIK_FAST to shrink their studies; they never wait for a browser. They run
+    # Notebooks run small settings unless REDIK_FULL=1; they never wait for a browser. They run
     # in tmp_path, so that the pages they write stay out of the source tree.
+    monkeypatch.delenv("REDIK_FULL", raising=False)
     monkeypatch.setenv("REDIK_FAST", "1")
     notebook = nbformat.read(path, as_version=4)
-    # The cell timeout only catches a hang, however busy the machine.
     client = NotebookClient(
-        notebook, timeout=1800, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+        # A deadline for a hung kernel, not a speed requirement: a busy machine may be 10x slower.
+        notebook,
+        timeout=1800,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(tmp_path)}},
     )
     client.execute()  # raises CellExecutionError, with the cell and traceback, on any error
     outputs = [json.dumps(cell.get("outputs", [])) for cell in notebook.cells]

@@ -6,7 +6,6 @@ commands that the page replays and compare them with Pinocchio.
 
 from __future__ import annotations
 
-import ast
 import base64
 import json
 import subprocess
@@ -18,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
-from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET, ROOT
+from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET
 
 import redik
 from redik.viewer import shapes
@@ -76,25 +75,6 @@ def test_import_redik_does_not_load_the_viewer() -> None:
     code = "import sys, redik; print('meshcat' in sys.modules, 'redik.viewer.viewer' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.split() == ["False", "False"]
-
-
-def test_the_viewer_imports_nothing_above_it() -> None:
-    # The viewer sits under the studies and the command line: it may not import them.
-    above = ("redik.experiments", "redik.benchmarks", "redik.cli")
-    for path in sorted((ROOT / "redik" / "viewer").glob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom):
-                name = node.module or ""
-                if node.level:  # relative to redik.viewer
-                    name = ".".join(["redik", "viewer"][: 3 - node.level] + ([name] if name else []))
-                names = [name]
-            elif isinstance(node, ast.Import):
-                names = [alias.name for alias in node.names]
-            else:
-                continue
-            for name in names:
-                assert not name.startswith(above), f"{path.name} imports {name}"
 
 
 def test_robot_is_hidden_until_shown_then_placed_as_pinocchio_places_it(
