@@ -13,6 +13,7 @@ from . import trajectory
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
+    CollisionError,
     FrameNotFound,
     InvalidInput,
     NumericalError,
@@ -22,8 +23,9 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .limits import Limit, PositionLimit, VelocityLimit
+from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
+from .model.collision import Obstacle
 from .plotting import plot_tracking
 from .resolve import METHODS, Method
 from .solvers import (
@@ -43,6 +45,7 @@ from .solvers import (
     track,
 )
 from .tasks import (
+    ClearanceTask,
     ComTask,
     ContactTask,
     GravityTorqueTask,
@@ -69,6 +72,9 @@ __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "ClearanceTask",
+    "CollisionError",
+    "Collisions",
     "ComTask",
     "ContactTask",
     "Controller",
@@ -84,6 +90,7 @@ __all__ = [
     "ManipulabilityTask",
     "Method",
     "NumericalError",
+    "Obstacle",
     "Options",
     "PoseTask",
     "PositionLimit",

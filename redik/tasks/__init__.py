@@ -1,6 +1,7 @@
 """Tasks: functions of the configuration with analytic Jacobians."""
 
 from .base import Task, TaskValue
+from .clearance import ClearanceTask
 from .com import ComTask
 from .contact import ContactTask
 from .joint_limits import JointLimitTask
@@ -12,6 +13,7 @@ from .relative import RelativePoseTask
 from .torque import GravityTorqueTask, StaticTorqueTask
 
 __all__ = [
+    "ClearanceTask",
     "ComTask",
     "ContactTask",
     "GravityTorqueTask",

@@ -11,7 +11,6 @@ from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Task
-from .position import axis_indices
 
 
 class ComTask(Task):
@@ -37,7 +36,7 @@ class ComTask(Task):
                 "(its URDF gives its links no <inertial> mass)"
             )
         self.axes = axes
-        self._rows = axis_indices(axes)
+        self._rows = _checks.axis_indices(axes)
         super().__init__(robot, len(self._rows), weight)
         self.target = target
 
