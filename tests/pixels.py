@@ -146,7 +146,9 @@ def silhouettes(
         placement = geometry_data.oMg[index]
         shape = geometry_object.geometry
         if isinstance(shape, coal.BVHModelBase):
-            vertices = np.asarray(shape.vertices()) * geometry_object.meshScale
+            # Pinocchio's mesh loader has already applied meshScale to the vertices (Talos's
+            # right limbs are its left ones mirrored by a scale of (1, -1, 1)).
+            vertices = np.asarray(shape.vertices())
             pixels = camera.project(vertices @ placement.rotation.T + placement.translation)
             triangles = np.array([[shape.tri_indices(i)[k] for k in range(3)] for i in range(shape.num_tris)])
             polygons = list(pixels[triangles])

@@ -384,3 +384,23 @@ def test_screenshot_writes_the_last_frame(
         parts = robot_parts(planar, Q2, view)
     drawn = pixels.changed(pixels.image(path.read_bytes()), pixels.image(blank.read_bytes()))
     assert_drawn(drawn, parts)
+
+
+def test_talos_is_drawn_where_pinocchio_places_it(
+    browser: chromium.Chromium, talos: redik.Robot, half_sitting: np.ndarray, tmp_path: Path
+) -> None:
+    """The humanoid of notebook 05 and ``redik view talos --whole-body``: every mesh, on its free-flyer."""
+    q = half_sitting.copy()
+    q[:3] += [0.3, -0.2, 0.05]  # off the origin: the free-flyer's placement is drawn too
+    with redik.Viewer(talos) as view:
+        view.show(q)
+        view.fit(frame_positions(talos, q), margin=1.2)
+        page = view.save(tmp_path / "talos.html")
+        parts = pixels.silhouettes(talos.model, talos.visual_model, q, camera(view))
+    tab = open_view(browser, page.as_uri())
+    shown = pixels.image(tab.screenshot())
+    tab.evaluate(visible("/meshcat/robot", False))
+    empty = pixels.image(tab.screenshot())
+    tab.close()
+    assert len(parts) == talos.visual_model.ngeoms > 30
+    assert_drawn(pixels.changed(shown, empty), parts)

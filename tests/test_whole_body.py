@@ -4,35 +4,24 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import WHOLE_BODY_FRAMES
 
 import redik
-from redik.trajectory import Waypoints
+from redik.experiments.whole_body import standing_reach, whole_body_view
 
-DT = 0.005
 # What each level must hold to, in m: the feet and the centre of mass to 1 mm, the hand to 5 mm.
 TOLERANCES = (1e-3, 1e-3, 5e-3)
-
-
-def _run(talos: redik.Robot, q0: np.ndarray, method: str, gravity: bool) -> redik.TrackResult:
-    foot, other_foot, hand_frame, _ = WHOLE_BODY_FRAMES["talos"]
-    contacts = redik.ContactTask(talos, [foot, other_foot], q0)
-    com = redik.ComTask(talos, talos.kinematics(q0).com()[:2], axes="xy")
-    start = talos.frame_placement(q0, hand_frame).translation
-    hand = redik.PositionTask(talos, hand_frame, start)
-    reach = Waypoints([start, start + np.array([0.25, -0.1, 0.1]), start], [0.0, 1.0, 2.0])
-    levels = [contacts, com, hand, *([redik.GravityTorqueTask(talos)] if gravity else [])]
-    limits = [redik.PositionLimit(talos), redik.VelocityLimit(talos, DT)]
-    stack = redik.Stack(levels, method=method, ks=[1.0, 1.0, 0.01][: len(levels) - 1], limits=limits)
-    return redik.track(stack, {hand: reach}, q0, DT)
+ONE_REACH = [(0.25, -0.1, 0.1)]
 
 
 @pytest.fixture(scope="module")
 def runs(talos: redik.Robot, half_sitting: np.ndarray) -> dict[tuple[str, bool], redik.TrackResult]:
+    """One reach out and back in 2 s at 200 Hz, by each method, with and without the gravity torques."""
     return {
-        (method, gravity): _run(talos, half_sitting, method, gravity)
+        (method, effort): standing_reach(
+            talos, half_sitting, reaches=ONE_REACH, method=method, effort=effort, segment=1.0
+        ).result
         for method in redik.METHODS
-        for gravity in (False, True)
+        for effort in (False, True)
     }
 
 
@@ -63,3 +52,18 @@ def test_the_primary_holds_whatever_the_method(runs) -> None:
     for method in redik.METHODS:
         assert runs[method, True].errors[:, 0].max() < TOLERANCES[0], method
     assert runs["gradient", True].errors[:, 1:3].max() > runs["best", True].errors[:, 1:3].max()
+
+
+def test_the_view_replays_a_run_with_its_waypoints_and_ghosts(
+    talos: redik.Robot, half_sitting: np.ndarray
+) -> None:
+    reach = standing_reach(talos, half_sitting, reaches=ONE_REACH, segment=0.5)
+    with redik.Viewer(talos) as viewer:
+        scene = whole_body_view(viewer, reach)
+        page = viewer.static_html()
+    assert [shown.label for shown in scene.shown] == ["start", "lean", "end"]
+    np.testing.assert_array_equal(scene.shown[0].q, half_sitting)
+    np.testing.assert_array_equal(scene.shown[2].q, reach.result.q[-1])
+    assert "feet" in scene.caption and len(page) > 1_000_000  # the meshes, inlined
+    with redik.Viewer(redik.load("panda")) as viewer, pytest.raises(redik.InvalidInput, match="needs Talos"):
+        whole_body_view(viewer, reach)

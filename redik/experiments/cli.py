@@ -1,4 +1,4 @@
-"""``redik paper``: reproduce Section 6 of the paper and the workspace study; and ``redik view --paper``."""
+"""``redik paper``: Section 6 and the workspace study; ``redik view --paper`` and ``--whole-body``."""
 
 from __future__ import annotations
 
@@ -79,3 +79,24 @@ kp=0.05, ks=0.025. The terminal lists them all.
     draw=_paper_view,
 )
 """``redik view robots/planar_4r.urdf --paper``: the paper study's own view."""
+
+
+def _whole_body_view(viewer: Viewer) -> Scene:
+    from .whole_body import whole_body_view
+
+    return whole_body_view(viewer)
+
+
+WHOLE_BODY_VIEW = NamedView(
+    flag="whole-body",
+    help="Talos on both feet keeps its balance and reaches with its right hand (notebook 05)",
+    description="""\
+With --whole-body (redik view talos): Talos stands on both feet in its
+half-sitting posture; its soles are held (the top level), its centre of mass
+stays over the support, its right hand goes through three waypoints and back,
+and the gravity torques are lowered with what is left, by best projection at
+200 Hz within the position limits and joint speeds. The view replays the run
+with the waypoints and the start and farthest lean as ghosts.
+""",
+    draw=_whole_body_view,
+)
