@@ -14,6 +14,7 @@ nav:
       - Tasks: api/tasks.md
       - Limits: api/limits.md
       - Solvers: api/solvers.md
+      - Trajectories: api/trajectory.md
       - Null-space methods: api/resolve.md
       - Ellipsoid: api/ellipsoid.md
       - Viewer: api/viewer.md
