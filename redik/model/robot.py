@@ -280,6 +280,7 @@ def load(
     base: str | None = None,
     *,
     package_dirs: Sequence[str | os.PathLike[str]] = (),
+    floating_base: bool = False,
 ) -> Robot:
     """Load a robot from a URDF file or by example-robot-data name.
 
@@ -292,8 +293,13 @@ def load(
         base: frame at the start of the chain (default: the model's root).
             Joints above it are locked, so it stays fixed in the world.
         package_dirs: extra directories to resolve ``package://`` meshes.
+        floating_base: put a free-flyer joint (``root_joint``, 7 coordinates,
+            6 degrees of freedom) under the URDF's root link, for a legged or
+            mobile robot. Robots of example-robot-data that have one (Talos,
+            the quadrupeds) keep it without asking.
 
     Raises:
+        InvalidInput: ``floating_base=True`` on a robot that already has one.
         RobotNotFound: ``source`` is neither a file nor a known robot name.
         URDFError: the file is missing or malformed.
         FrameNotFound: ``tip`` or ``base`` is not a frame of the robot.
@@ -304,6 +310,8 @@ def load(
     for role, frame in (("tip", tip), ("base", base)):
         if frame is not None and not isinstance(frame, str):
             raise InvalidInput(f"{role} must be a frame name (a string), got {frame!r}")
+    if not isinstance(floating_base, bool):
+        raise InvalidInput(f"floating_base must be True or False, got {floating_base!r}")
     text = os.fspath(source)
     path = Path(text)
     dirs = [os.fspath(d) for d in package_dirs]
@@ -311,10 +319,10 @@ def load(
     if text in bundled and not path.exists():
         path = bundled[text]
     if path.suffix.lower() in {".urdf", ".xml"} or path.exists():
-        model, visual, collision, reference, urdf_path = _from_urdf(path, dirs)
+        model, visual, collision, reference, urdf_path = _from_urdf(path, dirs, floating_base)
         name = path.stem
     elif text in _example_robot_names():
-        model, visual, collision, reference, urdf_path, dirs = _from_example_robot_data(text)
+        model, visual, collision, reference, urdf_path, dirs = _from_example_robot_data(text, floating_base)
         name = text
     else:
         raise RobotNotFound(text, [*bundled, *_example_robot_names()])
@@ -333,19 +341,35 @@ def load(
 
 
 def _from_urdf(
-    path: Path, package_dirs: list[str]
+    path: Path, package_dirs: list[str], floating_base: bool = False
 ) -> tuple[pin.Model, pin.GeometryModel | None, pin.GeometryModel | None, np.ndarray, str]:
     where = os.fspath(path)
     _validate_urdf(path)
     try:
         with contextlib.redirect_stderr(io.StringIO()):
-            model = pin.buildModelFromUrdf(where)
+            if floating_base:
+                model = pin.buildModelFromUrdf(where, pin.JointModelFreeFlyer())
+            else:
+                model = pin.buildModelFromUrdf(where)
     except Exception as exc:  # Boost.Python raises plain RuntimeError/ValueError.
         raise URDFError(where, f"Pinocchio cannot build a model from it ({exc})") from exc
+    if floating_base:
+        # A URDF whose root joint is "floating" would now stand on two free-flyers.
+        _refuse_second_free_flyer(model, path.stem)
     dirs = [*package_dirs, os.fspath(path.parent)]
     visual = _geometry(model, where, pin.GeometryType.VISUAL, dirs)
     collision = _geometry(model, where, pin.GeometryType.COLLISION, dirs)
     return model, visual, collision, np.array(pin.neutral(model)), where
+
+
+def _refuse_second_free_flyer(model: pin.Model, name: str) -> None:
+    """Raise if a joint under the free-flyer just added (joint 1) is a free-flyer from the URDF."""
+    for joint in range(2, model.njoints):
+        if model.parents[joint] == 1 and model.joints[joint].shortname() == "JointModelFreeFlyer":
+            raise InvalidInput(
+                f"{name!r} already stands on a free-flyer ({model.names[joint]!r}): "
+                "load it without floating_base=True"
+            )
 
 
 def _validate_urdf(path: Path) -> None:
@@ -401,11 +425,17 @@ def _geometry(
 
 
 def _from_example_robot_data(
-    name: str,
+    name: str, floating_base: bool = False
 ) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, np.ndarray, str, list[str]]:
     from example_robot_data.robots_loader import ROBOTS
 
-    loader = ROBOTS[name]()
+    kind = ROBOTS[name]
+    if floating_base and kind.free_flyer:
+        raise InvalidInput(
+            f"{name!r} already stands on a free-flyer (root_joint): load it without floating_base=True"
+        )
+    # The loaders build their robots on a free-flyer when their class says so.
+    loader = type(kind.__name__, (kind,), {"free_flyer": True})() if floating_base else kind()
     wrapper = loader.robot
     reference = np.array(getattr(wrapper, "q0", pin.neutral(wrapper.model)))
     package_dirs = [os.fspath(Path(loader.model_path).resolve())]
