@@ -98,6 +98,15 @@ def test_an_acceleration_limit_reads_the_previous_step(panda: redik.Robot) -> No
     changes = np.abs(np.diff(result.dq, axis=0))
     assert changes.max() <= 20.0 * DT * DT * (1 + 1e-9)
     assert np.abs(result.dq[0]).max() > 20.0 * DT * DT  # the first step has no previous to respect
+    # Each step's saturated joints are those at a bound of its box, the previous step's included.
+    speed, change = limit.velocity * DT, 20.0 * DT * DT
+    lower = np.maximum(-speed, result.dq[:-1] - change)
+    upper = np.minimum(speed, result.dq[:-1] + change)
+    at_bound = np.isclose(result.dq[1:], lower, rtol=0, atol=1e-15) | np.isclose(
+        result.dq[1:], upper, rtol=0, atol=1e-15
+    )
+    np.testing.assert_array_equal(result.saturated[1:], at_bound)
+    assert result.saturated[1:].any()
 
 
 def test_a_callable_trajectory_and_a_controller_loop(panda: redik.Robot) -> None:

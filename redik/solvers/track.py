@@ -150,6 +150,7 @@ class Controller:
         self._q = self.robot.neutral()
         self._summary = np.full((SUMMARY_ROWS, len(tasks)), np.nan)
         self._dq = np.zeros(self.robot.nv)
+        self._spare = np.zeros(self.robot.nv)
         self._updated = False
 
     @property
@@ -179,7 +180,9 @@ class Controller:
         increments, summary = self.stack.iterate(configuration, self._previous)
         self._q[:] = configuration
         self._summary = summary
+        # Two buffers in turn: the increment before this one stays where _used_previous points.
         self._used_previous = self._previous
+        self._dq, self._spare = self._spare, self._dq
         self._dq[:] = increments[0]
         self._previous = self._dq
         self._updated = True
