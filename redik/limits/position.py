@@ -14,11 +14,9 @@ moves no frame.
 
 from __future__ import annotations
 
-import math
-
-import numba as nb
 import numpy as np
 
+from .. import _native
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Limit
@@ -49,7 +47,6 @@ class PositionLimit(Limit):
         clamp(q, self.robot.lower, self.robot.upper)
 
 
-@nb.njit(cache=True)
 def tangent_bounds(
     q: np.ndarray,
     lower: np.ndarray,
@@ -64,28 +61,18 @@ def tangent_bounds(
     at most ``upper[i] - q[i]``, with ``i = index[v]``; coordinates with
     ``index[v] < 0`` are not bounded here.
     """
-    for v in range(index.shape[0]):
-        i = index[v]
-        if i >= 0:
-            step_lower[v] = max(step_lower[v], lower[i] - q[i])
-            step_upper[v] = min(step_upper[v], upper[i] - q[i])
+    _native.tangent_bounds(q, lower, upper, index, step_lower, step_upper)
 
 
-@nb.njit(cache=True)
 def clamp(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
     """Clip q (nq,) into ``[lower, upper]`` in place.
 
     After a saturated step this only removes the last rounding error of
     ``q + (upper - q)``; the infinite bounds of unlimited coordinates never act.
     """
-    for i in range(q.shape[0]):
-        if q[i] < lower[i]:
-            q[i] = lower[i]
-        elif q[i] > upper[i]:
-            q[i] = upper[i]
+    _native.clamp(q, lower, upper)
 
 
-@nb.njit(cache=True)
 def wrap(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, periodic: np.ndarray) -> None:
     """Bring q (nq,) within ``[lower, upper]`` in place: by whole turns where ``periodic``, else by clipping.
 
@@ -93,14 +80,4 @@ def wrap(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, periodic: np.ndarr
     past one limit reappears inside the range from the other side instead of
     being stopped; the other coordinates are clipped as by :func:`clamp`.
     """
-    turn = 2.0 * np.pi
-    for i in range(q.shape[0]):
-        if periodic[i]:
-            if q[i] > upper[i]:
-                q[i] -= turn * math.ceil((q[i] - upper[i]) / turn)
-            elif q[i] < lower[i]:
-                q[i] += turn * math.ceil((lower[i] - q[i]) / turn)
-        if q[i] < lower[i]:
-            q[i] = lower[i]
-        elif q[i] > upper[i]:
-            q[i] = upper[i]
+    _native.wrap(q, lower, upper, periodic)

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Limit
@@ -65,15 +64,10 @@ class VelocityLimit(Limit):
         return f"VelocityLimit({self.robot.name!r}, dt={self.dt})"
 
 
-@nb.njit(cache=True)
 def _narrow(lower: np.ndarray, upper: np.ndarray, low: np.ndarray, high: np.ndarray) -> None:
     """Intersect ``[lower, upper]`` with ``[low, high]`` in place, never emptying the former.
 
     Where the two intervals do not meet, the result is the end of
     ``[lower, upper]`` nearest to ``[low, high]``.
     """
-    for i in range(lower.shape[0]):
-        new_lower = max(lower[i], min(low[i], upper[i]))
-        new_upper = min(upper[i], max(high[i], lower[i]))
-        lower[i] = new_lower
-        upper[i] = new_upper
+    _native.narrow(lower, upper, low, high)

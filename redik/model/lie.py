@@ -18,195 +18,34 @@ inverse right Jacobian of SO(3), ``v = J_l^{-1}(w) t`` and
 
 where ``Q`` is the off-diagonal block of the left Jacobian of SE(3) (Barfoot,
 *State Estimation for Robotics*, eq. 7.86). Every coefficient switches to its
-Taylor series at small angles, where the closed forms lose digits.
+Taylor series at small angles, where the closed forms lose digits: ``b(phi)``
+and ``phi / (2 sin phi)`` below 0.1 rad, the three coefficients of ``Q``
+below 0.5 rad (six terms each, exact to rounding there); within 1e-3 of pi the
+rotation axis comes from the symmetric part of R, where its skew part
+vanishes. The arithmetic is in C++ (``native/lie.hpp``).
 """
 
 from __future__ import annotations
 
-import math
-
-import numba as nb
 import numpy as np
 
-# Below these angles the closed forms lose digits to cancellation: use series.
-_SERIES_BELOW = 0.5
-_SMALL = 0.1
-# Within this of pi, the rotation axis comes from the symmetric part of R.
-_NEAR_PI = 1e-3
+from .. import _native
 
 
-@nb.njit(cache=True)
-def _series(phi2: float, kind: int) -> float:
-    """Taylor series of the small-angle coefficients in phi^2 (6 terms, exact to rounding below 0.5)."""
-    total = 0.0
-    power = 1.0
-    for k in range(6):
-        if kind == 0:  # (phi - sin phi) / phi^3 = sum (-1)^k phi^2k / (2k + 3)!
-            term = 1.0 / math.gamma(2 * k + 4)
-        elif kind == 1:  # (phi^2 + 2 cos phi - 2) / (2 phi^4) = sum (-1)^k phi^2k / (2k + 4)!
-            term = 1.0 / math.gamma(2 * k + 5)
-        else:  # (2 phi - 3 sin phi + phi cos phi) / (2 phi^5) = sum (-1)^k (k + 1) phi^2k / (2k + 5)!
-            term = (k + 1) / math.gamma(2 * k + 6)
-        total += term * power if k % 2 == 0 else -term * power
-        power *= phi2
-    return total
-
-
-@nb.njit(cache=True)
-def _inverse_coefficient(phi: float) -> float:
-    """b(phi) = 1/phi^2 - (1 + cos phi) / (2 phi sin phi), of J_r^{-1} and J_l^{-1} of SO(3)."""
-    if phi < _SMALL:
-        phi2 = phi * phi
-        return 1.0 / 12.0 + phi2 * (1.0 / 720.0 + phi2 * (1.0 / 30240.0 + phi2 / 1209600.0))
-    return 1.0 / (phi * phi) - 1.0 / (2.0 * phi * math.tan(0.5 * phi))
-
-
-@nb.njit(cache=True)
 def log3(rotation: np.ndarray) -> np.ndarray:
     """The rotation vector w (3,) with ``rotation = exp3(w)``, |w| in [0, pi]."""
-    vee = np.empty(3)
-    vee[0] = rotation[2, 1] - rotation[1, 2]
-    vee[1] = rotation[0, 2] - rotation[2, 0]
-    vee[2] = rotation[1, 0] - rotation[0, 1]
-    sine2 = math.sqrt(vee[0] * vee[0] + vee[1] * vee[1] + vee[2] * vee[2])  # 2 sin(phi)
-    cosine = 0.5 * (rotation[0, 0] + rotation[1, 1] + rotation[2, 2] - 1.0)
-    phi = math.atan2(0.5 * sine2, cosine)
-    if phi < _SMALL:
-        # phi / (2 sin phi) = 1/2 + phi^2/12 + 7 phi^4/720 + 31 phi^6/30240 + 127 phi^8/1209600
-        phi2 = phi * phi
-        factor = 0.5 + phi2 * (
-            1.0 / 12.0 + phi2 * (7.0 / 720.0 + phi2 * (31.0 / 30240.0 + phi2 * 127.0 / 1209600.0))
-        )
-        return factor * vee
-    if math.pi - phi > _NEAR_PI:
-        return (phi / sine2) * vee
-    # Near pi, vee ~ 0: R + R^T - 2 cos(phi) I = 2 (1 - cos(phi)) n n^T gives the axis,
-    # from its largest diagonal entry, and vee its sign.
-    axis = np.empty(3)
-    scale = 1.0 - cosine
-    pivot = 0
-    for i in range(1, 3):
-        if rotation[i, i] > rotation[pivot, pivot]:
-            pivot = i
-    axis[pivot] = math.sqrt(max(rotation[pivot, pivot] - cosine, 0.0) / scale)
-    for i in range(3):
-        if i != pivot:
-            axis[i] = 0.5 * (rotation[i, pivot] + rotation[pivot, i]) / (scale * axis[pivot])
-    if axis[0] * vee[0] + axis[1] * vee[1] + axis[2] * vee[2] < 0.0:
-        axis = -axis
-    return phi * axis
+    return _native.log3(rotation)
 
 
-@nb.njit(cache=True)
-def _hat(x: np.ndarray, out: np.ndarray) -> None:
-    out[0, 0] = out[1, 1] = out[2, 2] = 0.0
-    out[0, 1] = -x[2]
-    out[0, 2] = x[1]
-    out[1, 0] = x[2]
-    out[1, 2] = -x[0]
-    out[2, 0] = -x[1]
-    out[2, 1] = x[0]
-
-
-@nb.njit(cache=True)
-def _mul3(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
-
-
-@nb.njit(cache=True)
-def _mul4(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    out = np.zeros((4, 4))
-    for i in range(4):
-        for p in range(4):
-            aip = a[i, p]
-            if aip != 0.0:
-                for j in range(4):
-                    out[i, j] += aip * b[p, j]
-    return out
-
-
-@nb.njit(cache=True)
-def _so3_inverse_jacobian(w: np.ndarray, b: float, sign: float, out: np.ndarray) -> None:
-    """``I + sign/2 [w] + b [w]^2`` (right inverse for sign +1, left for -1), via [w]^2 = w w^T - |w|^2 I."""
-    phi2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = b * w[i] * w[j]
-        out[i, i] += 1.0 - b * phi2
-    half = 0.5 * sign
-    out[0, 1] -= half * w[2]
-    out[0, 2] += half * w[1]
-    out[1, 0] += half * w[2]
-    out[1, 2] -= half * w[0]
-    out[2, 0] -= half * w[1]
-    out[2, 1] += half * w[0]
-
-
-@nb.njit(cache=True)
 def log6_and_jacobian(placement: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``log6`` (6,) and ``Jlog6`` (6, 6) of a homogeneous transform (4, 4).
 
     Written with 3x3 scratch matrices rather than array expressions: at this
-    size the temporaries would cost more than the arithmetic.
+    size temporaries would cost more than the arithmetic.
     """
-    w = log3(placement[:3, :3])
-    phi2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2]
-    phi = math.sqrt(phi2)
-    b = _inverse_coefficient(phi)
-    scratch = np.empty((13, 3, 3))
-    left_inverse, right_inverse, w_hat, v_hat, q = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
-    wv, vw, wvw, wwv = scratch[5], scratch[6], scratch[7], scratch[8]
-    vww, wvww, wwvw, product = scratch[9], scratch[10], scratch[11], scratch[12]
-    # t = J_l(w) v  =>  v = J_l^{-1}(w) t.
-    _so3_inverse_jacobian(w, b, -1.0, left_inverse)
-    _so3_inverse_jacobian(w, b, 1.0, right_inverse)
-    twist = np.empty(6)
-    for i in range(3):
-        twist[i] = (
-            left_inverse[i, 0] * placement[0, 3]
-            + left_inverse[i, 1] * placement[1, 3]
-            + left_inverse[i, 2] * placement[2, 3]
-        )
-        twist[3 + i] = w[i]
-    if phi < _SERIES_BELOW:
-        a1, a2, a3 = _series(phi2, 0), _series(phi2, 1), _series(phi2, 2)
-    else:
-        sine, cosine = math.sin(phi), math.cos(phi)
-        a1 = (phi - sine) / (phi2 * phi)
-        a2 = (phi2 + 2.0 * cosine - 2.0) / (2.0 * phi2 * phi2)
-        a3 = (2.0 * phi - 3.0 * sine + phi * cosine) / (2.0 * phi2 * phi2 * phi)
-    _hat(w, w_hat)
-    _hat(twist[:3], v_hat)
-    _mul3(w_hat, v_hat, wv)
-    _mul3(v_hat, w_hat, vw)
-    _mul3(wv, w_hat, wvw)
-    _mul3(w_hat, wv, wwv)
-    _mul3(vw, w_hat, vww)
-    _mul3(wvw, w_hat, wvww)
-    _mul3(w_hat, wvw, wwvw)
-    # Q(-v, -w) of Barfoot's left Jacobian: its terms of odd degree in (v, w) change sign.
-    for i in range(3):
-        for j in range(3):
-            q[i, j] = (
-                -0.5 * v_hat[i, j]
-                + a1 * (wv[i, j] + vw[i, j] - wvw[i, j])
-                - a2 * (wwv[i, j] + vww[i, j] - 3.0 * wvw[i, j])
-                + a3 * (wvww[i, j] + wwvw[i, j])
-            )
-    _mul3(right_inverse, q, product)
-    _mul3(product, right_inverse, q)
-    jacobian = np.zeros((6, 6))
-    for i in range(3):
-        for j in range(3):
-            jacobian[i, j] = right_inverse[i, j]
-            jacobian[3 + i, 3 + j] = right_inverse[i, j]
-            jacobian[i, 3 + j] = -q[i, j]
-    return twist, jacobian
+    return _native.log6_and_jacobian(placement)
 
 
-@nb.njit(cache=True)
 def pose_error(
     target_inverse: np.ndarray,
     placement: np.ndarray,
@@ -220,20 +59,4 @@ def pose_error(
     the local one is its rows rotated by ``R^T``, done here so that a pose
     task and a torque task on one frame share a single Jacobian.
     """
-    twist, jlog = log6_and_jacobian(_mul4(target_inverse, placement))
-    residual[:] = twist
-    # (Jlog6 diag(R^T, R^T)) J_world, with Jlog6 block upper triangular.
-    rotated = np.zeros((6, 6))
-    for i in range(6):
-        for block in range(3 if i >= 3 else 0, 6, 3):
-            for j in range(3):
-                acc = 0.0
-                for k in range(3):
-                    acc += jlog[i, block + k] * placement[j, k]
-                rotated[i, block + j] = acc
-    for i in range(6):
-        for j in range(jacobian_world.shape[1]):
-            acc = 0.0
-            for k in range(3 if i >= 3 else 0, 6):
-                acc += rotated[i, k] * jacobian_world[k, j]
-            jacobian[i, j] = acc
+    _native.pose_error(target_inverse, placement, jacobian_world, residual, jacobian)

@@ -54,11 +54,10 @@ from __future__ import annotations
 
 from typing import Literal, get_args
 
-import numba as nb
 import numpy as np
 
+from .. import _native
 from ..errors import InvalidInput
-from . import linalg
 
 Method = Literal["priority", "best", "gradient"]
 """A null-space method: task priority (eq. (16)), best projection (eqs. (25)/(29)), gradient (eq. (28))."""
@@ -83,7 +82,6 @@ def method_code(name: object) -> int:
     return METHOD_CODES[name]
 
 
-@nb.njit(cache=True)
 def null_projector(null: np.ndarray, weighting: np.ndarray, weighted: bool) -> np.ndarray:
     r"""The null-space projector ``N_PA`` of eq. (12), from a null-space basis.
 
@@ -92,14 +90,9 @@ def null_projector(null: np.ndarray, weighting: np.ndarray, weighted: bool) -> n
     projector ``N_PA = I - J_PA^+ J_P = Z (Z^T A Z)^{-1} Z^T A``: same range,
     kernel ``A^{-1} range(J_P^T)``.
     """
-    if not weighted:
-        return linalg.matmul(null, null.T.copy())
-    a_null = linalg.matmul(weighting, null)
-    gram = linalg.matmul(null.T.copy(), a_null)
-    return linalg.matmul(null, linalg.cholesky_solve(gram, a_null.T.copy()))
+    return _native.null_projector(null, weighting, weighted)
 
 
-@nb.njit(cache=True)
 def weighted_pseudoinverse(
     jacobian: np.ndarray,
     wanted: np.ndarray,
@@ -116,13 +109,9 @@ def weighted_pseudoinverse(
     ``A``-shortest increment with the image of the minimum-norm one, so it is
     that one minus its ``A``-projection on the null space: ``dq_P = (I - N_PA) J_P^+ dp``.
     """
-    dq, null, rank = linalg.least_squares(jacobian, wanted, damping, tol)
-    if weighted and null.shape[1] > 0:
-        dq = dq - linalg.matvec(null_projector(null, weighting, True), dq)
-    return dq, null, rank
+    return _native.weighted_pseudoinverse(jacobian, wanted, weighting, weighted, damping, tol)
 
 
-@nb.njit(cache=True)
 def best_projection(
     jacobian: np.ndarray, null: np.ndarray, wanted: np.ndarray, damping: float, tol: float
 ) -> tuple[np.ndarray, np.ndarray, int]:
@@ -133,12 +122,9 @@ def best_projection(
     ``dq_N = Z (J_S Z)^+ wanted`` (n,), the basis ``Z'`` of what is left of
     the null space for the levels below, and ``rank(J_S Z)``.
     """
-    reduced = linalg.matmul(jacobian, null)
-    coordinates, reduced_null, rank = linalg.least_squares(reduced, wanted, damping, tol)
-    return linalg.matvec(null, coordinates), linalg.matmul(null, reduced_null), rank
+    return _native.best_projection(jacobian, null, wanted, damping, tol)
 
 
-@nb.njit(cache=True)
 def gradient_projection(
     jacobian: np.ndarray,
     projector: np.ndarray,
@@ -152,11 +138,9 @@ def gradient_projection(
     :func:`null_projector`) and ``wanted`` (l,) is ``ds``, mapped to joint
     space first and projected afterwards.
     """
-    joint_wanted, _, _ = linalg.least_squares(jacobian, wanted, damping, tol)
-    return linalg.matvec(projector, joint_wanted)
+    return _native.gradient_projection(jacobian, projector, wanted, damping, tol)
 
 
-@nb.njit(cache=True)
 def task_priority(
     jacobian: np.ndarray,
     projector: np.ndarray,
@@ -169,23 +153,18 @@ def task_priority(
     ``jacobian`` (l, n) is ``J_S``, ``projector`` (n, n) is ``N_PA`` and
     ``wanted`` (l,) is ``ds - J_S dq_P``.
     """
-    projected = linalg.matmul(jacobian, projector)
-    coordinates, _, _ = linalg.least_squares(projected, wanted, damping, tol)
-    return linalg.matvec(projector, coordinates)
+    return _native.task_priority(jacobian, projector, wanted, damping, tol)
 
 
-@nb.njit(cache=True)
 def reduce_null(jacobian: np.ndarray, null: np.ndarray, tol: float) -> tuple[np.ndarray, int]:
     """The null space left below a level: a basis of ``{Z x : J Z x = 0}`` and ``rank(J Z)``.
 
     What :func:`best_projection` returns beside its increment, for the two
     methods that do not factor ``J Z`` themselves.
     """
-    q_factor, _, _, rank = linalg.rank_revealing(linalg.matmul(jacobian, null), tol)
-    return linalg.matmul(null, q_factor[:, rank:].copy()), rank
+    return _native.reduce_null(jacobian, null, tol)
 
 
-@nb.njit(cache=True)
 def resolve(
     jacobians: np.ndarray,
     wanted: np.ndarray,
@@ -208,41 +187,9 @@ def resolve(
     redundancy left after each level, ``nullities[0]`` being D of eq. (13);
     and whether every increment is finite.
     """
-    n = jacobians.shape[1]
-    levels = dims.shape[0]
-    increments = np.zeros((levels, n))
-    ranks = np.zeros(levels, dtype=np.int64)
-    nullities = np.zeros(levels, dtype=np.int64)
-    total = np.zeros(n)
-    null = np.empty((n, 0))  # replaced by the primary's null space at level 0
-    start = 0
-    for level in range(levels):
-        stop = start + dims[level]
-        jacobian = jacobians[start:stop]
-        target = wanted[start:stop]
-        start = stop
-        tol = rtol * linalg.frobenius(jacobian)
-        if level == 0:
-            dq, null, rank = weighted_pseudoinverse(jacobian, target, weighting, weighted, damping, tol)
-        elif method == BEST:
-            remaining = linalg.residual(target, jacobian, total)
-            dq, null, rank = best_projection(jacobian, null, remaining, damping, tol)
-        else:
-            projector = null_projector(null, weighting, weighted)
-            if method == GRADIENT:
-                dq = gradient_projection(jacobian, projector, target, damping, tol)
-            else:
-                remaining = linalg.residual(target, jacobian, total)
-                dq = task_priority(jacobian, projector, remaining, damping, tol)
-            null, rank = reduce_null(jacobian, null, tol)
-        increments[level] = dq
-        total += dq
-        ranks[level] = rank
-        nullities[level] = null.shape[1]
-    return increments, ranks, nullities, linalg.all_finite(increments)
+    return _native.resolve(jacobians, wanted, dims, method, weighting, weighted, damping, rtol)
 
 
-@nb.njit(cache=True)
 def primary_decomposition(
     jacobian: np.ndarray, weighting: np.ndarray, weighted: bool, damping: float, rtol: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -251,13 +198,4 @@ def primary_decomposition(
     The three matrices the paper builds on, column by column from
     :func:`weighted_pseudoinverse`; for analysis and tests, not the step.
     """
-    m, n = jacobian.shape
-    tol = rtol * linalg.frobenius(jacobian)
-    pseudoinverse = np.zeros((n, m))
-    null = np.empty((n, 0))
-    for column in range(m):
-        unit = np.zeros(m)
-        unit[column] = 1.0
-        dq, null, _ = weighted_pseudoinverse(jacobian, unit, weighting, weighted, damping, tol)
-        pseudoinverse[:, column] = dq
-    return pseudoinverse, null, null_projector(null, weighting, weighted)
+    return _native.primary_decomposition(jacobian, weighting, weighted, damping, rtol)

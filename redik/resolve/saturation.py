@@ -7,13 +7,11 @@ bounds on dq at the current q, velocity limits, or both intersected.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
-from .methods import resolve
+from .. import _native
 
 
-@nb.njit(cache=True)
 def most_critical(
     total: np.ndarray, saturated: np.ndarray, lower: np.ndarray, upper: np.ndarray
 ) -> tuple[int, float]:
@@ -24,26 +22,9 @@ def most_critical(
     comes first. Returns its index and the bound to fix it at, or ``(-1, 0.0)``
     when every free joint of ``total`` (n,) is within ``[lower, upper]``.
     """
-    critical = -1
-    worst = 0.0
-    bound = 0.0
-    for i in range(total.shape[0]):
-        if saturated[i]:
-            continue
-        value = total[i]
-        if value > upper[i]:
-            excess, limit = value - upper[i], upper[i]
-        elif value < lower[i]:
-            excess, limit = lower[i] - value, lower[i]
-        else:
-            continue
-        relative = excess / max(abs(value), excess)
-        if relative > worst:
-            critical, worst, bound = i, relative, limit
-    return critical, bound
+    return _native.most_critical(total, saturated, lower, upper)
 
 
-@nb.njit(cache=True)
 def saturate(
     jacobians: np.ndarray,
     wanted: np.ndarray,
@@ -75,48 +56,4 @@ def saturate(
     null space of the levels above; ``nullities`` do not count the saturated
     joints. Returns what :func:`resolve` returns.
     """
-    n = jacobians.shape[1]
-    levels = dims.shape[0]
-    work = jacobians
-    target = wanted
-    matrix = weighting
-    fixed = np.zeros(n)
-    saturated = np.zeros(n, dtype=np.bool_)
-    count = 0
-    while True:
-        increments, ranks, nullities, finite = resolve(
-            work, target, dims, method, matrix, weighted, damping, rtol
-        )
-        if not finite or count == n:
-            break
-        total = np.zeros(n)
-        for level in range(levels):
-            total += increments[level]
-        critical, bound = most_critical(total, saturated, lower, upper)
-        if critical < 0:
-            break
-        if count == 0:
-            work = jacobians.copy()
-            target = wanted.copy()
-            if weighted:
-                matrix = weighting.copy()
-        for row in range(work.shape[0]):
-            target[row] -= work[row, critical] * bound
-            work[row, critical] = 0.0
-        if weighted:
-            matrix[critical, :] = 0.0
-            matrix[:, critical] = 0.0
-            matrix[critical, critical] = 1.0
-        fixed[critical] = bound
-        saturated[critical] = True
-        count += 1
-    if count:
-        for i in range(n):
-            if saturated[i]:
-                # Minimum-norm solutions leave only rounding on the zeroed columns.
-                for level in range(levels):
-                    increments[level, i] = 0.0
-                increments[0, i] = fixed[i]
-        for level in range(levels):
-            nullities[level] -= count
-    return increments, ranks, nullities, finite
+    return _native.saturate(jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper)

@@ -36,9 +36,8 @@ from .. import _checks
 from ..errors import InvalidInput, RedikError
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from ..resolve import _kernel
-from ..resolve._kernel import COST, RESIDUAL_NORM
-from ..resolve.methods import Method, method_code
+from ..resolve._kernel import COST, RESIDUAL_NORM, set_threads
+from ..resolve.methods import Method
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
 from .stack import Stack, stack_arguments, task_views
@@ -101,16 +100,15 @@ def solve_batch(
         return _in_processes(tasks, seeds, target_list, stack.options, max_iter, tol, workers)
     count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
     rows = int(stack.dims.sum())
+    workspace = stack.workspace(count)
     jacobians = np.empty((count, rows, nv))
     residuals = np.empty((count, rows))
-    increments = np.empty((count, levels + 1, nv))
-    summary = np.empty((count, _kernel.SUMMARY_ROWS, levels))
+    increments, summary, step_norms = workspace.increments, workspace.summary, workspace.step_norms
     step_lower = np.full((count, nv), -np.inf)
     step_upper = np.full((count, nv), np.inf)
     weighted = stack.weighting.kind != "identity"
     limited = bool(stack.limits)
     matrices = np.empty((count, nv, nv) if weighted else (count, 0, 0))
-    step_norms = np.zeros(count)
     q = seeds.copy()
     # Per-problem views, built once: indexing the stacked arrays costs more than using them.
     problems = [
@@ -143,14 +141,10 @@ def solve_batch(
                     matrix_b[:] = stack.weighting.at(kinematics)[0]
                 if limited:
                     lower_b[:], upper_b[:] = stack.bounds(kinematics)
-            _kernel.iteration_batch(
-                jacobians, residuals, stack.weights, stack.dims, stack.gains, method_code(stack.method),
-                matrices, weighted, stack.damping, stack.rtol, limited, step_lower, step_upper,
-                increments, summary, active, step_norms,
-            )  # fmt: skip
+            workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
             if not np.isfinite(step_norms[active]).all():
                 bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
-                raise stack.not_finite(q[bad])
+                raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
             # The stopping rule of solve(), for the whole batch at once.
             done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
             converged |= done
@@ -278,7 +272,7 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     """A pool of worker processes, started once and reused by later batches."""
     pool = _pools.get(workers)
     if pool is None:
-        # spawn, not fork: numba's OpenMP threads in this process do not survive a fork.
+        # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
         _pools[workers] = pool
@@ -287,6 +281,4 @@ def _pool(workers: int) -> ProcessPoolExecutor:
 
 def _single_threaded() -> None:
     # Each worker is one core already: its kernel loop must not spawn threads of its own.
-    import numba
-
-    numba.set_num_threads(1)
+    set_threads(1)

@@ -11,18 +11,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numba as nb
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import ChainError, InvalidInput, RedundancyWarning
-from ..limits.position import clamp, tangent_bounds, wrap
+from ..limits.position import clamp, wrap
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from ..resolve._kernel import COST, RESIDUAL_NORM
-from ..resolve.damped import damped_step
 from ..tasks import PoseTask, PositionTask, Task
 from .options import OptionKeywords, Options
 from .solve import History, Result
@@ -167,7 +165,6 @@ def _within(buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tol2
     return bool(linear.dot(linear) <= tol2 and angular.dot(angular) <= tol2)
 
 
-@nb.njit(cache=True)
 def _trial_step(
     jacobian: np.ndarray,
     residual: np.ndarray,
@@ -181,10 +178,7 @@ def _trial_step(
     step: np.ndarray,
 ) -> None:
     """The saturated Levenberg-Marquardt step at q, in one compiled call."""
-    step_lower[:] = -np.inf
-    step_upper[:] = np.inf
-    tangent_bounds(q, lower, upper, index, step_lower, step_upper)
-    damped_step(jacobian, residual, damping, step_lower, step_upper, step)
+    _native.trial_step(jacobian, residual, damping, q, lower, upper, index, step_lower, step_upper, step)
 
 
 def ik(

@@ -16,8 +16,7 @@ from ..limits import Limit, PositionLimit
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from ..model.weighting import Weighting
-from ..resolve import _kernel
-from ..resolve._kernel import NULLITY, RANK
+from ..resolve._kernel import NULLITY, RANK, Workspace
 from ..resolve.methods import method_code
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
@@ -25,22 +24,23 @@ from .options import OptionKeywords, Options
 if TYPE_CHECKING:
     from typing_extensions import Unpack
 
-# What Weighting.at returns for A = I, without the call.
-_UNWEIGHTED = (np.zeros((0, 0)), False)
+# The weighting matrix the kernel reads for A = I: none.
+_UNWEIGHTED = np.zeros((0, 0))
 
 
 class Step:
-    """The joint increment of one step and how it splits between the levels.
+    """The joint increment of one step, how it splits between the levels, and the saturated joints.
 
     Built from one copy of the stack's buffers; the named parts are views of
     it, made on access.
     """
 
-    __slots__ = ("_increments", "_summary")
+    __slots__ = ("_increments", "_saturated", "_summary")
 
-    def __init__(self, increments: np.ndarray, summary: np.ndarray) -> None:
+    def __init__(self, increments: np.ndarray, summary: np.ndarray, saturated: np.ndarray) -> None:
         self._increments = increments
         self._summary = summary
+        self._saturated = saturated
 
     @property
     def dq(self) -> np.ndarray:
@@ -72,8 +72,20 @@ class Step:
         """Numerical rank of each level's Jacobian in the null space of the levels above."""
         return tuple(int(rank) for rank in self._summary[RANK])
 
+    @property
+    def saturated(self) -> np.ndarray:
+        """(nv,) bool: the joints that the saturation fixed at a bound of dq (all False without limits).
+
+        A saturated joint's increment is its bound, and it is not redundancy:
+        :attr:`redundancy` does not count it.
+        """
+        return self._saturated
+
     def __repr__(self) -> str:
-        return f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks})"
+        return (
+            f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks}, "
+            f"saturated={np.flatnonzero(self._saturated).tolist()})"
+        )
 
 
 def task_views(
@@ -171,10 +183,21 @@ class Stack:
         self.weights = np.concatenate([task.weight for task in self.tasks])
         self._jacobians = np.empty((rows, self.robot.nv))
         self._residuals = np.empty(rows)
-        self._increments = np.empty((len(self.tasks) + 1, self.robot.nv))
-        self._summary = np.empty((_kernel.SUMMARY_ROWS, len(self.tasks)))
+        workspace = self.workspace()
+        self._iterate = workspace.iterate
+        self._increments = workspace.increments[0]
+        self._summary = workspace.summary[0]
+        self._saturated = workspace.saturated[0]
+        self._bad_rows = workspace.bad_rows
         self.step_norm = math.nan
         self._views = task_views(self.tasks, self._jacobians, self._residuals)
+
+    def workspace(self, count: int = 1) -> Workspace:
+        """The compiled :class:`~redik.resolve._kernel.Workspace` of this stack for ``count`` problems."""
+        return Workspace(
+            self.dims, self.weights, self.gains, self._code, self._weighted, self.damping, self.rtol,
+            bool(self.limits), self.robot.nv, count,
+        )  # fmt: skip
 
     def bounds(
         self, kinematics: Kinematics, previous: np.ndarray | None = None
@@ -196,21 +219,22 @@ class Stack:
         (rows named in :mod:`redik.resolve._kernel`). ``step_norm`` then holds
         the norm of the total increment. ``previous`` (nv,), the increment of
         the step before, is what rate limits read.
+
+        Raises:
+            NumericalError: a task residual or Jacobian holds NaN or inf, or the
+                step came out not finite.
         """
-        robot = self.robot
-        kinematics = Kinematics(robot, q)
+        kinematics = Kinematics(self.robot, q)
         for task, residual, jacobian in self._views:
             task.write(kinematics, residual, jacobian)
-        matrix, weighted = self.weighting.at(kinematics) if self._weighted else _UNWEIGHTED
+        matrix = self.weighting.at(kinematics)[0] if self._weighted else _UNWEIGHTED
         if self.limits:
             self.bounds(kinematics, previous)
-        self.step_norm = _kernel.iteration(
-            self._jacobians, self._residuals, self.weights, self.dims, self.gains, self._code,
-            matrix, weighted, self.damping, self.rtol, bool(self.limits), self._step_lower,
-            self._step_upper, self._increments, self._summary,
-        )  # fmt: skip
+        self.step_norm = self._iterate(
+            self._jacobians, self._residuals, matrix, self._step_lower, self._step_upper
+        )
         if not math.isfinite(self.step_norm):
-            raise self.not_finite(q)
+            raise self.not_finite(q, int(self._bad_rows[0]))
         return self._increments, self._summary
 
     def project(self, q: np.ndarray) -> None:
@@ -218,11 +242,20 @@ class Stack:
         for limit in self.limits:
             limit.project(q)
 
-    def not_finite(self, q: np.ndarray) -> NumericalError:
-        """The error for a step that came out NaN or infinite at q."""
+    def not_finite(self, q: np.ndarray, bad_row: int) -> NumericalError:
+        """The error for a step at q whose input row ``bad_row`` was not finite (-1: the step itself)."""
+        if bad_row >= 0:
+            start = 0
+            for level, task in enumerate(self.tasks):
+                if bad_row < start + task.dim:
+                    return NumericalError(
+                        f"level {level} ({task!r}) gave a residual or Jacobian holding NaN or inf "
+                        f"(its row {bad_row - start}) at q={q.tolist()}; nothing was resolved"
+                    )
+                start += task.dim
         return NumericalError(
-            f"the {self.method!r} step is not finite at q={q.tolist()}: the task residuals or "
-            "Jacobians hold NaN or inf, or the weighting is not positive definite there"
+            f"the {self.method!r} step is not finite at q={q.tolist()}: the weighting is not "
+            "positive definite there, or the task values are too large to resolve"
         )
 
     def step(self, q: ArrayLike, previous: ArrayLike | None = None) -> Step:
@@ -231,7 +264,7 @@ class Stack:
         configuration = self.robot.configuration(q, copy=False)
         last = None if previous is None else _checks.vector(previous, self.robot.nv, "previous")
         increments, summary = self.iterate(configuration, last)
-        return Step(increments.copy(), summary.copy())
+        return Step(increments.copy(), summary.copy(), self._saturated.copy())
 
 
 def _robot_limits(limits: bool | Sequence[Limit], robot: Robot) -> tuple[Limit, ...]:

@@ -2,10 +2,10 @@ r"""Yoshikawa's manipulability of a frame, as a scalar criterion to maximise."""
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
@@ -90,16 +90,6 @@ def _products_of_others(values: np.ndarray) -> np.ndarray:
     return before * after
 
 
-@nb.njit(cache=True)
 def _contract(derivative: np.ndarray, cofactor: np.ndarray) -> np.ndarray:
     """``out[k] = sum_{i, a} derivative[k, i, a] cofactor[a, i]``: <dJ/dq_k, C>_F."""
-    nv = derivative.shape[0]
-    rows = cofactor.shape[0]
-    out = np.zeros(nv)
-    for k in range(nv):
-        acc = 0.0
-        for i in range(derivative.shape[1]):
-            for a in range(rows):
-                acc += derivative[k, i, a] * cofactor[a, i]
-        out[k] = acc
-    return out
+    return _native.manipulability_contract(derivative, cofactor)

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
@@ -76,19 +75,8 @@ class GravityTorqueTask(Task):
         jacobian[:] = kinematics.gravity_jacobian()
 
 
-@nb.njit(cache=True)
 def _contract(
     jacobian: np.ndarray, derivative: np.ndarray, wrench: np.ndarray, torque: np.ndarray, out: np.ndarray
 ) -> None:
     """``torque = J^T w`` and ``out[i, k] = w . dJ[:, i]/dq_k``, from ``derivative[k, i, :]``."""
-    nv = jacobian.shape[1]
-    for i in range(nv):
-        acc = 0.0
-        for a in range(6):
-            acc += jacobian[a, i] * wrench[a]
-        torque[i] = acc
-        for k in range(nv):
-            acc = 0.0
-            for a in range(6):
-                acc += derivative[k, i, a] * wrench[a]
-            out[i, k] = acc
+    _native.torque_contract(jacobian, derivative, wrench, torque, out)

@@ -1,0 +1,295 @@
+// Redundancy resolution, one function per equation of the paper.
+//
+// The documented home of each function, with the equations, is
+// redik/resolve/methods.py (and saturation.py, damped.py for the SNS and the
+// Levenberg-Marquardt step).
+#pragma once
+
+#include "linalg.hpp"
+
+namespace redik {
+
+enum Method : int { BEST = 0, GRADIENT = 1, PRIORITY = 2 };
+
+// The null-space projector N_PA of eq. (12), from an orthonormal null basis (n, D).
+inline Matrix null_projector(const Matrix& null, const Matrix& weighting, bool weighted) {
+    if (!weighted) return matmul(null, transpose(null));
+    Matrix a_null = matmul(weighting, null);
+    Matrix gram = matmul(transpose(null), a_null);
+    return matmul(null, cholesky_solve(gram, transpose(a_null)));
+}
+
+// The primary increment dq_P = J_PA^+ dp of eqs. (3) and (9), with the null basis of J_P.
+inline LeastSquares weighted_pseudoinverse(const Matrix& jacobian, const double* wanted,
+                                           const Matrix& weighting, bool weighted, double damping,
+                                           double tol) {
+    LeastSquares out = least_squares(jacobian, wanted, damping, tol);
+    if (weighted && out.null.cols > 0) {
+        Vector projected = matvec(null_projector(out.null, weighting, true), out.x);
+        for (size_t i = 0; i < out.x.size(); ++i) out.x[i] = out.x[i] - projected[i];
+    }
+    return out;
+}
+
+// Best projection, eqs. (24), (25) and (29): dq_N = Z (J_S Z)^+ wanted, with the basis left below.
+inline LeastSquares best_projection(const Matrix& jacobian, const Matrix& null, const double* wanted,
+                                    double damping, double tol) {
+    Matrix reduced = matmul(jacobian, null);
+    LeastSquares coordinates = least_squares(reduced, wanted, damping, tol);
+    LeastSquares out;
+    out.x = matvec(null, coordinates.x);
+    out.null = matmul(null, coordinates.null);
+    out.rank = coordinates.rank;
+    return out;
+}
+
+// Gradient projection, eq. (28): dq_N = N_PA J_S^+ ds.
+inline Vector gradient_projection(const Matrix& jacobian, const Matrix& projector, const double* wanted,
+                                  double damping, double tol) {
+    return matvec(projector, least_squares(jacobian, wanted, damping, tol).x);
+}
+
+// Task priority, eq. (16): dq_N = N_PA (J_S N_PA)^+ (ds - J_S dq_P).
+inline Vector task_priority(const Matrix& jacobian, const Matrix& projector, const double* wanted,
+                            double damping, double tol) {
+    Matrix projected = matmul(jacobian, projector);
+    return matvec(projector, least_squares(projected, wanted, damping, tol).x);
+}
+
+struct Reduced {
+    Matrix null;
+    Index rank = 0;
+};
+
+// The null space left below a level: a basis of {Z x : J Z x = 0} and rank(J Z).
+inline Reduced reduce_null(const Matrix& jacobian, const Matrix& null, double tol) {
+    RankRevealing f = rank_revealing(matmul(jacobian, null), tol);
+    return {matmul(null, trailing_columns(f.q, f.rank)), f.rank};
+}
+
+struct Resolved {
+    Matrix increments;            // (k, n)
+    std::vector<Index> ranks;     // (k,)
+    std::vector<Index> nullities; // (k,)
+    bool finite = true;
+};
+
+// The joint increment of each level of a priority stack (see methods.resolve).
+inline Resolved resolve(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
+                        int method, const Matrix& weighting, bool weighted, double damping, double rtol) {
+    const Index n = jacobians.cols;
+    const Index levels = static_cast<Index>(dims.size());
+    Resolved out{Matrix(levels, n), std::vector<Index>(dims.size(), 0), std::vector<Index>(dims.size(), 0)};
+    Vector total(static_cast<size_t>(n), 0.0);
+    Matrix null(n, 0);  // replaced by the primary's null space at level 0
+    Index start = 0;
+    for (Index level = 0; level < levels; ++level) {
+        const Index stop = start + dims[level];
+        Matrix jacobian = row_block(jacobians, start, stop);
+        Vector target(wanted.begin() + start, wanted.begin() + stop);
+        start = stop;
+        const double tol = rtol * frobenius(jacobian);
+        Vector dq;
+        Index rank = 0;
+        if (level == 0) {
+            LeastSquares primary = weighted_pseudoinverse(jacobian, target.data(), weighting, weighted, damping, tol);
+            dq = std::move(primary.x);
+            null = std::move(primary.null);
+            rank = primary.rank;
+        } else if (method == BEST) {
+            Vector remaining = residual(target, jacobian, total);
+            LeastSquares lower = best_projection(jacobian, null, remaining.data(), damping, tol);
+            dq = std::move(lower.x);
+            null = std::move(lower.null);
+            rank = lower.rank;
+        } else {
+            Matrix projector = null_projector(null, weighting, weighted);
+            if (method == GRADIENT) {
+                dq = gradient_projection(jacobian, projector, target.data(), damping, tol);
+            } else {
+                Vector remaining = residual(target, jacobian, total);
+                dq = task_priority(jacobian, projector, remaining.data(), damping, tol);
+            }
+            Reduced reduced = reduce_null(jacobian, null, tol);
+            null = std::move(reduced.null);
+            rank = reduced.rank;
+        }
+        for (Index i = 0; i < n; ++i) {
+            out.increments(level, i) = dq[i];
+            total[i] += dq[i];
+        }
+        out.ranks[level] = rank;
+        out.nullities[level] = null.cols;
+    }
+    out.finite = all_finite(out.increments);
+    return out;
+}
+
+// J_PA^+ (n, m), an orthonormal null basis Z (n, D) and N_PA (n, n), for analysis.
+struct Decomposition {
+    Matrix pseudoinverse;
+    Matrix null;
+    Matrix projector;
+};
+
+inline Decomposition primary_decomposition(const Matrix& jacobian, const Matrix& weighting, bool weighted,
+                                           double damping, double rtol) {
+    const Index m = jacobian.rows, n = jacobian.cols;
+    const double tol = rtol * frobenius(jacobian);
+    Decomposition out{Matrix(n, m), Matrix(n, 0), Matrix()};
+    for (Index column = 0; column < m; ++column) {
+        Vector unit(static_cast<size_t>(m), 0.0);
+        unit[column] = 1.0;
+        LeastSquares primary = weighted_pseudoinverse(jacobian, unit.data(), weighting, weighted, damping, tol);
+        for (Index i = 0; i < n; ++i) out.pseudoinverse(i, column) = primary.x[i];
+        out.null = std::move(primary.null);
+    }
+    out.projector = null_projector(out.null, weighting, weighted);
+    return out;
+}
+
+// The SNS choice: the free joint whose increment overshoots its bound the most; -1 if none.
+struct Critical {
+    Index index = -1;
+    double bound = 0.0;
+};
+
+inline Critical most_critical(const double* total, const std::uint8_t* saturated, const double* lower,
+                              const double* upper, Index n) {
+    Critical out;
+    double worst = 0.0;
+    for (Index i = 0; i < n; ++i) {
+        if (saturated[i]) continue;
+        const double value = total[i];
+        double excess, limit;
+        if (value > upper[i]) {
+            excess = value - upper[i];
+            limit = upper[i];
+        } else if (value < lower[i]) {
+            excess = lower[i] - value;
+            limit = lower[i];
+        } else {
+            continue;
+        }
+        const double relative = excess / py_max(std::fabs(value), excess);
+        if (relative > worst) {
+            out.index = i;
+            worst = relative;
+            out.bound = limit;
+        }
+    }
+    return out;
+}
+
+// resolve() with the total increment kept within lower <= dq <= upper (SNS); marks the saturated joints.
+inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
+                         int method, const Matrix& weighting, bool weighted, double damping, double rtol,
+                         const double* lower, const double* upper, std::uint8_t* saturated) {
+    const Index n = jacobians.cols;
+    const Index levels = static_cast<Index>(dims.size());
+    Matrix work = jacobians;
+    Vector target = wanted;
+    Matrix matrix = weighting;
+    Vector fixed(static_cast<size_t>(n), 0.0);
+    for (Index i = 0; i < n; ++i) saturated[i] = 0;
+    Index count = 0;
+    Resolved out;
+    while (true) {
+        out = resolve(work, target, dims, method, matrix, weighted, damping, rtol);
+        if (!out.finite || count == n) break;
+        Vector total(static_cast<size_t>(n), 0.0);
+        for (Index level = 0; level < levels; ++level)
+            for (Index i = 0; i < n; ++i) total[i] += out.increments(level, i);
+        const Critical critical = most_critical(total.data(), saturated, lower, upper, n);
+        if (critical.index < 0) break;
+        const Index c = critical.index;
+        for (Index row = 0; row < work.rows; ++row) {
+            target[row] -= work(row, c) * critical.bound;
+            work(row, c) = 0.0;
+        }
+        if (weighted) {
+            for (Index i = 0; i < n; ++i) {
+                matrix(c, i) = 0.0;
+                matrix(i, c) = 0.0;
+            }
+            matrix(c, c) = 1.0;
+        }
+        fixed[c] = critical.bound;
+        saturated[c] = 1;
+        ++count;
+    }
+    if (count) {
+        for (Index i = 0; i < n; ++i) {
+            if (saturated[i]) {
+                // Minimum-norm solutions leave only rounding on the zeroed columns.
+                for (Index level = 0; level < levels; ++level) out.increments(level, i) = 0.0;
+                out.increments(0, i) = fixed[i];
+            }
+        }
+        for (Index level = 0; level < levels; ++level) out.nullities[level] -= count;
+    }
+    return out;
+}
+
+// Levenberg-Marquardt step of a single task, saturated at the bounds of dq (see damped.py).
+inline void damped_step(const Matrix& jacobian, const double* residual, double damping, const double* lower,
+                        const double* upper, double* dq) {
+    const Index m = jacobian.rows, n = jacobian.cols;
+    Matrix gram(n, n);
+    Vector gradient(static_cast<size_t>(n), 0.0);
+    double trace = 0.0;
+    for (Index i = 0; i < n; ++i) {
+        for (Index j = i; j < n; ++j) {
+            double acc = 0.0;
+            for (Index a = 0; a < m; ++a) acc += jacobian(a, i) * jacobian(a, j);
+            gram(i, j) = acc;
+            gram(j, i) = acc;
+        }
+        trace += gram(i, i);
+        double acc = 0.0;
+        for (Index a = 0; a < m; ++a) acc += jacobian(a, i) * residual[a];
+        gradient[i] = acc;
+    }
+    for (Index i = 0; i < n; ++i) dq[i] = 0.0;
+    if (trace == 0.0) return;  // J = 0: no joint moves the task
+    const double shift = py_max(damping * damping, 1e-12 * trace);
+    std::vector<std::uint8_t> saturated(static_cast<size_t>(n), 0);
+    std::vector<Index> free(static_cast<size_t>(n));
+    Matrix low(n, n);
+    Vector rhs(static_cast<size_t>(n), 0.0);
+    for (Index round = 0; round < n + 1; ++round) {
+        Index count = 0;
+        for (Index i = 0; i < n; ++i)
+            if (!saturated[i]) free[count++] = i;
+        // Cholesky of the free block, then the two triangular solves, in place.
+        for (Index p = 0; p < count; ++p) {
+            const Index i = free[p];
+            double acc = -gradient[i];
+            for (Index j = 0; j < n; ++j)
+                if (saturated[j]) acc -= gram(i, j) * dq[j];
+            rhs[p] = acc;
+            for (Index c = 0; c < p + 1; ++c) {
+                double value = gram(i, free[c]) + (c == p ? shift : 0.0);
+                for (Index k = 0; k < c; ++k) value -= low(p, k) * low(c, k);
+                low(p, c) = c == p ? std::sqrt(value) : value / low(c, c);
+            }
+        }
+        for (Index p = 0; p < count; ++p) {
+            double acc = rhs[p];
+            for (Index k = 0; k < p; ++k) acc -= low(p, k) * rhs[k];
+            rhs[p] = acc / low(p, p);
+        }
+        for (Index p = count - 1; p >= 0; --p) {
+            double acc = rhs[p];
+            for (Index k = p + 1; k < count; ++k) acc -= low(k, p) * rhs[k];
+            rhs[p] = acc / low(p, p);
+        }
+        for (Index p = 0; p < count; ++p) dq[free[p]] = rhs[p];
+        const Critical critical = most_critical(dq, saturated.data(), lower, upper, n);
+        if (critical.index < 0) return;
+        saturated[critical.index] = 1;
+        dq[critical.index] = critical.bound;
+    }
+}
+
+}  // namespace redik

@@ -1,0 +1,167 @@
+"""Types of the compiled kernels (C++ in native/); each is documented where redik calls it."""
+
+import numpy as np
+
+compiler: str
+
+# redik.resolve.linalg
+def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+def rank_revealing(m: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]: ...
+def min_norm_solve(
+    q: np.ndarray, r_factor: np.ndarray, perm: np.ndarray, rank: int, b: np.ndarray, damping: float
+) -> np.ndarray: ...
+def least_squares(
+    m: np.ndarray, b: np.ndarray, damping: float, tol: float
+) -> tuple[np.ndarray, np.ndarray, int]: ...
+def cholesky_solve(a: np.ndarray, b: np.ndarray) -> np.ndarray: ...
+
+# redik.resolve.methods
+def null_projector(null: np.ndarray, weighting: np.ndarray, weighted: bool) -> np.ndarray: ...
+def weighted_pseudoinverse(
+    jacobian: np.ndarray,
+    wanted: np.ndarray,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    tol: float,
+) -> tuple[np.ndarray, np.ndarray, int]: ...
+def best_projection(
+    jacobian: np.ndarray, null: np.ndarray, wanted: np.ndarray, damping: float, tol: float
+) -> tuple[np.ndarray, np.ndarray, int]: ...
+def gradient_projection(
+    jacobian: np.ndarray, projector: np.ndarray, wanted: np.ndarray, damping: float, tol: float
+) -> np.ndarray: ...
+def task_priority(
+    jacobian: np.ndarray, projector: np.ndarray, wanted: np.ndarray, damping: float, tol: float
+) -> np.ndarray: ...
+def reduce_null(jacobian: np.ndarray, null: np.ndarray, tol: float) -> tuple[np.ndarray, int]: ...
+def resolve(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]: ...
+def primary_decomposition(
+    jacobian: np.ndarray, weighting: np.ndarray, weighted: bool, damping: float, rtol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
+# redik.resolve.saturation and redik.resolve.damped
+def most_critical(
+    total: np.ndarray, saturated: np.ndarray, lower: np.ndarray, upper: np.ndarray
+) -> tuple[int, float]: ...
+def saturate(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]: ...
+def damped_step(
+    jacobian: np.ndarray,
+    residual: np.ndarray,
+    damping: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    dq: np.ndarray,
+) -> None: ...
+
+# redik.resolve._kernel
+class Workspace:
+    def __init__(
+        self,
+        dims: np.ndarray,
+        weights: np.ndarray,
+        gains: np.ndarray,
+        method: int,
+        weighted: bool,
+        damping: float,
+        rtol: float,
+        limited: bool,
+        nv: int,
+        count: int = 1,
+    ) -> None: ...
+    def iterate(
+        self,
+        jacobians: np.ndarray,
+        residuals: np.ndarray,
+        weighting: np.ndarray,
+        lower: np.ndarray,
+        upper: np.ndarray,
+    ) -> float: ...
+    def iterate_batch(
+        self,
+        jacobians: np.ndarray,
+        residuals: np.ndarray,
+        weighting: np.ndarray,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        active: np.ndarray,
+    ) -> None: ...
+    @property
+    def increments(self) -> np.ndarray: ...
+    @property
+    def summary(self) -> np.ndarray: ...
+    @property
+    def saturated(self) -> np.ndarray: ...
+    @property
+    def step_norms(self) -> np.ndarray: ...
+    @property
+    def bad_rows(self) -> np.ndarray: ...
+    @property
+    def count(self) -> int: ...
+
+def set_threads(threads: int) -> None: ...
+def threads() -> int: ...
+
+# redik.model.lie
+def log3(rotation: np.ndarray) -> np.ndarray: ...
+def log6_and_jacobian(placement: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+def pose_error(
+    target_inverse: np.ndarray,
+    placement: np.ndarray,
+    jacobian_world: np.ndarray,
+    residual: np.ndarray,
+    jacobian: np.ndarray,
+) -> None: ...
+
+# redik.limits
+def tangent_bounds(
+    q: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    index: np.ndarray,
+    step_lower: np.ndarray,
+    step_upper: np.ndarray,
+) -> None: ...
+def clamp(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None: ...
+def wrap(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, periodic: np.ndarray) -> None: ...
+def narrow(lower: np.ndarray, upper: np.ndarray, low: np.ndarray, high: np.ndarray) -> None: ...
+
+# redik.tasks
+def torque_contract(
+    jacobian: np.ndarray, derivative: np.ndarray, wrench: np.ndarray, torque: np.ndarray, out: np.ndarray
+) -> None: ...
+def manipulability_contract(derivative: np.ndarray, cofactor: np.ndarray) -> np.ndarray: ...
+
+# redik.solvers.ik
+def trial_step(
+    jacobian: np.ndarray,
+    residual: np.ndarray,
+    damping: float,
+    q: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    index: np.ndarray,
+    step_lower: np.ndarray,
+    step_upper: np.ndarray,
+    step: np.ndarray,
+) -> None: ...
