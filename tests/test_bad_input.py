@@ -231,6 +231,34 @@ def test_results_are_never_nan_at_singular_configurations(planar: redik.Robot) -
     assert np.all(np.isfinite(ellipsoid.axes))
 
 
+class _CorruptTask(redik.Task):
+    """A user's task with a bug: a zero residual, and a Jacobian row of ``value``."""
+
+    def __init__(self, robot: redik.Robot, value: float) -> None:
+        super().__init__(robot, 1)
+        self.value = value
+
+    def write(self, kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        residual[0] = 0.0
+        jacobian[0] = self.value
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_non_finite_task_values_raise_and_never_converge(planar: redik.Robot, value: float) -> None:
+    """The primary is met at q0 and the corrupt level wants nothing, yet nothing may converge."""
+    target = planar.frame_placement(PAPER_Q0, "ee").translation[:2]
+    primary = redik.PositionTask(planar, "ee", target, axes="xy")
+    corrupt = _CorruptTask(planar, value)
+    for call in (
+        lambda: redik.step(primary, corrupt, PAPER_Q0),
+        lambda: redik.step(primary, corrupt, PAPER_Q0, limits=True),
+        lambda: redik.solve(primary, corrupt, PAPER_Q0),
+        lambda: redik.solve_batch(primary, corrupt, np.array([PAPER_Q0, PAPER_Q0])),
+    ):
+        _raises(redik.NumericalError, call, "level 1", "_CorruptTask", "NaN or inf")
+    _raises(redik.NumericalError, lambda: redik.step(corrupt, primary, PAPER_Q0), "level 0")
+
+
 # -- found in review: inputs that used to leak other exceptions -------------
 
 

@@ -159,3 +159,22 @@ def test_solve_with_limits_keeps_every_iterate_inside(panda: redik.Robot) -> Non
     inside = [(q >= panda.lower).all() and (q <= panda.upper).all() for q in bounded.history.q]
     assert all(inside)
     assert not all((q >= panda.lower).all() and (q <= panda.upper).all() for q in free.history.q)
+
+
+def test_step_names_the_saturated_joints(panda: redik.Robot) -> None:
+    """Only the joint whose speed limit the free step overshoots is fixed at its bound, and marked."""
+    goal = panda.frame_placement(panda.random_configuration(1), "panda_hand_tcp")
+    pose = redik.PoseTask(panda, "panda_hand_tcp", goal)
+    q = panda.random_configuration(2)
+    free = redik.step(pose, None, q)
+    assert free.saturated.dtype == np.bool_ and free.saturated.shape == (panda.nv,)
+    assert not free.saturated.any()
+    joint = int(np.argmax(np.abs(free.dq)))
+    speeds = np.full(panda.nv, 1e3)
+    speeds[joint] = 0.5 * abs(free.dq[joint])
+    limited = redik.step(pose, None, q, limits=[redik.VelocityLimit(panda, 1.0, velocity=speeds)])
+    expected = np.zeros(panda.nv, dtype=bool)
+    expected[joint] = True
+    np.testing.assert_array_equal(limited.saturated, expected)
+    assert limited.dq[joint] == np.copysign(speeds[joint], free.dq[joint])
+    assert f"saturated=[{joint}]" in repr(limited)
