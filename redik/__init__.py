@@ -6,7 +6,6 @@ pseudoinverse, and a secondary task executed in its null space by the best
 projection, beside the gradient-projection and task-priority baselines.
 """
 
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
 
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
@@ -51,11 +50,6 @@ from .tasks import (
 
 if TYPE_CHECKING:
     from .viewer.viewer import Viewer
-
-try:
-    __version__ = version("redik")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
 
 __all__ = [
     "METHODS",
@@ -109,4 +103,12 @@ def __getattr__(name: str) -> Any:
         from .viewer.viewer import Viewer
 
         return Viewer
+    # importlib.metadata costs a tenth of the import of redik: read the version only when asked.
+    if name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            return version("redik")
+        except PackageNotFoundError:  # running from a source tree that is not installed
+            return "0+unknown"
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -19,12 +19,9 @@ from __future__ import annotations
 import atexit
 import copyreg
 import io
-import multiprocessing
 import os
 import pickle
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -43,6 +40,8 @@ from .options import OptionKeywords, Options
 from .stack import Stack, stack_arguments, task_views
 
 if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
+
     from typing_extensions import Unpack
 
 
@@ -215,6 +214,8 @@ def _in_processes(
                 options, max_iter, tol))
         for chunk in chunks
     ]  # fmt: skip
+    from concurrent.futures.process import BrokenProcessPool
+
     pool = _pool(workers)
     try:
         parts = list(pool.map(_solve_chunk, payloads))
@@ -272,6 +273,10 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     """A pool of worker processes, started once and reused by later batches."""
     pool = _pools.get(workers)
     if pool is None:
+        # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
         # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
