@@ -28,6 +28,14 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> dict:
     return json.loads((out / "bench.json").read_text())
 
 
+def test_cold_start_stage_times_a_new_process(report: dict) -> None:
+    empty, warm = report["cold_start"]
+    assert (empty["setting"], warm["setting"]) == ("empty bytecode cache", "warm")
+    for run in (empty, warm):
+        parts = run["import_s"] + run["load_s"] + run["first_step_s"]
+        assert 0.0 < parts < run["total_s"]
+
+
 def test_step_stage_times_every_method_against_the_floor(report: dict) -> None:
     step = report["step"]
     for method in ("best", "gradient", "priority"):

@@ -40,7 +40,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Run every stage, print the report, write the files."""
     from tqdm import tqdm
 
-    from . import ik, peers, throughput
+    from . import cold_start, ik, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
 
     quick = arguments.quick
@@ -51,13 +51,18 @@ def run(arguments: argparse.Namespace) -> int:
     workers = arguments.workers or throughput.default_workers()
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
-    stages = ["step", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
+    stages = ["cold start", "step", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
     report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
         for stage in bar:
             bar.set_postfix_str(stage)
-            if stage == "step":
+            if stage == "cold start":
+                runs_each = 1 if quick else 3
+                report["cold_start"] = [
+                    cold_start.cold_start(empty, runs=runs_each).summary() for empty in (True, False)
+                ]
+            elif stage == "step":
                 report["step"] = _step_report(step_times(scene, rounds=rounds))
             elif stage == "scaling":
                 times = scaling(joints, rounds=max(3, rounds // 2))
@@ -90,9 +95,10 @@ def run(arguments: argparse.Namespace) -> int:
 
 def machine() -> dict[str, Any]:
     """What the figures were measured on."""
-    import numba
     import numpy
     import pinocchio
+
+    from .. import _native
 
     cpu = platform.processor() or "unknown"
     try:
@@ -109,7 +115,7 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "pinocchio": pinocchio.__version__,
         "numpy": numpy.__version__,
-        "numba": numba.__version__,
+        "kernels": f"C++ ({_native.compiler})",
     }
 
 
@@ -151,8 +157,18 @@ def markdown(report: dict[str, Any]) -> str:
         f"# redik bench, {report['date']}",
         "",
         f"{machine_info['cpu']}, {machine_info['cores']} cores; Python {machine_info['python']}, "
-        f"Pinocchio {machine_info['pinocchio']}, numba {machine_info['numba']}"
+        f"Pinocchio {machine_info['pinocchio']}, kernels {machine_info['kernels']}"
         + (" (quick run)" if report["quick"] else ""),
+        "",
+        "## Cold start (a new process: import redik, load('panda'), first step)",
+        "",
+        "| setting | runs | import (s) | load (s) | first step (s) | whole process (s) |",
+        "| --- | --- | --- | --- | --- | --- |",
+        *(
+            f"| {run['setting']} | {run['runs']} | {run['import_s']:.2f} | {run['load_s']:.2f} "
+            f"| {run['first_step_s']:.3f} | {run['total_s']:.2f} |"
+            for run in report["cold_start"]
+        ),
         "",
         "## Step on the Panda (PoseTask primary, StaticTorqueTask secondary)",
         "",
