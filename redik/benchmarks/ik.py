@@ -121,7 +121,7 @@ def benchmark_arm(name: str, targets: int = 1000, seed: int = 0, tol: float = 1e
     goals, seeds = draw(robot, arm.tip, targets, rng)
     jacobian = PoseTask(robot, arm.tip, goals[0]).jacobian(seeds[0])
     redundancy = robot.nv - int(np.linalg.matrix_rank(jacobian))
-    ik(robot, arm.tip, goals[0], seeds[0], tol=tol, rng=rng)  # warm-up: numba kernels load from cache
+    ik(robot, arm.tip, goals[0], seeds[0], tol=tol, rng=rng)  # warm-up: first-call costs are not IK's
     successes = np.zeros(targets, dtype=bool)
     times = np.zeros(targets)
     cpu_times = np.zeros(targets)

@@ -63,7 +63,7 @@ class WorkspaceSetting:
             singular (an inner radius of 0, as on the paper's arm, is no boundary).
         seed: seed of the initial guesses.
         chunk: targets per work unit; a unit takes seconds, so process startup
-            and loading numba's cache do not dominate.
+            (importing redik and loading the robot) does not dominate.
         gains: the methods and gains to compare.
     """
 
@@ -305,8 +305,8 @@ def _merge(parts: list[TargetRuns]) -> TargetRuns:
 def default_executor(workers: int | None = None) -> ProcessPoolExecutor:
     """A process pool over ``workers`` processes (default: one per core), started by spawn.
 
-    Spawn rather than fork: a process that has run numba's parallel kernels
-    (``solve_batch``) holds OpenMP threads, which a fork cannot carry over.
+    Spawn rather than fork: a process that has run the parallel kernel of
+    ``solve_batch`` holds OpenMP threads, which a fork cannot carry over.
     """
     return ProcessPoolExecutor(
         max_workers=workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn")
