@@ -11,30 +11,10 @@
 #include <utility>
 #include <vector>
 
-#include "views.hpp"
+#include "lapack.hpp"
+#include "matrix.hpp"
 
 namespace redik {
-
-// Python's max(a, b) and min(a, b): the first argument unless the second is strictly past it.
-inline double py_max(double a, double b) { return b > a ? b : a; }
-inline double py_min(double a, double b) { return b < a ? b : a; }
-
-// A dense row-major matrix, zero-filled on construction.
-struct Matrix {
-    Index rows = 0;
-    Index cols = 0;
-    std::vector<double> data;
-
-    Matrix() = default;
-    Matrix(Index r, Index c, double fill = 0.0) : rows(r), cols(c), data(static_cast<size_t>(r * c), fill) {}
-
-    double& operator()(Index i, Index j) { return data[static_cast<size_t>(i * cols + j)]; }
-    double operator()(Index i, Index j) const { return data[static_cast<size_t>(i * cols + j)]; }
-    double* row(Index i) { return data.data() + i * cols; }
-    const double* row(Index i) const { return data.data() + i * cols; }
-};
-
-using Vector = std::vector<double>;
 
 // Rows [start, stop) of a matrix, copied.
 inline Matrix row_block(const Matrix& a, Index start, Index stop) {
@@ -222,10 +202,14 @@ struct RankRevealing {
 // Rank-revealing QR of m.T (c, r): m.T[:, perm] = Q R.
 inline RankRevealing rank_revealing(const Matrix& m, double tol) {
     RankRevealing out;
-    out.r = transpose(m);
-    PivotedQR qr = qr_pivoted_in_place(out.r);
-    out.q = std::move(qr.q);
-    out.perm = std::move(qr.perm);
+    if (use_lapack(m.rows, m.cols)) {
+        qr_pivoted_lapack(m, out.q, out.r, out.perm);
+    } else {
+        out.r = transpose(m);
+        PivotedQR qr = qr_pivoted_in_place(out.r);
+        out.q = std::move(qr.q);
+        out.perm = std::move(qr.perm);
+    }
     const Index steps = m.rows < m.cols ? m.rows : m.cols;
     for (Index i = 0; i < steps; ++i) {
         if (std::fabs(out.r(i, i)) > tol)
@@ -255,6 +239,18 @@ inline Vector min_norm_solve(const RankRevealing& f, const double* b, double dam
             for (Index p = 0; p < i; ++p) acc -= r_factor(p, i) * y[p];
             y[i] = acc / r_factor(i, i);
         }
+    } else if (use_lapack(rows, rank)) {
+        // The same system in column-major order; without damping its last rank rows are zeros: dropped.
+        const Index height = damping == 0.0 ? rows : rows + rank;
+        std::vector<double> augmented(static_cast<size_t>(height * rank), 0.0);
+        Vector rhs(static_cast<size_t>(height), 0.0);
+        for (Index j = 0; j < rows; ++j) {
+            for (Index i = 0; i < rank; ++i) augmented[j + i * height] = r_factor(i, j);
+            rhs[j] = b[f.perm[j]];
+        }
+        if (damping != 0.0)
+            for (Index i = 0; i < rank; ++i) augmented[rows + i + i * height] = damping;
+        y = tall_lstsq_lapack(augmented, static_cast<int>(height), static_cast<int>(rank), std::move(rhs));
     } else {
         Matrix augmented(rows + rank, rank);
         Vector rhs(static_cast<size_t>(rows + rank), 0.0);

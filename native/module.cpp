@@ -141,6 +141,7 @@ class Workspace {
         require(static_cast<Index>(settings_.weights.size()) == settings_.rows, "weights must be (L,), L = sum(dims)");
         require(settings_.gains.size() == settings_.dims.size(), "gains must be (k,), one per level");
         require(nv >= 0 && count >= 1, "nv >= 0 and count >= 1");
+        require_lapack(nv);
         count_ = count;
         const Index levels = settings_.levels();
         increments_.assign(static_cast<size_t>(count * (levels + 1) * nv), 0.0);
@@ -244,11 +245,13 @@ NB_MODULE(_native, m) {
         return nb::make_tuple(numpy(std::move(qr.q)), numpy(std::move(work)), numpy(std::move(qr.perm)));
     });
     m.def("rank_revealing", [](const In<double, 2>& m, double tol) {
+        require_lapack(std::max(size(m, 0), size(m, 1)));
         RankRevealing f = rank_revealing(matrix(m), tol);
         return nb::make_tuple(numpy(std::move(f.q)), numpy(std::move(f.r)), numpy(std::move(f.perm)), f.rank);
     });
     m.def("min_norm_solve", [](const In<double, 2>& q, const In<double, 2>& r, const In<std::int64_t, 1>& perm,
                                Index rank, const In<double, 1>& b, double damping) {
+        require_lapack(std::max(size(r, 0), size(r, 1)));
         RankRevealing f{matrix(q), matrix(r), indices(perm), rank};
         require(f.q.rows == f.q.cols && f.r.rows == f.q.rows && static_cast<Index>(f.perm.size()) == f.r.cols,
                 "q (c, c), r (c, r) and perm (r,) of one rank_revealing factorisation");
@@ -259,6 +262,7 @@ NB_MODULE(_native, m) {
     });
     m.def("least_squares", [](const In<double, 2>& m, const In<double, 1>& b, double damping, double tol) {
         require(size(b, 0) == size(m, 0), "m (r, c) and b (r,)");
+        require_lapack(std::max(size(m, 0), size(m, 1)));
         LeastSquares s = least_squares(matrix(m), vector(b).data(), damping, tol);
         return nb::make_tuple(numpy(std::move(s.x)), numpy(std::move(s.null)), s.rank);
     });
@@ -277,6 +281,7 @@ NB_MODULE(_native, m) {
                                        const In<double, 2>& weighting, bool weighted, double damping, double tol) {
         Matrix j = matrix(jacobian), a = matrix(weighting);
         require(size(wanted, 0) == j.rows, "jacobian (m, n) and wanted (m,)");
+        require_lapack(std::max(j.rows, j.cols));
         check_weighting(a, weighted, j.cols);
         LeastSquares s = weighted_pseudoinverse(j, vector(wanted).data(), a, weighted, damping, tol);
         return nb::make_tuple(numpy(std::move(s.x)), numpy(std::move(s.null)), s.rank);
@@ -285,6 +290,7 @@ NB_MODULE(_native, m) {
                                 const In<double, 1>& wanted, double damping, double tol) {
         Matrix j = matrix(jacobian), z = matrix(null);
         require(z.rows == j.cols && size(wanted, 0) == j.rows, "jacobian (l, n), null (n, D) and wanted (l,)");
+        require_lapack(std::max(j.rows, j.cols));
         LeastSquares s = best_projection(j, z, vector(wanted).data(), damping, tol);
         return nb::make_tuple(numpy(std::move(s.x)), numpy(std::move(s.null)), s.rank);
     });
@@ -293,6 +299,7 @@ NB_MODULE(_native, m) {
         Matrix j = matrix(jacobian), p = matrix(projector);
         require(p.rows == j.cols && p.cols == j.cols && size(wanted, 0) == j.rows,
                 "jacobian (l, n), projector (n, n) and wanted (l,)");
+        require_lapack(std::max(j.rows, j.cols));
         return numpy(gradient_projection(j, p, vector(wanted).data(), damping, tol));
     });
     m.def("task_priority", [](const In<double, 2>& jacobian, const In<double, 2>& projector,
@@ -300,11 +307,13 @@ NB_MODULE(_native, m) {
         Matrix j = matrix(jacobian), p = matrix(projector);
         require(p.rows == j.cols && p.cols == j.cols && size(wanted, 0) == j.rows,
                 "jacobian (l, n), projector (n, n) and wanted (l,)");
+        require_lapack(std::max(j.rows, j.cols));
         return numpy(task_priority(j, p, vector(wanted).data(), damping, tol));
     });
     m.def("reduce_null", [](const In<double, 2>& jacobian, const In<double, 2>& null, double tol) {
         Matrix j = matrix(jacobian), z = matrix(null);
         require(z.rows == j.cols, "jacobian (l, n) and null (n, D)");
+        require_lapack(std::max(j.rows, j.cols));
         Reduced r = reduce_null(j, z, tol);
         return nb::make_tuple(numpy(std::move(r.null)), r.rank);
     });
@@ -315,12 +324,14 @@ NB_MODULE(_native, m) {
         std::vector<Index> levels = indices(dims);
         check_stack(j, d, levels);
         check_weighting(a, weighted, j.cols);
+        require_lapack(std::max(j.rows, j.cols));
         return resolved(resolve(j, d, levels, method, a, weighted, damping, rtol));
     });
     m.def("primary_decomposition", [](const In<double, 2>& jacobian, const In<double, 2>& weighting, bool weighted,
                                       double damping, double rtol) {
         Matrix j = matrix(jacobian), a = matrix(weighting);
         check_weighting(a, weighted, j.cols);
+        require_lapack(std::max(j.rows, j.cols));
         Decomposition d = primary_decomposition(j, a, weighted, damping, rtol);
         return nb::make_tuple(numpy(std::move(d.pseudoinverse)), numpy(std::move(d.null)),
                               numpy(std::move(d.projector)));
@@ -345,6 +356,7 @@ NB_MODULE(_native, m) {
         std::vector<Index> levels = indices(dims);
         check_stack(j, d, levels);
         check_weighting(a, weighted, j.cols);
+        require_lapack(std::max(j.rows, j.cols));
         require(size(lower, 0) == j.cols && size(upper, 0) == j.cols, "lower and upper of shape (n,)");
         std::vector<std::uint8_t> saturated(static_cast<size_t>(j.cols));
         return resolved(saturate(j, d, levels, method, a, weighted, damping, rtol, vector(lower).data(),
@@ -384,6 +396,7 @@ NB_MODULE(_native, m) {
         omp_set_num_threads(threads);
     });
     m.def("threads", []() { return omp_get_max_threads(); });
+    m.attr("LAPACK_FROM") = LAPACK_FROM;
 
     // redik.model.lie
     m.def("log3", [](const In<double, 2>& rotation) {

@@ -3,6 +3,7 @@
 import numpy as np
 
 compiler: str
+LAPACK_FROM: int
 
 # redik.resolve.linalg
 def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...

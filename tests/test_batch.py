@@ -111,3 +111,17 @@ def test_bad_batches(panda_problem, planar: redik.Robot) -> None:
         redik.solve_batch(gravity, None, PAPER_Q0, targets=[1, 2])
     with pytest.raises(redik.InvalidInput, match="workers"):
         redik.solve_batch(primary, secondary, seeds, workers=-1)
+
+
+@pytest.mark.parametrize("method", ["best", "gradient"])
+def test_batch_of_a_long_chain_through_lapack_equals_single_solves(method: str) -> None:
+    """40 joints: the decompositions go through LAPACK, in parallel threads, still bit for bit."""
+    from redik.benchmarks.chains import REACH, planar_chain
+
+    robot = planar_chain(40)
+    primary = redik.PositionTask(robot, "ee", [0.5 * REACH, 0.3 * REACH], axes="xy")
+    secondary = redik.StaticTorqueTask(robot, "ee", force=[0.0, 1.0, 0.0])
+    seeds = np.random.default_rng(3).uniform(-np.pi, np.pi, (4, 40))
+    options = dict(method=method, kp=0.5, ks=0.1, max_iter=6, tol=1e-9)
+    batch = redik.solve_batch(primary, secondary, seeds, **options)
+    _assert_same(batch, [redik.solve(primary, secondary, seed, **options) for seed in seeds])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -55,3 +56,25 @@ def test_pivoted_qr_factorises(matrix: np.ndarray) -> None:
     diagonal = np.abs(np.diag(r))
     assert np.all(diagonal[:-1] >= diagonal[1:] - 1e-12 * max(1.0, diagonal.max(initial=0.0)))
     np.testing.assert_array_equal(np.tril(r, -1), 0.0)
+
+
+@pytest.mark.parametrize("shape", [(linalg.LAPACK_FROM, linalg.LAPACK_FROM), (40, 56), (64, 48), (64, 64)])
+@pytest.mark.parametrize("damping", [0.0, 0.05])
+def test_least_squares_of_the_larger_matrices_through_lapack(shape: tuple[int, int], damping: float) -> None:
+    """From LAPACK_FROM rows and columns on the decomposition is LAPACK's: same contract, same answers."""
+    rng = np.random.default_rng(shape[0] * 100 + shape[1])
+    rank = min(shape) - 3
+    matrix = rng.standard_normal((shape[0], rank)) @ rng.standard_normal((rank, shape[1]))
+    b = rng.standard_normal(shape[0])
+    tol = 1e-10 * np.linalg.norm(matrix)
+    x, null, found = linalg.least_squares(matrix, b, damping, tol)
+    assert found == rank
+    np.testing.assert_allclose(x, _reference(matrix, b, damping, tol), atol=1e-9 * max(1.0, np.abs(x).max()))
+    assert null.shape == (shape[1], shape[1] - rank)
+    np.testing.assert_allclose(null.T @ null, np.eye(null.shape[1]), atol=1e-12)
+    np.testing.assert_allclose(matrix @ null, 0.0, atol=1e-9 * np.abs(matrix).max())
+    q, r, perm, found = linalg.rank_revealing(matrix, tol)
+    np.testing.assert_allclose(q @ r, matrix.T[:, perm], atol=1e-12 * np.abs(matrix).max())
+    np.testing.assert_array_equal(np.tril(r, -1), 0.0)
+    diagonal = np.abs(np.diag(r))
+    assert np.all(diagonal[:-1] >= diagonal[1:] - 1e-9 * diagonal[0])

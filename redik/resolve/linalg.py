@@ -17,6 +17,21 @@ transpose, ``M^T P = Q R``. It gives at once
 That is exactly what a pseudoinverse-based step needs; no singular vectors
 are required (see :mod:`redik.resolve.methods` for why eigenvectors are not needed
 even by the best projection).
+
+**LAPACK for the larger matrices.** A matrix whose both sides reach
+:data:`LAPACK_FROM` (32) goes through LAPACK's blocked pivoted QR instead
+(``dgeqp3`` and ``dorgqr``, with ``dgeqrf``, ``dormqr`` and ``dtrtrs`` for the
+damped system of :func:`min_norm_solve`), called from the compiled code through
+the function pointers that ``scipy.linalg.cython_lapack`` exports; SciPy is
+imported on the first such matrix. Measured on 2026-12-16 (2 shared cores,
+interleaved medians), the least squares of an (n, n) matrix of rank n - 2 took
+through LAPACK 1.45x the hand-written time at n = 16, 1.10x at 20, 0.89x at
+24, 0.65x at 32, 0.56x at 48 and 0.40x at 64; a whole step of the 24-joint
+chain was still faster by hand, of the 32-joint chain 14 % faster through
+LAPACK and of the 64-joint one 39 % faster. Below the threshold, which covers
+every arm of the zoo and the paper's 4R, the hand-written QR is the one used,
+so those results are bit for bit those of the numba kernels redik had before.
+:func:`qr_pivoted` is always the hand-written one.
 """
 
 from __future__ import annotations
@@ -24,6 +39,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _native
+
+LAPACK_FROM: int = _native.LAPACK_FROM
+"""Matrices with at least this many rows and columns are decomposed by LAPACK."""
 
 
 def qr_pivoted(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
