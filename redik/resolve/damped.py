@@ -19,7 +19,7 @@ def damped_step(
 
     Writes into ``dq`` (n,) the minimiser of ``|J dq + r|^2 + damping^2 |dq|^2``
     for ``J`` (m, n) and ``r`` (m,), with the joints that would leave
-    ``[lower, upper]`` (n,) fixed at their bound one by one, as in :func:`saturate`.
+    ``[lower, upper]`` (n,) fixed at their bound one by one, as in :func:`~redik.resolve.saturation.saturate`.
     This is the primary-only step of :func:`redik.ik`, where it runs at every
     trial; it solves the normal equations of the free joints F,
 

@@ -37,7 +37,7 @@ def saturate(
     lower: np.ndarray,
     upper: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    r""":func:`resolve` with the total increment kept within ``lower <= dq <= upper`` (n,).
+    r"""``resolve`` (:mod:`~redik.resolve.methods`) with the total increment kept in ``[lower, upper]`` (n,).
 
     Saturation in the null space (SNS; Flacco, De Luca and Khatib, ICRA 2012),
     without its task scaling: resolve the whole stack; while the total
@@ -54,6 +54,8 @@ def saturate(
     back. The fixed motion is counted in the primary's increment (it is part
     of the particular solution), so every lower level still moves only in the
     null space of the levels above; ``nullities`` do not count the saturated
-    joints. Returns what :func:`resolve` returns.
+    joints. Returns what :func:`~redik.resolve.methods.resolve` returns. The
+    solvers' kernel (:mod:`redik.resolve._kernel`) also reports which joints
+    were saturated.
     """
     return _native.saturate(jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper)
