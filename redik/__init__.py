@@ -8,6 +8,15 @@ projection, beside the gradient-projection and task-priority baselines.
 
 from typing import TYPE_CHECKING, Any
 
+try:
+    from . import _native  # noqa: F401  (checked first, for the error below)
+except ImportError as _missing:
+    raise ImportError(
+        f"redik's compiled kernels (redik._native) are missing from {__path__[0]}: this is the redik/ "
+        "folder of a source tree that was not built. Install it with `pip install -e .` from the clone, "
+        "or run from another folder after `pip install .`"
+    ) from _missing
+
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,

@@ -75,9 +75,11 @@ def _run_once(empty_cache: bool) -> dict[str, float]:
         if empty_cache:
             environment["PYTHONPYCACHEPREFIX"] = cache
         start = time.perf_counter()
+        # Run from an empty folder: the current one may hold a source tree of redik.
         completed = subprocess.run(
-            [sys.executable, "-c", _SCRIPT], env=environment, capture_output=True, text=True, check=True
-        )
+            [sys.executable, "-c", _SCRIPT], env=environment, cwd=cache, capture_output=True, text=True,
+            check=True,
+        )  # fmt: skip
         total = time.perf_counter() - start
     figures: dict[str, float] = json.loads(completed.stdout.strip().splitlines()[-1])
     figures["total"] = total
