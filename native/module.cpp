@@ -473,6 +473,29 @@ NB_MODULE(_native, m) {
         return numpy(manipulability_contract(view(derivative), size(derivative, 0), columns, view(cofactor), rows));
     });
 
+    // redik.model.collision.distances
+    m.def("collision_gradients", [](const In<double, 2>& jacobian, const In<bool, 2>& supports,
+                                    const In<std::int64_t, 2>& joints, const In<std::int64_t, 1>& pair,
+                                    const In<double, 2>& point1, const In<double, 2>& point2,
+                                    const In<double, 2>& normal, const Out<double, 2>& out) {
+        const Index nv = size(jacobian, 1), count = size(pair, 0), pairs = size(joints, 0);
+        require(size(jacobian, 0) == 6 && size(supports, 1) == nv, "jacobian (6, nv) and supports (njoints, nv)");
+        require(size(joints, 1) == 2, "joints must be (pairs, 2)");
+        for (const In<double, 2>* points : {&point1, &point2, &normal})
+            require(size(*points, 0) == count && size(*points, 1) == 3, "points and normals of shape (r, 3)");
+        require(size(out, 0) == count && size(out, 1) == nv, "out must be (r, nv)");
+        const Strided<const std::int64_t> reported = strided(pair);
+        const Strided<const std::int64_t> first{joints.data(), pairs, joints.stride(0)};
+        const Strided<const std::int64_t> second{joints.data() + joints.stride(1), pairs, joints.stride(0)};
+        for (Index i = 0; i < count; ++i) {
+            require(0 <= reported[i] && reported[i] < pairs, "pair indices must be below the number of pairs");
+            for (const Index joint : {first[reported[i]], second[reported[i]]})
+                require(0 <= joint && joint < size(supports, 0), "joint indices must be rows of supports");
+        }
+        collision_gradients(view(jacobian), nv, {supports.data(), supports.stride(0), supports.stride(1)}, first,
+                            second, reported, view(point1), view(point2), view(normal), view(out));
+    }, "jacobian"_a, "supports"_a, "joints"_a, "pair"_a, "point1"_a, "point2"_a, "normal"_a, "out"_a.noconvert());
+
     // redik.solvers.ik
     m.def("trial_step", [](const In<double, 2>& jacobian, const In<double, 1>& residual, double damping,
                            const In<double, 1>& q, const In<double, 1>& lower, const In<double, 1>& upper,

@@ -20,6 +20,7 @@ except ImportError as _missing:
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
+    CollisionError,
     FrameNotFound,
     InvalidInput,
     NumericalError,
@@ -29,8 +30,9 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .limits import Limit, PositionLimit, VelocityLimit
+from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, zoo
+from .model.collision import Obstacle
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -46,6 +48,7 @@ from .solvers import (
     step,
 )
 from .tasks import (
+    ClearanceTask,
     GravityTorqueTask,
     JointLimitTask,
     ManipulabilityTask,
@@ -64,6 +67,9 @@ __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "ClearanceTask",
+    "CollisionError",
+    "Collisions",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -76,6 +82,7 @@ __all__ = [
     "ManipulabilityTask",
     "Method",
     "NumericalError",
+    "Obstacle",
     "Options",
     "PoseTask",
     "PositionLimit",

@@ -153,6 +153,18 @@ def torque_contract(
 ) -> None: ...
 def manipulability_contract(derivative: np.ndarray, cofactor: np.ndarray) -> np.ndarray: ...
 
+# redik.model.collision.distances
+def collision_gradients(
+    jacobian: np.ndarray,
+    supports: np.ndarray,
+    joints: np.ndarray,
+    pair: np.ndarray,
+    point1: np.ndarray,
+    point2: np.ndarray,
+    normal: np.ndarray,
+    out: np.ndarray,
+) -> None: ...
+
 # redik.solvers.ik
 def trial_step(
     jacobian: np.ndarray,

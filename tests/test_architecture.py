@@ -22,6 +22,7 @@ PACKAGE = Path(redik.__file__).resolve().parent
 LAYERS: dict[str, int] = {
     "redik.errors": 0,
     "redik._checks": 1,
+    "redik._paths": 1,
     "redik._native": 1,
     "redik.model": 2,
     "redik.resolve": 2,

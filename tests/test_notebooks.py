@@ -1,7 +1,11 @@
-"""Every notebook executes headless with its default (small) settings; no cell depends on speed."""
+"""Every notebook executes headless with its default (small) settings and keeps its outputs small.
+
+No cell depends on speed.
+"""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import nbformat
@@ -10,11 +14,16 @@ from conftest import ROOT
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+OUTPUT_BUDGET = 2_000_000
+"""Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB)."""
+PAGES = {"02_panda_null_space.ipynb": ["panda_self_motion.html"]}
+"""The viewer pages each notebook writes next to itself and links."""
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: Path(p).name)
-def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # Notebooks run small settings unless REDIK_FULL=1; they never wait for a browser.
+def test_notebook_executes(path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Notebooks run small settings unless REDIK_FULL=1; they never wait for a browser. They run
+    # in tmp_path, so that the pages they write stay out of the source tree.
     monkeypatch.delenv("REDIK_FULL", raising=False)
     monkeypatch.setenv("REDIK_FAST", "1")
     notebook = nbformat.read(path, as_version=4)
@@ -23,6 +32,19 @@ def test_notebook_executes(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
         notebook,
         timeout=1800,
         kernel_name="python3",
-        resources={"metadata": {"path": str(path.parent)}},
+        resources={"metadata": {"path": str(tmp_path)}},
     )
     client.execute()  # raises CellExecutionError, with the cell and traceback, on any error
+    outputs = [json.dumps(cell.get("outputs", [])) for cell in notebook.cells]
+    assert sum(map(len, outputs)) < OUTPUT_BUDGET, f"{path.name} would save {sum(map(len, outputs))} bytes"
+    written = sorted(page.name for page in tmp_path.glob("*.html"))
+    assert written == PAGES.get(path.name, [])
+    for name in written:
+        assert (tmp_path / name).stat().st_size > 1_000_000  # the scene with its meshes ...
+        assert any(name in text for text in outputs), f"{name} is not linked"  # ... linked, not inlined
+
+
+def test_notebooks_are_saved_without_outputs() -> None:
+    for path in NOTEBOOKS:
+        notebook = nbformat.read(path, as_version=4)
+        assert not any(cell.get("outputs") for cell in notebook.cells if cell.cell_type == "code"), path.name

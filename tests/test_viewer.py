@@ -94,12 +94,29 @@ def test_robot_is_hidden_until_shown_then_placed_as_pinocchio_places_it(
 
 
 def test_a_viewer_can_draw_into_a_running_meshcat_server(viewer: redik.Viewer, planar: redik.Robot) -> None:
-    second = redik.Viewer(planar, zmq_url=viewer._meshcat.window.zmq_url)
+    second = redik.Viewer(planar, zmq_url=viewer.zmq_url)
     assert second.url == viewer.url
     second.show(Q2)
     second.close()  # it did not start the server, so the server keeps running
     ee = matrix(scene(viewer)["/meshcat/robot/visuals/ee_0"]["set_transform"])
     np.testing.assert_allclose(ee[:3, 3], planar.frame_placement(Q2, "ee").translation, atol=1e-6)
+
+
+def test_a_viewer_gives_up_on_a_meshcat_server_that_does_not_answer() -> None:
+    # In a subprocess, so that a regression (meshcat waits forever) fails instead of hanging the suite.
+    code = (
+        "import socket, redik\n"
+        "probe = socket.socket(); probe.bind(('127.0.0.1', 0))\n"
+        "port = probe.getsockname()[1]; probe.close()\n"
+        "try:\n"
+        "    redik.Viewer(redik.load('planar_4r'), zmq_url=f'tcp://127.0.0.1:{port}')\n"
+        "except redik.ViewerError as error:\n"
+        "    print('ViewerError:', error)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("ViewerError: no meshcat server answered at tcp://127.0.0.1:")
+    assert "within 5 s" in done.stdout
 
 
 def test_static_page_is_self_contained_and_replays_in_order(viewer: redik.Viewer) -> None:
@@ -179,6 +196,24 @@ def test_ghosts_are_tinted_see_through_copies_with_labels(viewer: redik.Viewer, 
     assert not any(
         path.startswith("/meshcat/ghosts/1") or path.startswith("/meshcat/labels") for path in nodes
     )
+
+
+def test_a_label_marks_where_its_ghost_differs_from_the_robot_shown(
+    viewer: redik.Viewer, planar: redik.Robot
+) -> None:
+    # Q1 and Q3 share their first two joints: only the last two joints tell the ghost apart.
+    q3 = np.array([0.3, 0.6, 0.9, -1.0])
+    viewer.show(q3)
+    viewer.ghosts([Q1], labels=["one"])
+    ball = matrix(scene(viewer)["/meshcat/labels/0/ball"]["set_transform"])[:3, 3]
+    data = planar.model.createData()
+    joints = {}
+    for name, q in (("ghost", Q1), ("robot", q3)):
+        pin.forwardKinematics(planar.model, data, q)
+        joints[name] = np.array([data.oMi[j].translation for j in range(1, planar.model.njoints)])
+    farthest = int(np.argmax(np.linalg.norm(joints["ghost"] - joints["robot"], axis=1)))
+    assert farthest == 3
+    np.testing.assert_allclose(ball, joints["ghost"][farthest], atol=1e-9)
 
 
 def test_play_animates_every_geometry_through_every_configuration(
@@ -343,6 +378,8 @@ def test_bad_input_gets_redik_errors_and_leaves_the_view_unchanged(
     elbow = redik.PositionTask(planar, "link3", [0.0, 0.0], axes="xy")
     planar_ellipsoid = redik.secondary_ellipsoid(hand, elbow, Q1)
     nan = np.array([0.1, np.nan, 0.0, 0.0])
+    sheared = pin.SE3(np.array([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]), np.zeros(3))
+    mirrored = pin.SE3(np.diag([1.0, 1.0, -1.0]), np.zeros(3))  # orthonormal, but a reflection
     viewer.show(Q1)
     cases = [
         (redik.InvalidInput, lambda: viewer.show([0.1, 0.2]), "shape (4,)"),
@@ -358,6 +395,8 @@ def test_bad_input_gets_redik_errors_and_leaves_the_view_unchanged(
         (redik.InvalidInput, lambda: viewer.play("q"), "motion[0]"),
         (redik.InvalidInput, lambda: viewer.target([1.0, 2.0]), "shape (3,)"),
         (redik.InvalidInput, lambda: viewer.target([1.0, np.inf, 0.0]), "target"),
+        (redik.InvalidInput, lambda: viewer.target(sheared), "rigid placement"),
+        (redik.InvalidInput, lambda: viewer.target(mirrored), "determinant +1"),
         (redik.FrameNotFound, lambda: viewer.force("hand", [0, 1, 0]), "hand", "link4"),
         (redik.InvalidInput, lambda: viewer.force("ee", [0, 1]), "shape (3,)"),
         (redik.InvalidInput, lambda: viewer.force("ee", [0, 1, 0], scale=-1.0), "scale"),
