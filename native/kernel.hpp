@@ -11,8 +11,8 @@
 
 namespace redik {
 
-// Rows of the (4, k) summary, one column per level.
-enum SummaryRow : Index { RESIDUAL_NORM = 0, COST = 1, RANK = 2, NULLITY = 3, SUMMARY_ROWS = 4 };
+// Rows of the (5, k) summary, one column per level.
+enum SummaryRow : Index { RESIDUAL_NORM = 0, COST = 1, RANK = 2, NULLITY = 3, STATIONARITY = 4, SUMMARY_ROWS = 5 };
 
 // What stays the same from one iteration of a stack to the next.
 struct Settings {
@@ -58,6 +58,7 @@ inline double iteration(const Settings& s, const double* jacobians, const double
         return nan;
     }
     Vector wanted(static_cast<size_t>(s.rows));
+    Vector weighted_residuals(static_cast<size_t>(s.rows));
     Index start = 0;
     for (Index level = 0; level < levels; ++level) {
         double norm2 = 0.0;
@@ -65,6 +66,7 @@ inline double iteration(const Settings& s, const double* jacobians, const double
         for (Index row = start; row < start + s.dims[level]; ++row) {
             const double value = residuals[row];
             const double weighted_value = s.weights[row] * value;
+            weighted_residuals[row] = weighted_value;
             norm2 += value * value;
             cost += 0.5 * value * weighted_value;
             wanted[row] = -s.gains[level] * (level == 0 ? value : weighted_value);
@@ -82,9 +84,9 @@ inline double iteration(const Settings& s, const double* jacobians, const double
     }
     Resolved resolved =
         s.limited ? saturate(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                             s.rtol, lower, upper, out.saturated)
+                             s.rtol, lower, upper, out.saturated, weighted_residuals.data())
                   : resolve(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                            s.rtol);
+                            s.rtol, weighted_residuals.data());
     double* total = out.increments;
     for (Index i = 0; i < nv; ++i) total[i] = 0.0;
     for (Index level = 0; level < levels; ++level) {
@@ -95,6 +97,7 @@ inline double iteration(const Settings& s, const double* jacobians, const double
         }
         out.summary[RANK * levels + level] = static_cast<double>(resolved.ranks[level]);
         out.summary[NULLITY * levels + level] = static_cast<double>(resolved.nullities[level]);
+        out.summary[STATIONARITY * levels + level] = resolved.stationarity[level];
     }
     if (!resolved.finite) return nan;
     return norm(total, nv);

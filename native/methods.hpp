@@ -71,15 +71,38 @@ struct Resolved {
     Matrix increments;            // (k, n)
     std::vector<Index> ranks;     // (k,)
     std::vector<Index> nullities; // (k,)
+    Vector stationarity;          // (k,) |Z^T J^T W s| of each level, Z the null basis of the levels above
     bool finite = true;
 };
 
-// The joint increment of each level of a priority stack (see methods.resolve).
+// |Z^T J^T g| for a level's Jacobian J (l, n), its weighted residual g = W s (l,) and a basis Z (n, D) of
+// the motions the levels above leave free (nullptr: every motion, Z = I): the norm of the cost's
+// gradient projected on those motions.
+inline double projected_gradient(const Matrix& jacobian, const double* weighted_residual, const Matrix* null) {
+    const Index n = jacobian.cols;
+    Vector gradient(static_cast<size_t>(n), 0.0);
+    for (Index a = 0; a < jacobian.rows; ++a)
+        for (Index i = 0; i < n; ++i) gradient[i] += jacobian(a, i) * weighted_residual[a];
+    if (null == nullptr) return norm(gradient.data(), n);
+    double norm2 = 0.0;
+    for (Index c = 0; c < null->cols; ++c) {
+        double acc = 0.0;
+        for (Index i = 0; i < n; ++i) acc += (*null)(i, c) * gradient[i];
+        norm2 += acc * acc;
+    }
+    return std::sqrt(norm2);
+}
+
+// The joint increment of each level of a priority stack (see methods.resolve). With the weighted
+// residuals W s (L,), also each level's stationarity: level 0's is |J_P^T W r_P|, a lower level's
+// the norm of its gradient projected on the null space of the levels above.
 inline Resolved resolve(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
-                        int method, const Matrix& weighting, bool weighted, double damping, double rtol) {
+                        int method, const Matrix& weighting, bool weighted, double damping, double rtol,
+                        const double* weighted_residuals = nullptr) {
     const Index n = jacobians.cols;
     const Index levels = static_cast<Index>(dims.size());
-    Resolved out{Matrix(levels, n), std::vector<Index>(dims.size(), 0), std::vector<Index>(dims.size(), 0)};
+    Resolved out{Matrix(levels, n), std::vector<Index>(dims.size(), 0), std::vector<Index>(dims.size(), 0),
+                 Vector(dims.size(), std::numeric_limits<double>::quiet_NaN())};
     Vector total(static_cast<size_t>(n), 0.0);
     Matrix null(n, 0);  // replaced by the primary's null space at level 0
     Index start = 0;
@@ -89,6 +112,9 @@ inline Resolved resolve(const Matrix& jacobians, const Vector& wanted, const std
         Vector target(wanted.begin() + start, wanted.begin() + stop);
         start = stop;
         const double tol = rtol * frobenius(jacobian);
+        if (weighted_residuals != nullptr)
+            out.stationarity[level] = projected_gradient(jacobian, weighted_residuals + (stop - dims[level]),
+                                                         level == 0 ? nullptr : &null);
         Vector dq;
         Index rank = 0;
         if (level == 0) {
@@ -184,7 +210,8 @@ inline Critical most_critical(const double* total, const std::uint8_t* saturated
 // resolve() with the total increment kept within lower <= dq <= upper (SNS); marks the saturated joints.
 inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
                          int method, const Matrix& weighting, bool weighted, double damping, double rtol,
-                         const double* lower, const double* upper, std::uint8_t* saturated) {
+                         const double* lower, const double* upper, std::uint8_t* saturated,
+                         const double* weighted_residuals = nullptr) {
     const Index n = jacobians.cols;
     const Index levels = static_cast<Index>(dims.size());
     Matrix work = jacobians;
@@ -195,7 +222,7 @@ inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const st
     Index count = 0;
     Resolved out;
     while (true) {
-        out = resolve(work, target, dims, method, matrix, weighted, damping, rtol);
+        out = resolve(work, target, dims, method, matrix, weighted, damping, rtol, weighted_residuals);
         if (!out.finite || count == n) break;
         Vector total(static_cast<size_t>(n), 0.0);
         for (Index level = 0; level < levels; ++level)

@@ -23,8 +23,8 @@ when not ``weighted``.
 size ``count``, overwritten by the next call:
 
 * ``increments`` (count, k + 1, nv): the total increment, then each level's;
-* ``summary`` (count, 4, k): rows :data:`RESIDUAL_NORM`, :data:`COST`,
-  :data:`RANK` and :data:`NULLITY`, one column per level;
+* ``summary`` (count, 5, k): rows :data:`RESIDUAL_NORM`, :data:`COST`,
+  :data:`RANK`, :data:`NULLITY` and :data:`STATIONARITY`, one column per level;
 * ``saturated`` (count, nv): the joints that the saturation fixed at a bound;
 * ``step_norms`` (count,): the norm of the total increment, NaN if any
   increment is not finite (what :meth:`~Workspace.iterate` also returns);
@@ -53,7 +53,14 @@ RANK = 2
 """Summary row: the rank of each level's Jacobian in the null space of the levels above."""
 NULLITY = 3
 """Summary row: the redundancy left after each level (row 0 is D, eq. (13))."""
-SUMMARY_ROWS = 4
+STATIONARITY = 4
+r"""Summary row: how far each level is from a stationary point of its cost within what it may move.
+
+``|Z^T J^T W s|``, the norm of the gradient ``J^T W s`` of the level's cost ``1/2 s^T W s``
+projected on an orthonormal basis Z of the null space of the levels above (the joints the
+saturation fixed excluded); for the primary, ``|J_P^T W r_P|``. Zero at a minimum of the
+secondary cost on the primary's manifold, whatever the method and the weighting."""
+SUMMARY_ROWS = 5
 
 
 def set_threads(threads: int) -> None:

@@ -16,7 +16,7 @@ from ..limits import Limit, PositionLimit
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from ..model.weighting import Weighting
-from ..resolve._kernel import NULLITY, RANK, Workspace
+from ..resolve._kernel import NULLITY, RANK, STATIONARITY, Workspace
 from ..resolve.methods import method_code
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
@@ -71,6 +71,16 @@ class Step:
     def ranks(self) -> tuple[int, ...]:
         """Numerical rank of each level's Jacobian in the null space of the levels above."""
         return tuple(int(rank) for rank in self._summary[RANK])
+
+    @property
+    def stationarity(self) -> np.ndarray:
+        """(k,) each level's projected gradient norm ``|Z^T J^T W s|``.
+
+        See :data:`redik.resolve._kernel.STATIONARITY`. Zero for a lower level
+        that has reached a stationary point of its cost on what the levels
+        above leave free; for the primary, ``|J_P^T W r_P|``.
+        """
+        return self._summary[STATIONARITY]
 
     @property
     def saturated(self) -> np.ndarray:
@@ -215,7 +225,7 @@ class Stack:
 
         Returns views of this stack's buffers, overwritten by the next call:
         ``increments`` (k + 1, nv), the total then each level, and ``summary``
-        (4, k), each level's residual norm, cost, rank and remaining nullity
+        (5, k), each level's residual norm, cost, rank, remaining nullity and stationarity
         (rows named in :mod:`redik.resolve._kernel`). ``step_norm`` then holds
         the norm of the total increment. ``previous`` (nv,), the increment of
         the step before, is what rate limits read.
