@@ -129,8 +129,10 @@ def test_a_callable_trajectory_and_a_controller_loop(panda: redik.Robot) -> None
     assert np.all(np.isnan(controller.errors))
     q = Q0.copy()
     for k in range(100):
-        q = panda.integrate(q, controller.update(q, k * DT).dq)
-    assert controller.errors[0] < 1e-6 and not controller.saturated().any()
+        step = controller.update(q, k * DT)
+        q = panda.integrate(q, step.dq)
+    assert controller.errors[0] < 1e-6 and not step.saturated.any()
+    np.testing.assert_array_equal(controller.errors, step.residual_norms)
 
 
 def test_the_free_flyer_stays_on_se3_and_the_feet_stay_put(

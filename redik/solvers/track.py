@@ -30,7 +30,6 @@ from ..errors import InvalidInput
 from ..limits import VelocityLimit
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from ..resolve._kernel import COST, RESIDUAL_NORM, SUMMARY_ROWS
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from ..trajectory import Trajectory, TrajectoryLike
@@ -145,13 +144,7 @@ class Controller:
         """The stack that resolves each update: the given one, followed tasks wrapped."""
         self.method: Method = stack.method
         self._previous: np.ndarray | None = None
-        self._used_previous: np.ndarray | None = None
-        # The last update's configuration, summary and increment, for the properties below.
-        self._q = self.robot.neutral()
-        self._summary = np.full((SUMMARY_ROWS, len(tasks)), np.nan)
-        self._dq = np.zeros(self.robot.nv)
-        self._spare = np.zeros(self.robot.nv)
-        self._updated = False
+        self._last: Step | None = None
 
     @property
     def span(self) -> tuple[float, float]:
@@ -168,6 +161,10 @@ class Controller:
     def update(self, q: ArrayLike, t: float) -> Step:
         """The step to take at configuration q (nq,) and time t, targets moved to where they are at t.
 
+        The step's residual norms and costs are those of the tasks themselves
+        (for a followed level, its tracking error), as :attr:`errors` and
+        :attr:`costs` give them.
+
         Raises:
             InvalidInput: a bad q or t, a time outside a trajectory's span,
                 or a trajectory that returns a bad target or velocity.
@@ -177,48 +174,34 @@ class Controller:
         configuration = self.robot.configuration(q, copy=False)
         for _, followed in self._followed:
             followed.follow(time)
-        increments, summary = self.stack.iterate(configuration, self._previous)
-        self._q[:] = configuration
-        self._summary = summary
-        # Two buffers in turn: the increment before this one stays where _used_previous points.
-        self._used_previous = self._previous
-        self._dq, self._spare = self._spare, self._dq
-        self._dq[:] = increments[0]
-        self._previous = self._dq
-        self._updated = True
-        return Step(increments.copy(), summary.copy())
+        step = self.stack.step(configuration, self._previous)
+        # The stack saw the tracking law's residuals: report the tasks' own.
+        norms, costs = step.residual_norms, step.costs
+        for level, followed in self._followed:
+            residual = followed.residual_now
+            norms[level] = math.sqrt(residual @ residual)
+            costs[level] = 0.5 * float(residual @ (followed.weight * residual))
+        self._last = step
+        self._previous = step.dq
+        return step
 
     @property
     def errors(self) -> np.ndarray:
-        """(k,) each level's residual norm at the last update (NaN before any).
+        """(k,) each level's residual norm at the last update, NaN before any.
 
         For a level that follows a trajectory, this is its tracking error.
         """
-        errors = self._summary[RESIDUAL_NORM].copy()
-        for level, followed in self._followed:
-            errors[level] = math.sqrt(followed.residual_now @ followed.residual_now)
-        return errors
+        return self._field("residual_norms")
 
     @property
     def costs(self) -> np.ndarray:
-        """(k,) each level's cost ``1/2 r^T W r`` at the last update."""
-        costs = self._summary[COST].copy()
-        for level, followed in self._followed:
-            residual = followed.residual_now
-            costs[level] = 0.5 * float(residual @ (followed.weight * residual))
-        return costs
+        """(k,) each level's cost ``1/2 r^T W r`` at the last update, NaN before any."""
+        return self._field("costs")
 
-    def saturated(self) -> np.ndarray:
-        """(nv,) which joints the last update's step left at a bound of the stack's limits.
-
-        The saturation (:func:`redik.resolve.saturation.saturate`) fixes such
-        a joint exactly at its bound, so equality is the test.
-        """
-        if not (self.stack.limits and self._updated):
-            return np.zeros(self.robot.nv, dtype=np.bool_)
-        lower, upper = self.stack.bounds(Kinematics(self.robot, self._q), self._used_previous)
-        dq = self._dq
-        return (np.isfinite(lower) & (dq <= lower)) | (np.isfinite(upper) & (dq >= upper))
+    def _field(self, name: str) -> np.ndarray:
+        if self._last is None:
+            return np.full(len(self.stack.tasks), np.nan)
+        return np.array(getattr(self._last, name))
 
 
 def _by_level(stack: Stack, trajectory: object) -> dict[int, TrajectoryLike]:
@@ -259,7 +242,7 @@ class TrackResult:
     costs: np.ndarray
     """(n, k) each level's cost ``1/2 r^T W r`` at each update."""
     saturated: np.ndarray
-    """(n, nv) which joints each step left at a bound of the limits."""
+    """(n, nv) which joints each step's saturation fixed at a bound (:attr:`redik.Step.saturated`)."""
     method: Method
     """The null-space method used."""
     dt: float
@@ -338,9 +321,9 @@ def track(
     configurations[0] = q
     for index, time in enumerate(times.tolist()):
         step = controller.update(q, time)
-        errors[index] = controller.errors
-        costs[index] = controller.costs
-        saturated[index] = controller.saturated()
+        errors[index] = step.residual_norms
+        costs[index] = step.costs
+        saturated[index] = step.saturated
         increments[index] = step.dq
         q = pin.integrate(robot.model, q, step.dq)
         controller.stack.project(q)

@@ -29,11 +29,10 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import NamedTuple
 
-import numba as nb
 import numpy as np
 import pinocchio as pin
 
-from ... import _checks
+from ... import _checks, _native
 from ...errors import InvalidInput, NumericalError
 from ..kinematics import Kinematics
 from ..robot import Robot
@@ -242,7 +241,6 @@ def _supports(model: pin.Model) -> np.ndarray:
     return supports
 
 
-@nb.njit(cache=True)
 def _gradients(
     jacobian: np.ndarray,
     supports: np.ndarray,
@@ -257,26 +255,6 @@ def _gradients(
 
     ``jacobian`` is the world-frame joint Jacobian (6, nv); ``J_k`` is its
     columns that move body k (``supports[joints[pair[i], k]]``), the others zero.
+    Compiled (``native/contract.hpp``).
     """
-    for i in range(pair.shape[0]):
-        n = normal[i]
-        moment1 = np.cross(point1[i], n)
-        moment2 = np.cross(point2[i], n)
-        support1 = supports[joints[pair[i], 0]]
-        support2 = supports[joints[pair[i], 1]]
-        for v in range(jacobian.shape[1]):
-            value = 0.0
-            if support2[v]:
-                value += _dual(jacobian, v, n, moment2)
-            if support1[v]:
-                value -= _dual(jacobian, v, n, moment1)
-            out[i, v] = value
-
-
-@nb.njit(cache=True, inline="always")
-def _dual(jacobian: np.ndarray, v: int, force: np.ndarray, moment: np.ndarray) -> float:
-    """``(force; moment)^T J[:, v]``: the power of a wrench on the twist of column v."""
-    return (
-        force[0] * jacobian[0, v] + force[1] * jacobian[1, v] + force[2] * jacobian[2, v]
-        + moment[0] * jacobian[3, v] + moment[1] * jacobian[4, v] + moment[2] * jacobian[5, v]
-    )  # fmt: skip
+    _native.collision_gradients(jacobian, supports, joints, pair, point1, point2, normal, out)
