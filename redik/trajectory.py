@@ -60,6 +60,9 @@ class Trajectory(ABC):
         Raises:
             InvalidInput: ``time`` is not a finite number within :attr:`span`.
         """
+        # A float within the span (NaN never is) needs no further check: a controller's every call.
+        if type(time) is float and self._start <= time <= self._end:
+            return self.sample(time)
         time = _checks.number(time, "t")
         if not self._start <= time <= self._end:
             raise InvalidInput(

@@ -56,6 +56,13 @@ class _Followed(Task):
         self._rate_scale = dt if primary else dt / task.weight
         self.residual_now = np.full(task.dim, np.nan)
         """(dim,) the task's residual at the last configuration written."""
+        self.norm_now = math.nan
+        """Its norm |r|."""
+        self.cost_now = math.nan
+        """Its cost 1/2 r^T W r."""
+        weights = task.weight
+        # A scalar weight, where all are equal (the usual case), turns the cost into one product.
+        self._cost_weight = float(weights[0]) if np.all(weights == weights[0]) else weights
         self._velocity: object = None
         self._time = math.nan
 
@@ -78,6 +85,12 @@ class _Followed(Task):
         task = self.task
         task.write(kinematics, residual, jacobian)
         self.residual_now[:] = residual
+        square = float(residual @ residual)
+        self.norm_now = math.sqrt(square)
+        weight = self._cost_weight
+        self.cost_now = 0.5 * (
+            weight * square if type(weight) is float else float(residual @ (weight * residual))
+        )
         try:
             rate = task.residual_rate(kinematics, self._velocity)  # type: ignore[arg-type]
         except InvalidInput as exc:
@@ -171,16 +184,14 @@ class Controller:
             NumericalError: the step is not finite.
         """
         time = _checks.number(t, "t")
-        configuration = self.robot.configuration(q, copy=False)
         for _, followed in self._followed:
             followed.follow(time)
-        step = self.stack.step(configuration, self._previous)
+        step = self.stack.step(q, self._previous)  # which checks q
         # The stack saw the tracking law's residuals: report the tasks' own.
         norms, costs = step.residual_norms, step.costs
         for level, followed in self._followed:
-            residual = followed.residual_now
-            norms[level] = math.sqrt(residual @ residual)
-            costs[level] = 0.5 * float(residual @ (followed.weight * residual))
+            norms[level] = followed.norm_now
+            costs[level] = followed.cost_now
         self._last = step
         self._previous = step.dq
         return step
