@@ -109,7 +109,9 @@ class Controller:
 
     For a loop driven by the user's clock or simulator: at each period, call
     ``step = controller.update(q, t)`` and command ``step.dq / dt`` (or move
-    to ``q (+) step.dq``). :func:`track` runs that loop.
+    to ``q (+) step.dq``). :func:`track` runs that loop. Each update sets the
+    ``target`` of every followed task to the trajectory's, and hands the
+    previous update's increment to the limits (an acceleration limit reads it).
 
     Args:
         stack: the tasks and options (method, gains, weighting, limits).
