@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "methods.hpp"
+#include "active_set.hpp"
 
 namespace redik {
 
@@ -30,12 +30,20 @@ struct Settings {
     Index levels() const { return static_cast<Index>(dims.size()); }
 };
 
-// Where one problem's iteration writes: increments (k + 1, nv), summary (4, k), saturated (nv,).
+// Where one problem's iteration writes: increments (k + 1, nv), summary (4, k), saturated (nv,), active (r,).
 struct Outputs {
     double* increments;
     double* summary;
     std::uint8_t* saturated;
     Index* bad_row;
+    std::uint8_t* active = nullptr;
+};
+
+// Inequality rows G dq >= h on the step: matrix (count, nv) and bounds (count,); none by default.
+struct Rows {
+    const double* matrix = nullptr;
+    const double* bounds = nullptr;
+    Index count = 0;
 };
 
 // The first row of the stacked residuals (L,) and Jacobians (L, nv) holding NaN or inf, or -1.
@@ -47,7 +55,8 @@ inline Index first_non_finite_row(const double* jacobians, const double* residua
 
 // One iteration of the solver (see _kernel.py); returns the norm of the total increment, NaN if not finite.
 inline double iteration(const Settings& s, const double* jacobians, const double* residuals,
-                        const double* weighting, const double* lower, const double* upper, const Outputs& out) {
+                        const double* weighting, const double* lower, const double* upper, const Outputs& out,
+                        const Rows& rows = Rows()) {
     const Index levels = s.levels(), nv = s.nv;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (Index i = 0; i < nv; ++i) out.saturated[i] = 0;
@@ -80,11 +89,20 @@ inline double iteration(const Settings& s, const double* jacobians, const double
         weighting_matrix = Matrix(nv, nv);
         std::copy(weighting, weighting + nv * nv, weighting_matrix.data.begin());
     }
-    Resolved resolved =
-        s.limited ? saturate(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                             s.rtol, lower, upper, out.saturated)
-                  : resolve(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                            s.rtol);
+    Resolved resolved;
+    if (rows.count > 0) {
+        Matrix row_matrix(rows.count, nv);
+        std::copy(rows.matrix, rows.matrix + rows.count * nv, row_matrix.data.begin());
+        const Vector bounds(rows.bounds, rows.bounds + rows.count);
+        resolved = constrain(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                             s.rtol, s.limited, lower, upper, out.saturated, row_matrix, bounds, out.active);
+    } else if (s.limited) {
+        resolved = saturate(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                            s.rtol, lower, upper, out.saturated);
+    } else {
+        resolved = resolve(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                           s.rtol);
+    }
     double* total = out.increments;
     for (Index i = 0; i < nv; ++i) total[i] = 0.0;
     for (Index level = 0; level < levels; ++level) {

@@ -74,13 +74,30 @@ struct Resolved {
     bool finite = true;
 };
 
-// The joint increment of each level of a priority stack (see methods.resolve).
+// The primary within a subspace Z (n, D): dq_P = Z x, x the Z^T A Z-shortest least-squares solution
+// of (J_P Z) x = wanted; with the null basis left below (see active_set.py).
+inline LeastSquares primary_within(const Matrix& jacobian, const Matrix& null, const double* wanted,
+                                   const Matrix& weighting, bool weighted, double damping, double tol) {
+    Matrix reduced_weighting = weighted ? matmul(transpose(null), matmul(weighting, null)) : Matrix();
+    LeastSquares coordinates =
+        weighted_pseudoinverse(matmul(jacobian, null), wanted, reduced_weighting, weighted, damping, tol);
+    LeastSquares out;
+    out.x = matvec(null, coordinates.x);
+    out.null = matmul(null, coordinates.null);
+    out.rank = coordinates.rank;
+    return out;
+}
+
+// The joint increment of each level of a priority stack (see methods.resolve). With `above` (the
+// increment and null basis of equalities resolved above the primary), the primary is met within
+// that null basis, and the increment above is counted in the primary's (see active_set.py).
 inline Resolved resolve(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
-                        int method, const Matrix& weighting, bool weighted, double damping, double rtol) {
+                        int method, const Matrix& weighting, bool weighted, double damping, double rtol,
+                        const LeastSquares* above = nullptr) {
     const Index n = jacobians.cols;
     const Index levels = static_cast<Index>(dims.size());
     Resolved out{Matrix(levels, n), std::vector<Index>(dims.size(), 0), std::vector<Index>(dims.size(), 0)};
-    Vector total(static_cast<size_t>(n), 0.0);
+    Vector total = above ? above->x : Vector(static_cast<size_t>(n), 0.0);
     Matrix null(n, 0);  // replaced by the primary's null space at level 0
     Index start = 0;
     for (Index level = 0; level < levels; ++level) {
@@ -91,7 +108,16 @@ inline Resolved resolve(const Matrix& jacobians, const Vector& wanted, const std
         const double tol = rtol * frobenius(jacobian);
         Vector dq;
         Index rank = 0;
-        if (level == 0) {
+        if (level == 0 && above) {
+            Vector remaining = residual(target, jacobian, total);
+            LeastSquares primary =
+                primary_within(jacobian, above->null, remaining.data(), weighting, weighted, damping, tol);
+            dq = std::move(primary.x);
+            for (Index i = 0; i < n; ++i) dq[i] += above->x[i];
+            null = std::move(primary.null);
+            rank = primary.rank;
+            total.assign(static_cast<size_t>(n), 0.0);  // dq_C is now part of dq, added below
+        } else if (level == 0) {
             LeastSquares primary = weighted_pseudoinverse(jacobian, target.data(), weighting, weighted, damping, tol);
             dq = std::move(primary.x);
             null = std::move(primary.null);
@@ -181,12 +207,55 @@ inline Critical most_critical(const double* total, const std::uint8_t* saturated
     return out;
 }
 
+// The sum of every level's increment (n,).
+inline Vector total_increment(const Resolved& resolved) {
+    const Index n = resolved.increments.cols;
+    Vector total(static_cast<size_t>(n), 0.0);
+    for (Index level = 0; level < resolved.increments.rows; ++level)
+        for (Index i = 0; i < n; ++i) total[i] += resolved.increments(level, i);
+    return total;
+}
+
+// Take column c out of a stack of rows (r, n): its motion `value` moves into the wanted increments (r,).
+inline void remove_column(Matrix& rows, Vector& wanted, Index c, double value) {
+    for (Index row = 0; row < rows.rows; ++row) {
+        wanted[row] -= rows(row, c) * value;
+        rows(row, c) = 0.0;
+    }
+}
+
+// The SNS saturation of joint c at `bound`: out of every level, and decoupled in A (its row and column of I).
+inline void fix_joint(Matrix& work, Vector& target, Matrix& matrix, bool weighted, Index c, double bound) {
+    remove_column(work, target, c, bound);
+    if (weighted) {
+        const Index n = matrix.rows;
+        for (Index i = 0; i < n; ++i) {
+            matrix(c, i) = 0.0;
+            matrix(i, c) = 0.0;
+        }
+        matrix(c, c) = 1.0;
+    }
+}
+
+// Put the saturated joints' fixed motion back, in the primary's increment, and leave them out of the nullities.
+inline void keep_fixed(Resolved& out, const std::uint8_t* saturated, const Vector& fixed, Index count) {
+    if (!count) return;
+    const Index levels = out.increments.rows, n = out.increments.cols;
+    for (Index i = 0; i < n; ++i) {
+        if (saturated[i]) {
+            // Minimum-norm solutions leave only rounding on the zeroed columns.
+            for (Index level = 0; level < levels; ++level) out.increments(level, i) = 0.0;
+            out.increments(0, i) = fixed[i];
+        }
+    }
+    for (Index level = 0; level < levels; ++level) out.nullities[level] -= count;
+}
+
 // resolve() with the total increment kept within lower <= dq <= upper (SNS); marks the saturated joints.
 inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
                          int method, const Matrix& weighting, bool weighted, double damping, double rtol,
                          const double* lower, const double* upper, std::uint8_t* saturated) {
     const Index n = jacobians.cols;
-    const Index levels = static_cast<Index>(dims.size());
     Matrix work = jacobians;
     Vector target = wanted;
     Matrix matrix = weighting;
@@ -197,37 +266,15 @@ inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const st
     while (true) {
         out = resolve(work, target, dims, method, matrix, weighted, damping, rtol);
         if (!out.finite || count == n) break;
-        Vector total(static_cast<size_t>(n), 0.0);
-        for (Index level = 0; level < levels; ++level)
-            for (Index i = 0; i < n; ++i) total[i] += out.increments(level, i);
+        const Vector total = total_increment(out);
         const Critical critical = most_critical(total.data(), saturated, lower, upper, n);
         if (critical.index < 0) break;
-        const Index c = critical.index;
-        for (Index row = 0; row < work.rows; ++row) {
-            target[row] -= work(row, c) * critical.bound;
-            work(row, c) = 0.0;
-        }
-        if (weighted) {
-            for (Index i = 0; i < n; ++i) {
-                matrix(c, i) = 0.0;
-                matrix(i, c) = 0.0;
-            }
-            matrix(c, c) = 1.0;
-        }
-        fixed[c] = critical.bound;
-        saturated[c] = 1;
+        fix_joint(work, target, matrix, weighted, critical.index, critical.bound);
+        fixed[critical.index] = critical.bound;
+        saturated[critical.index] = 1;
         ++count;
     }
-    if (count) {
-        for (Index i = 0; i < n; ++i) {
-            if (saturated[i]) {
-                // Minimum-norm solutions leave only rounding on the zeroed columns.
-                for (Index level = 0; level < levels; ++level) out.increments(level, i) = 0.0;
-                out.increments(0, i) = fixed[i];
-            }
-        }
-        for (Index level = 0; level < levels; ++level) out.nullities[level] -= count;
-    }
+    keep_fixed(out, saturated, fixed, count);
     return out;
 }
 

@@ -152,10 +152,17 @@ class Workspace {
     }
 
     double iterate(const Dense<2>& jacobians, const Dense<1>& residuals, const Dense<2>& weighting,
-                   const Dense<1>& lower, const Dense<1>& upper) {
+                   const Dense<1>& lower, const Dense<1>& upper, const Dense<2>& rows, const Dense<1>& bounds,
+                   const Out<bool, 1>& active) {
         check_problem(size(jacobians, 0), size(jacobians, 1), size(residuals, 0), size(weighting, 0),
                       size(weighting, 1), size(lower, 0), size(upper, 0));
-        step_norms_[0] = run(0, jacobians.data(), residuals.data(), weighting.data(), lower.data(), upper.data());
+        const Index count = size(rows, 0);
+        require(size(bounds, 0) == count && size(active, 0) == count && (count == 0 || size(rows, 1) == settings_.nv),
+                "rows (r, nv), bounds (r,) and active (r,)");
+        require(count == 0 || active.stride(0) == 1, "active must be contiguous");
+        const Rows inequalities{rows.data(), bounds.data(), count};
+        step_norms_[0] = run(0, jacobians.data(), residuals.data(), weighting.data(), lower.data(), upper.data(),
+                             inequalities, reinterpret_cast<std::uint8_t*>(active.data()));
         return step_norms_[0];
     }
 
@@ -212,11 +219,11 @@ class Workspace {
     }
 
     double run(Index b, const double* jacobians, const double* residuals, const double* weighting,
-               const double* lower, const double* upper) {
+               const double* lower, const double* upper, const Rows& rows = Rows(), std::uint8_t* active = nullptr) {
         const Index levels = settings_.levels(), nv = settings_.nv;
         const Outputs out{increments_.data() + b * (levels + 1) * nv, summary_.data() + b * SUMMARY_ROWS * levels,
-                          saturated_.data() + b * nv, bad_rows_.data() + b};
-        return iteration(settings_, jacobians, residuals, weighting, lower, upper, out);
+                          saturated_.data() + b * nv, bad_rows_.data() + b, active};
+        return iteration(settings_, jacobians, residuals, weighting, lower, upper, out, rows);
     }
 
     Settings settings_;
@@ -363,6 +370,27 @@ NB_MODULE(_native, m) {
                                  vector(upper).data(), saturated.data()));
     });
 
+    // redik.resolve.active_set
+    m.def("constrain", [](const In<double, 2>& jacobians, const In<double, 1>& wanted, const In<std::int64_t, 1>& dims,
+                          int method, const In<double, 2>& weighting, bool weighted, double damping, double rtol,
+                          const In<double, 1>& lower, const In<double, 1>& upper, const In<double, 2>& rows,
+                          const In<double, 1>& bounds) {
+        Matrix j = matrix(jacobians), a = matrix(weighting), g = matrix(rows);
+        Vector d = vector(wanted), h = vector(bounds);
+        std::vector<Index> levels = indices(dims);
+        check_stack(j, d, levels);
+        check_weighting(a, weighted, j.cols);
+        require_lapack(std::max(j.rows + g.rows, j.cols));
+        require(size(lower, 0) == j.cols && size(upper, 0) == j.cols, "lower and upper of shape (n,)");
+        require(g.cols == j.cols && static_cast<Index>(h.size()) == g.rows, "rows (r, n) and bounds (r,)");
+        std::vector<std::uint8_t> saturated(static_cast<size_t>(j.cols)), active(static_cast<size_t>(g.rows));
+        Resolved r = constrain(j, d, levels, method, a, weighted, damping, rtol, true, vector(lower).data(),
+                               vector(upper).data(), saturated.data(), g, h, active.data());
+        std::vector<Index> fixed(saturated.begin(), saturated.end()), engaged(active.begin(), active.end());
+        return nb::make_tuple(numpy(std::move(r.increments)), numpy(std::move(r.ranks)), numpy(std::move(r.nullities)),
+                              r.finite, numpy(std::move(fixed)), numpy(std::move(engaged)));
+    });
+
     // redik.resolve.damped
     m.def("damped_step", [](const In<double, 2>& jacobian, const In<double, 1>& residual, double damping,
                             const In<double, 1>& lower, const In<double, 1>& upper, const Out<double, 1>& dq) {
@@ -382,7 +410,8 @@ NB_MODULE(_native, m) {
                       double, bool, Index, Index>(),
              "dims"_a, "weights"_a, "gains"_a, "method"_a, "weighted"_a, "damping"_a, "rtol"_a, "limited"_a, "nv"_a,
              "count"_a = 1)
-        .def("iterate", &Workspace::iterate, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a, "upper"_a)
+        .def("iterate", &Workspace::iterate, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a, "upper"_a,
+             "rows"_a, "bounds"_a, "active"_a.noconvert())
         .def("iterate_batch", &Workspace::iterate_batch, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a,
              "upper"_a, "active"_a)
         .def_prop_ro("increments", &Workspace::increments, nb::rv_policy::reference_internal)

@@ -75,6 +75,22 @@ def damped_step(
     dq: np.ndarray,
 ) -> None: ...
 
+# redik.resolve.active_set
+def constrain(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    rows: np.ndarray,
+    bounds: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]: ...
+
 # redik.resolve._kernel
 class Workspace:
     def __init__(
@@ -97,6 +113,9 @@ class Workspace:
         weighting: np.ndarray,
         lower: np.ndarray,
         upper: np.ndarray,
+        rows: np.ndarray,
+        bounds: np.ndarray,
+        active: np.ndarray,
     ) -> float: ...
     def iterate_batch(
         self,

@@ -35,8 +35,9 @@ def _row_of(
     limit: redik.Collisions, kinematics: redik.Kinematics, capsule: int
 ) -> tuple[np.ndarray, float] | None:
     near = limit.pairs.distances(kinematics, limit.influence)
-    matrix, lower = limit.inequalities(kinematics)
+    matrix, lower, names = limit.inequalities(kinematics)
     np.testing.assert_array_equal(matrix, near.gradient)
+    assert names == [limit.pairs.names[i] for i in near.pair]
     rows = [r for r, i in enumerate(near.pair) if limit.pairs.model.collisionPairs[int(i)].first == capsule]
     return (matrix[rows[0]], float(lower[rows[0]])) if rows else None
 
@@ -63,7 +64,7 @@ def test_pairs_beyond_the_influence_get_no_row(panda_capsules: redik.Robot) -> N
     limit = redik.Collisions(panda_capsules, redik.Obstacle.sphere(center, SPHERE), self_collisions=False)
     assert _row_of(limit, panda_capsules.kinematics(Q), capsule) is None
     limit.pairs.obstacles[0].pose = [3.0, 0.0, 0.0]
-    matrix, lower = limit.inequalities(panda_capsules.kinematics(Q))
+    matrix, lower, _ = limit.inequalities(panda_capsules.kinematics(Q))
     assert matrix.shape == (0, panda_capsules.nv) and lower.shape == (0,)
 
 

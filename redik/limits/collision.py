@@ -15,14 +15,35 @@ step dq, with the analytic gradient of d
 per pair closer than :math:`d_i`. To first order the step then ends at
 :math:`d' - d_s \ge (d - d_s)(1 - \xi / (d_i - d_s)) \ge 0` when
 :math:`\xi \le d_i - d_s`: no pair crosses the margin. A pair already within
-the margin gets a positive bound, which pushes it out.
+the margin gets a positive bound, which pushes it out. The solvers resolve
+the rows above every task (:mod:`redik.resolve.active_set`).
+
+**The guarantee.** The rows are first order, and only for the pairs within
+:math:`d_i`; a step can still take a pair below the margin, by the
+curvature of d, or by carrying a pair from beyond :math:`d_i` past the
+margin in one long step. So :meth:`Collisions.admit` shortens the resolved
+step (every level by the same factor, so the step keeps its direction and
+its priorities) in two ways:
+
+1. *Far pairs, by a bound.* No pair's distance changes by more than
+   ``L @ |dq|`` over a step (:attr:`CollisionPairs.motion_bounds
+   <redik.model.collision.CollisionPairs.motion_bounds>`, the joints' lever
+   arms). The step is shortened until no pair without a row can cover its
+   distance to the margin: a pair beyond :math:`d_i` can approach by at most
+   its gap. This costs a matrix product, no coal call.
+2. *Every pair, by coal.* coal then measures every pair at the configuration
+   the step leads to; while a pair there is closer than the margin (than
+   its distance at q, for a pair that was already inside), the step is
+   halved, at most ``HALVINGS`` times, then not taken at all.
+
+So from a configuration with every pair at least :math:`d_s` apart, every
+configuration that a solver reaches is too, as coal measures it.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -33,30 +54,28 @@ from ..model.collision import CollisionPairs, Distances, Obstacle
 from ..model.collision.pairs import LinkPairs
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Limit
+from .base import Inequalities, Landing, Limit
 
 
-class Inequalities(NamedTuple):
-    """Linear inequalities ``matrix @ dq >= lower`` on a step dq (nv,)."""
-
-    matrix: np.ndarray
-    """(r, nv) one row per constrained pair: the gradient of its distance, G."""
-    lower: np.ndarray
-    """(r,) the least change of each distance over the step, h."""
-
-
-def velocity_damper(distances: Distances, margin: float, influence: float, xi: float) -> Inequalities:
+def velocity_damper(
+    distances: Distances, names: list[tuple[str, str]], margin: float, influence: float, xi: float
+) -> Inequalities:
     """The rows ``G dq >= h`` of the velocity damper (module documentation) for the pairs closer than d_i.
 
     Args:
         distances: the pairs' distances and gradients.
+        names: the names of every pair's bodies, indexed by ``distances.pair``.
         margin: the safety margin d_s, in metres.
         influence: the influence distance d_i > d_s.
         xi: the largest approach of a pair at the influence distance in one step, in metres.
     """
     near = distances.distance < influence
     lower = (-xi / (influence - margin)) * (distances.distance[near] - margin)
-    return Inequalities(distances.gradient[near], lower)
+    return Inequalities(distances.gradient[near], lower, [names[i] for i in distances.pair[near]])
+
+
+#: How many times :meth:`Collisions.admit` halves a step that coal finds too close, before taking none.
+HALVINGS = 12
 
 
 class Collisions(Limit):
@@ -133,6 +152,7 @@ class Collisions(Limit):
             robot, obstacles, self_collisions=self_collisions, srdf=srdf, convex=convex, geometry=geometry
         )
         """The pairs of bodies kept apart."""
+        self._at: tuple[Kinematics, np.ndarray] | None = None
 
     def bound(
         self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
@@ -142,33 +162,68 @@ class Collisions(Limit):
     def inequalities(self, kinematics: Kinematics) -> Inequalities:
         """The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
 
-        The rows follow the order of ``pairs.names``.
+        The rows follow the order of ``pairs.names``. Raises
+        :class:`~redik.CollisionError` if a pair is closer than the margin,
+        unless ``allow_start_in_collision`` (see :meth:`check_start`).
         """
-        near = self.pairs.distances(kinematics, self.influence)
-        return velocity_damper(near, self.margin, self.influence, self.xi)
+        distance = self.pairs.signed_distances(kinematics)
+        self._refuse_collision(distance)
+        self._at = (kinematics, distance)
+        near = self.pairs.report(kinematics, distance, self.influence)
+        return velocity_damper(near, self.pairs.names, self.margin, self.influence, self.xi)
+
+    def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
+        """The fraction of dq that keeps every pair at the margin: the module's bound, then coal's check.
+
+        Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
+        after ``HALVINGS`` halvings that all failed.
+        """
+        at, distance = self._at if self._at is not None else (None, None)
+        if at is not kinematics or distance is None:
+            distance = self.pairs.signed_distances(kinematics)
+        fraction = 1.0
+        far = distance >= self.influence
+        if far.any():
+            reach = self.pairs.motion_bounds[far] @ np.abs(dq)
+            gaps = distance[far] - self.margin
+            moving = reach > gaps
+            if moving.any():
+                fraction = float(np.min(gaps[moving] / reach[moving]))
+        floor = np.minimum(distance, self.margin)
+        for _ in range(HALVINGS + 1):
+            landed = self.pairs.signed_distances(self.robot.kinematics(landing(fraction)))
+            if (landed >= floor).all():
+                return fraction
+            fraction *= 0.5
+        return 0.0
 
     def check_start(self, kinematics: Kinematics) -> None:
         """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.
 
         Unless ``allow_start_in_collision``: the margin is the clearance this
-        limit guarantees from a start that has it.
+        limit guarantees from a start that has it. The solvers check every
+        configuration they step from, so a start that does not have it is
+        refused, and so is one that a moving obstacle came too close to.
         """
+        self._refuse_collision(self.pairs.signed_distances(kinematics))
+
+    def _refuse_collision(self, distance: np.ndarray) -> None:
         if self.allow_start_in_collision:
             return
-        near = self.pairs.distances(kinematics, self.margin)
-        if near.pair.size == 0:
+        inside = np.flatnonzero(distance < self.margin)
+        if inside.size == 0:
             return
-        closest = int(np.argmin(near.distance))
-        pair = self.pairs.names[near.pair[closest]]
-        distance = float(near.distance[closest])
-        millimetres = abs(distance) * 1e3
-        state = f"overlap by {millimetres:.1f} mm" if distance < 0.0 else f"are {millimetres:.1f} mm apart"
+        closest = int(inside[np.argmin(distance[inside])])
+        pair = self.pairs.names[closest]
+        gap = float(distance[closest])
+        millimetres = abs(gap) * 1e3
+        state = f"overlap by {millimetres:.1f} mm" if gap < 0.0 else f"are {millimetres:.1f} mm apart"
         raise CollisionError(
             f"the start is in collision: {pair[0]!r} and {pair[1]!r} {state}, closer than the margin "
-            f"of {self.margin * 1e3:.1f} mm ({near.pair.size} pair(s) are). Start elsewhere, lower "
+            f"of {self.margin * 1e3:.1f} mm ({inside.size} pair(s) are). Start elsewhere, lower "
             "margin=, or pass allow_start_in_collision=True to be pushed out",
             pair,
-            distance,
+            gap,
         )
 
     def __repr__(self) -> str:

@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, cast, overload
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
@@ -29,18 +30,29 @@ _UNWEIGHTED = np.zeros((0, 0))
 
 
 class Step:
-    """The joint increment of one step, how it splits between the levels, and the saturated joints.
+    """The joint increment of one step, how it splits between the levels, and the limits that acted.
 
     Built from one copy of the stack's buffers; the named parts are views of
     it, made on access.
     """
 
-    __slots__ = ("_increments", "_saturated", "_summary")
+    __slots__ = ("_active", "_increments", "_saturated", "_summary", "scale")
 
-    def __init__(self, increments: np.ndarray, summary: np.ndarray, saturated: np.ndarray) -> None:
+    def __init__(
+        self,
+        increments: np.ndarray,
+        summary: np.ndarray,
+        saturated: np.ndarray,
+        active: tuple[tuple[str, str], ...] = (),
+        scale: float = 1.0,
+    ) -> None:
         self._increments = increments
         self._summary = summary
         self._saturated = saturated
+        self._active = active
+        self.scale = scale
+        """The fraction of the resolved step that the limits admitted (1: all of it; see
+        :meth:`redik.limits.Limit.admit`); every increment here is already shortened by it."""
 
     @property
     def dq(self) -> np.ndarray:
@@ -81,10 +93,21 @@ class Step:
         """
         return self._saturated
 
+    @property
+    def active(self) -> tuple[tuple[str, str], ...]:
+        """The inequality rows that the step met as equalities, by the names of their two bodies.
+
+        For :class:`~redik.Collisions`, the pairs held at their velocity
+        damper's bound (:mod:`redik.resolve.active_set`); empty without such
+        limits, or when no row was reached.
+        """
+        return self._active
+
     def __repr__(self) -> str:
         return (
             f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks}, "
-            f"saturated={np.flatnonzero(self._saturated).tolist()})"
+            f"saturated={np.flatnonzero(self._saturated).tolist()}, active={list(self._active)}, "
+            f"scale={self.scale})"
         )
 
 
@@ -140,7 +163,11 @@ class Stack:
     :mod:`redik.limits` objects), every step is saturated at the box of
     increments that all of them allow (:func:`redik.resolve.saturation.saturate`),
     so that with position limits ``q (+) dq`` stays within ``robot.lower``
-    and ``robot.upper`` whenever q does.
+    and ``robot.upper`` whenever q does. A limit with rows, such as
+    :class:`~redik.Collisions`, has them resolved above every task by an
+    active set (:mod:`redik.resolve.active_set`), and may shorten the step
+    (:attr:`Step.scale`): with collisions, ``q (+) dq`` keeps every pair at
+    the margin whenever q does, as coal measures it.
     """
 
     def __init__(
@@ -175,6 +202,16 @@ class Stack:
         self.damping = float(self.options.damping)
         self.rtol = float(self.options.rtol)
         self.limits = _robot_limits(self.options.limits, self.robot)
+        # The limits with rows or a guard; none for boxes alone, whose steps stay those of the box path.
+        self._row_limits = tuple(limit for limit in self.limits if _overrides(limit, "inequalities"))
+        self._guards = tuple(limit for limit in self.limits if _overrides(limit, "admit"))
+        self._no_rows = np.zeros((0, self.robot.nv))
+        self._no_bounds = np.zeros(0)
+        self._no_active = np.zeros(0, dtype=np.bool_)
+        self.active: tuple[tuple[str, str], ...] = ()
+        """The rows active in the last step, by name (see :attr:`Step.active`)."""
+        self.scale = 1.0
+        """The fraction of the last resolved step that the limits admitted (see :attr:`Step.scale`)."""
         # Bounds on dq: narrowed by every limit at each q; infinite without limits.
         self._step_lower = np.full(self.robot.nv, -np.inf)
         self._step_upper = np.full(self.robot.nv, np.inf)
@@ -230,12 +267,48 @@ class Stack:
         matrix = self.weighting.at(kinematics)[0] if self._weighted else _UNWEIGHTED
         if self.limits:
             self.bounds(kinematics, previous)
+        rows, bounds, active = self._no_rows, self._no_bounds, self._no_active
+        names: list[tuple[str, str]] = []
+        if self._row_limits:
+            rows, bounds, names = self.inequalities(kinematics)
+            active = np.zeros(len(bounds), dtype=np.bool_)
         self.step_norm = self._iterate(
-            self._jacobians, self._residuals, matrix, self._step_lower, self._step_upper
+            self._jacobians, self._residuals, matrix, self._step_lower, self._step_upper, rows, bounds, active
         )
         if not math.isfinite(self.step_norm):
             raise self.not_finite(q, int(self._bad_rows[0]))
+        self.active = tuple(name for name, on in zip(names, active.tolist(), strict=True) if on)
+        self.scale = 1.0
+        if self._guards:
+            self._admit(q, kinematics)
         return self._increments, self._summary
+
+    def inequalities(self, kinematics: Kinematics) -> tuple[np.ndarray, np.ndarray, list[tuple[str, str]]]:
+        """Every limit's rows ``G dq >= h`` at this configuration, stacked: G (r, nv), h (r,), their names."""
+        parts = [limit.inequalities(kinematics) for limit in self._row_limits]
+        present = [part for part in parts if part is not None]
+        if len(present) == 1:
+            return np.ascontiguousarray(present[0].matrix), present[0].lower, present[0].names
+        if not present:
+            return self._no_rows, self._no_bounds, []
+        names = [name for part in present for name in part.names]
+        return np.vstack([p.matrix for p in present]), np.concatenate([p.lower for p in present]), names
+
+    def _admit(self, q: np.ndarray, kinematics: Kinematics) -> None:
+        """Shorten the resolved step, every level alike, to the fraction that every guard admits."""
+        direction = self._increments[0].copy()
+        model = self.robot.model
+
+        def landing(fraction: float) -> np.ndarray:
+            reached = pin.integrate(model, q, (self.scale * fraction) * direction)
+            self.project(reached)
+            return reached
+
+        for limit in self._guards:
+            self.scale *= limit.admit(kinematics, self.scale * direction, landing)
+        if self.scale < 1.0:
+            self._increments *= self.scale
+            self.step_norm *= self.scale
 
     def project(self, q: np.ndarray) -> None:
         """Bring a configuration reached by a step back within every limit, in place (rounding only)."""
@@ -264,7 +337,7 @@ class Stack:
         configuration = self.robot.configuration(q, copy=False)
         last = None if previous is None else _checks.vector(previous, self.robot.nv, "previous")
         increments, summary = self.iterate(configuration, last)
-        return Step(increments.copy(), summary.copy(), self._saturated.copy())
+        return Step(increments.copy(), summary.copy(), self._saturated.copy(), self.active, self.scale)
 
 
 def _robot_limits(limits: bool | Sequence[Limit], robot: Robot) -> tuple[Limit, ...]:
@@ -276,6 +349,10 @@ def _robot_limits(limits: bool | Sequence[Limit], robot: Robot) -> tuple[Limit, 
         if limit.robot is not robot:
             raise InvalidInput(f"limits[{position}] belongs to another Robot object than the tasks")
     return tuple(limits)
+
+
+def _overrides(limit: Limit, method: str) -> bool:
+    return getattr(type(limit), method) is not getattr(Limit, method)
 
 
 _CACHE_SIZE = 32

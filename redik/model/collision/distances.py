@@ -152,6 +152,9 @@ class CollisionPairs:
             [[model.geometryObjects[g].parentJoint for g in pair] for pair in pairs], dtype=np.int64
         ).reshape(-1, 2)
         self._supports = _supports(robot.model)
+        self.motion_bounds = _motion_bounds(robot.model, model, pairs, self._supports)
+        """(pairs, nv) Lipschitz bounds: over any step dq, no pair's distance changes by more than
+        ``motion_bounds @ |dq|`` (see :func:`_motion_bounds`)."""
 
     def __len__(self) -> int:
         return len(self.names)
@@ -165,11 +168,11 @@ class CollisionPairs:
         for index, obstacle in zip(self._obstacle_ids, self.obstacles, strict=True):
             placements[index] = obstacle._pose
 
-    def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
-        """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
+    def signed_distances(self, kinematics: Kinematics) -> np.ndarray:
+        """(pairs,) the signed distance of every pair at the configuration of ``kinematics``, in metres.
 
         One coal pass over every pair (GJK, then EPA where bodies overlap),
-        on the joint placements and Jacobians that ``kinematics`` already holds.
+        on the joint placements that ``kinematics`` already holds; no gradient.
         """
         self.place(kinematics)
         pin.computeDistances(self.model, self.data)
@@ -181,6 +184,24 @@ class CollisionPairs:
                 f"coal's GJK/EPA failed on the pair {self.names[failed]} at q={kinematics.q.tolist()} "
                 f"(it returned the distance {distance[failed]})"
             )
+        return distance
+
+    def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
+        """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
+
+        One coal pass over every pair (:meth:`signed_distances`), then the
+        witness points and gradients of those reported, from the Jacobians
+        that ``kinematics`` already holds.
+        """
+        distance = self.signed_distances(kinematics)
+        return self.report(kinematics, distance, within)
+
+    def report(self, kinematics: Kinematics, distance: np.ndarray, within: float = np.inf) -> Distances:
+        """The :class:`Distances` of the pairs closer than ``within``, right after :meth:`signed_distances`.
+
+        ``distance`` (pairs,) is what that call returned at the same configuration.
+        """
+        results = self._results
         if within == np.inf:
             pair = np.arange(len(results))
         else:
@@ -239,6 +260,51 @@ def _supports(model: pin.Model) -> np.ndarray:
             start = model.joints[ancestor].idx_v
             supports[joint, start : start + model.joints[ancestor].nv] = True
     return supports
+
+
+def _motion_bounds(
+    model: pin.Model, geometry: pin.GeometryModel, pairs: list[tuple[int, int]], supports: np.ndarray
+) -> np.ndarray:
+    r"""(pairs, nv) bounds ``L``: no pair's distance changes by more than ``L @ |dq|`` over a step dq.
+
+    A joint coordinate v that moves both bodies of a pair (a common ancestor)
+    moves them rigidly together and leaves their distance alone. One that
+    moves only one body moves each of its points at most at
+    :math:`R_{v} |\dot q_v|`, where :math:`R_{v}` bounds the distance from
+    the joint's origin to any point of the body in any configuration: the
+    lengths of the joint offsets down to the body, plus the offset and the
+    bounding radius of its shape (its local bounding box about the shape's
+    frame). That holds for a revolute joint; for any other (prismatic,
+    spherical, free-flyer) :math:`1 + R_v` bounds both its translations and
+    its rotations. The distance between two sets changes no faster than the
+    relative speed of their points, hence the bound, along any path of the
+    step (pin.integrate moves each joint coordinate monotonically from q to
+    q + dq, and clipping into the limits only shortens that).
+    """
+    offsets = [float(np.linalg.norm(placement.translation)) for placement in model.jointPlacements]
+    radii = np.zeros((geometry.ngeoms, model.nv))
+    for index, item in enumerate(geometry.geometryObjects):
+        if item.parentJoint == 0:
+            continue
+        shape = item.geometry
+        shape.computeLocalAABB()
+        reach = float(np.linalg.norm(item.placement.translation)) + float(
+            np.linalg.norm(shape.aabb_center) + shape.aabb_radius
+        )
+        joint = item.parentJoint
+        while joint != 0:
+            start, width = model.joints[joint].idx_v, model.joints[joint].nv
+            revolute = model.joints[joint].shortname().startswith("JointModelR")
+            radii[index, start : start + width] = reach if revolute else 1.0 + reach
+            reach += offsets[joint]
+            joint = model.parents[joint]
+    bounds = np.zeros((len(pairs), model.nv))
+    for row, (first, second) in enumerate(pairs):
+        moves_first = supports[geometry.geometryObjects[first].parentJoint]
+        moves_second = supports[geometry.geometryObjects[second].parentJoint]
+        only_first, only_second = moves_first & ~moves_second, moves_second & ~moves_first
+        bounds[row] = radii[first] * only_first + radii[second] * only_second
+    return bounds
 
 
 def _gradients(
