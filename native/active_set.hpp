@@ -57,9 +57,27 @@ inline Resolved resolve_under(const Matrix& rows, const Vector& bounds, const st
     return resolve(jacobians, wanted, dims, method, weighting, weighted, damping, rtol, &above);
 }
 
+// Where the box and the rows conflict (every free joint of a violated row saturated), the largest fraction
+// s in [0, 1] of the step that meets the rows h_i <= 0 (0 meets them all); 1 if none is violated.
+inline double row_fraction(const Matrix& rows, const Vector& bounds, const Vector& total) {
+    const Index n = rows.cols;
+    double fraction = 1.0;
+    for (Index row = 0; row < rows.rows; ++row) {
+        double change = 0.0, scale = std::fabs(bounds[row]);
+        for (Index i = 0; i < n; ++i) {
+            change += rows(row, i) * total[i];
+            scale += std::fabs(rows(row, i) * total[i]);
+        }
+        if (bounds[row] <= 0.0 && bounds[row] - change > ROW_TOLERANCE * scale)
+            fraction = py_min(fraction, bounds[row] / change);
+    }
+    return fraction;
+}
+
 // saturate() with the rows G dq >= h (r, n) kept too: while the step leaves the box, the most critical joint is
 // fixed at its bound (SNS); else while it violates a row, the most violated row becomes an equality above the
 // primary. Each round adds one joint or one row and never removes it: at most n + r rounds. Marks both.
+// A row still violated then (the box left it no free joint) is met by shortening the step (row_fraction).
 inline Resolved constrain(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims, int method,
                           const Matrix& weighting, bool weighted, double damping, double rtol, bool limited,
                           const double* lower, const double* upper, std::uint8_t* saturated, const Matrix& rows_in,
@@ -95,6 +113,11 @@ inline Resolved constrain(const Matrix& jacobians, const Vector& wanted, const s
         ++engaged;
     }
     keep_fixed(out, saturated, fixed, count);
+    if (out.finite) {
+        const double fraction = row_fraction(rows_in, bounds_in, total_increment(out));
+        if (fraction < 1.0)
+            for (double& value : out.increments.data) value *= fraction;
+    }
     return out;
 }
 

@@ -178,3 +178,30 @@ def test_step_names_the_saturated_joints(panda: redik.Robot) -> None:
     np.testing.assert_array_equal(limited.saturated, expected)
     assert limited.dq[joint] == np.copysign(speeds[joint], free.dq[joint])
     assert f"saturated=[{joint}]" in repr(limited)
+
+
+@pytest.mark.parametrize("method", methods.METHODS)
+def test_every_step_of_a_velocity_limited_solve_keeps_the_speeds_and_the_primary(
+    panda: redik.Robot, method: str
+) -> None:
+    """|dq_i| <= v_i dt at every iterate; where joints saturate, the free ones still meet the primary."""
+    dt = 0.01
+    limit = redik.VelocityLimit(panda, dt, velocity=1.5)
+    q0 = np.array([0.0, -0.4, 0.0, -2.0, 0.0, 1.8, 0.6])
+    target = panda.frame_placement(q0, "panda_hand_tcp").translation + np.array([0.2, 0.15, -0.1])
+    primary = redik.PositionTask(panda, "panda_hand_tcp", target)
+    posture = redik.PostureTask(panda, q0)
+    stack = redik.Stack([primary, posture], method=method, kp=0.5, limits=[limit, redik.PositionLimit(panda)])
+    q, saturated_steps = q0.copy(), 0
+    for _ in range(200):
+        step = stack.step(q)
+        assert (np.abs(step.dq) <= limit.velocity * dt).all()
+        if step.saturated.any() and step.saturated.sum() < panda.nv - primary.dim:
+            saturated_steps += 1
+            # The primary keeps its priority: what is saturated is made up by the other joints.
+            np.testing.assert_allclose(primary.jacobian(q) @ step.dq, -0.5 * primary.residual(q), atol=1e-10)
+        q = pin.integrate(panda.model, q, step.dq)
+    assert saturated_steps > 0
+    result = redik.solve(primary, posture, q0, method=method, kp=0.5, limits=[limit], max_iter=400)
+    assert result.converged
+    assert (np.abs(np.diff(result.history.q, axis=0)) <= limit.velocity * dt * (1 + 1e-12)).all()

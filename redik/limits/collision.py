@@ -167,7 +167,7 @@ class Collisions(Limit):
         unless ``allow_start_in_collision`` (see :meth:`check_start`).
         """
         distance = self.pairs.signed_distances(kinematics)
-        self._refuse_collision(distance)
+        self.check_distances(distance)
         self._at = (kinematics, distance)
         near = self.pairs.report(kinematics, distance, self.influence)
         return velocity_damper(near, self.pairs.names, self.margin, self.influence, self.xi)
@@ -205,9 +205,10 @@ class Collisions(Limit):
         configuration they step from, so a start that does not have it is
         refused, and so is one that a moving obstacle came too close to.
         """
-        self._refuse_collision(self.pairs.signed_distances(kinematics))
+        self.check_distances(self.pairs.signed_distances(kinematics))
 
-    def _refuse_collision(self, distance: np.ndarray) -> None:
+    def check_distances(self, distance: np.ndarray) -> None:
+        """:meth:`check_start` on the distances (pairs,) that :meth:`CollisionPairs.signed_distances` gave."""
         if self.allow_start_in_collision:
             return
         inside = np.flatnonzero(distance < self.margin)

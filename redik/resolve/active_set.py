@@ -15,6 +15,11 @@ active set does this with the null-space methods unchanged:
    when it misses its bound by more than ``1e-12 (|h_i| + sum_j |G_ij dq_j|)``,
    the rounding of its terms); a joint or a row, once
    added, stays, so this takes at most ``nv + r`` rounds.
+4. Where the box and the rows conflict (a violated row whose free joints
+   are all saturated), shorten the whole step to the largest fraction that
+   meets every row: the zero step meets rows with ``h <= 0`` and any box
+   around 0, so the rows win over the saturated task motion. (SNS's task
+   scaling, kept for this case only.)
 
 Under the active rows :math:`G_a`, with the weighting A,
 

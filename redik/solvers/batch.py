@@ -6,7 +6,9 @@ Each iteration evaluates the tasks of every active problem into stacked
 buffers (B, L, n), then resolves them all with one compiled call whose loop
 runs on every core. Each problem goes through the very same compiled
 iteration as :func:`~redik.solve`, so its result is bit for bit the one the
-single path returns.
+single path returns. With limits that give rows (:class:`~redik.Collisions`),
+whose number differs from problem to problem, each problem is solved by
+:func:`~redik.solve` in turn.
 
 The task evaluations are Python calls into Pinocchio, which holds the GIL;
 ``workers=N`` splits the batch over N processes so that they run on N cores
@@ -37,6 +39,7 @@ from ..resolve._kernel import COST, RESIDUAL_NORM, set_threads
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
+from .solve import solve
 from .stack import Stack, stack_arguments, task_views
 
 if TYPE_CHECKING:
@@ -97,6 +100,8 @@ def solve_batch(
     seeds, target_list = _problems(robot, q0, targets, tasks[0])
     if workers > 1 and seeds.shape[0] >= 2 * workers:
         return _in_processes(tasks, seeds, target_list, stack.options, max_iter, tol, workers)
+    if stack.stepwise:
+        return _one_by_one(tasks, seeds, target_list, stack, max_iter, tol)
     count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
     rows = int(stack.dims.sum())
     workspace = stack.workspace(count)
@@ -160,6 +165,36 @@ def solve_batch(
     costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
     return BatchResult(
         q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
+    )
+
+
+def _one_by_one(
+    tasks: list[Task],
+    seeds: np.ndarray,
+    target_list: list[object] | None,
+    stack: Stack,
+    max_iter: int,
+    tol: float,
+) -> BatchResult:
+    """:func:`~redik.solve` for each problem in turn: their rows differ in number from problem to problem."""
+    results = []
+    original_target = getattr(tasks[0], "target", None)
+    try:
+        for b, seed in enumerate(seeds):
+            if target_list is not None:
+                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+            results.append(solve(tasks, seed, options=stack.options, max_iter=max_iter, tol=tol))
+    finally:
+        if target_list is not None:
+            tasks[0].target = original_target  # type: ignore[attr-defined]
+    levels = len(tasks)
+    return BatchResult(
+        np.array([result.q for result in results]),
+        np.array([result.converged for result in results]),
+        np.array([result.iterations for result in results], dtype=np.int64),
+        np.array([result.history.primary[-1] for result in results]),
+        np.array([result.history.cost[-1] if levels > 1 else 0.0 for result in results]),
+        stack.method,
     )
 
 

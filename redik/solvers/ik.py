@@ -9,7 +9,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import pinocchio as pin
@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks, _native
 from ..errors import ChainError, InvalidInput, RedundancyWarning
+from ..limits import Collisions, Limit, PositionLimit
 from ..limits.position import clamp, wrap
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
@@ -43,6 +44,8 @@ _RADIUS_MAX = 1.0
 _CORRECTOR_ITER = 10
 # Relative change of every secondary cost below which the walk has converged.
 _COST_RTOL = 1e-10
+# Random draws allowed to find one collision-free restart.
+_RESTART_DRAWS = 100
 
 
 @dataclass(frozen=True)
@@ -74,6 +77,50 @@ class _Attempt:
     converged: bool
 
 
+class _Clearance:
+    """The margins of the :class:`~redik.Collisions` limits, checked by coal at every iterate of ik.
+
+    A configuration keeps them when each pair is at least at its *floor*:
+    the margin, or its distance at the iterate before if that was already
+    closer (a start allowed in collision must not get deeper).
+    """
+
+    def __init__(self, limits: tuple[Limit, ...]) -> None:
+        self.limits = [limit for limit in limits if isinstance(limit, Collisions)]
+
+    def floors(self, q: np.ndarray) -> list[np.ndarray] | None:
+        """Each limit's floors at q (after its start check); ``None`` without collision limits."""
+        if not self.limits:
+            return None
+        kinematics = self.limits[0].robot.kinematics(q)
+        floors = []
+        for limit in self.limits:
+            distance = limit.pairs.signed_distances(kinematics)
+            limit.check_distances(distance)
+            floors.append(np.minimum(distance, limit.margin))
+        return floors
+
+    def keeps(
+        self, q: np.ndarray, floors: list[np.ndarray] | None
+    ) -> list[np.ndarray] | Literal[False] | None:
+        """The floors at q if q keeps ``floors``, else ``False``; ``None`` without collision limits."""
+        if floors is None:
+            return None
+        kinematics = self.limits[0].robot.kinematics(q)
+        new = []
+        for limit, floor in zip(self.limits, floors, strict=True):
+            distance = limit.pairs.signed_distances(kinematics)
+            if not (distance >= floor).all():
+                return False
+            new.append(np.minimum(distance, limit.margin))
+        return new
+
+    def clear(self, q: np.ndarray) -> bool:
+        """Whether q keeps every pair at the margin."""
+        margins = [np.full(len(limit.pairs), limit.margin) for limit in self.limits]
+        return not self.limits or self.keeps(q, margins) is not False
+
+
 class _Reach:
     """Levenberg-Marquardt on the primary alone, saturated at the joint limits.
 
@@ -88,8 +135,9 @@ class _Reach:
     factor ``1 - |w|^2/24`` at most. :meth:`errors` gives the exact errors.
     """
 
-    def __init__(self, task: PoseTask | PositionTask, tol: float) -> None:
+    def __init__(self, task: PoseTask | PositionTask, tol: float, clearance: _Clearance) -> None:
         self.task = task
+        self.clearance = clearance
         self.robot = task.robot
         self.tol = tol
         nv = self.robot.nv
@@ -118,6 +166,8 @@ class _Reach:
         """Iterate from q (within the limits) until converged, stuck or ``max_iter`` trials.
 
         Appends every accepted iterate (q, |r|) to ``iterates``, starting with q.
+        With collision limits, a trial that takes a pair below its floor
+        (:class:`_Clearance`) is rejected like one that raises the residual.
         """
         robot, task = self.robot, self.task
         tol2 = self.tol * self.tol
@@ -134,6 +184,7 @@ class _Reach:
         energy = 0.5 * current[0].dot(current[0])
         iterates.append((q, math.sqrt(2.0 * energy)))
         converged = _within(current, tol2)
+        floors = self.clearance.floors(q)
         scale = _LAMBDA_START
         energies = [energy]
         steps = 0
@@ -145,7 +196,9 @@ class _Reach:
             task.write(Kinematics(robot, candidate), trial[0], trial[1])
             trial_energy = 0.5 * trial[0].dot(trial[0])
             steps += 1
-            if trial_energy < energy:
+            kept = self.clearance.keeps(candidate, floors) if trial_energy < energy else False
+            if kept is not False:
+                floors = kept
                 current, trial = trial, current
                 q, energy = candidate, trial_energy
                 converged = _within(current, tol2)
@@ -275,7 +328,11 @@ def ik(
         raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
     primary = _primary_task(robot, frame, target)
     lower_levels = _secondary_tasks(robot, secondary)
-    walk_options = Options.build(options, keywords).replace(limits=True)
+    user_options = Options.build(options, keywords)
+    user_limits = () if isinstance(user_options.limits, bool) else user_options.limits
+    others = (limit for limit in user_limits if not isinstance(limit, PositionLimit))
+    walk_limits = (PositionLimit(robot), *others)
+    walk_options = user_options.replace(limits=walk_limits)
     tol = _checks.number(tol, "tol", positive=True)
     max_iter = _checks.count(max_iter, "max_iter", minimum=1)
     restarts = _checks.count(restarts, "restarts")
@@ -283,7 +340,9 @@ def ik(
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
     wrap(start, robot.lower, robot.upper, robot.periodic)
 
-    reach = _Reach(primary, tol)
+    clearance = _Clearance(walk_limits)
+    clearance.floors(start)
+    reach = _Reach(primary, tol, clearance)
     outcome, iterates, iterations, used = _reach_with_restarts(reach, start, max_iter, restarts, rng)
     qs = [row[0] for row in iterates]
     norms = [row[1] for row in iterates]
@@ -344,7 +403,11 @@ def _reach_with_restarts(
         else:
             # Built only when needed: default_rng costs as much as a few trial steps.
             generator = np.random.default_rng(rng) if generator is None else generator
-            seed = robot.random_configuration(generator)
+            drawn = _clear_configuration(robot, reach.clearance, generator)
+            if drawn is None:
+                assert best is not None
+                return best[0], best[1], iterations, attempt - 1
+            seed = drawn
         iterates: list[tuple[np.ndarray, float]] = []
         outcome = reach.descend(seed, max_iter, iterates)
         iterations += outcome.steps
@@ -382,6 +445,10 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
             return _Walk(q, steps, True, rows)
         candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
         clamp(candidate, robot.lower, robot.upper)
+        if not reach.clearance.clear(candidate):
+            steps += 1
+            radius /= 4.0
+            continue
         corrected = reach.descend(candidate, _CORRECTOR_ITER, [])
         steps += 1 + corrected.steps
         if corrected.converged:
@@ -397,6 +464,17 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
                 continue
         radius /= 4.0
     return _Walk(q, steps, False, rows)
+
+
+def _clear_configuration(
+    robot: Robot, clearance: _Clearance, generator: np.random.Generator
+) -> np.ndarray | None:
+    """A configuration drawn uniformly within the limits that keeps every collision margin, or None."""
+    for _ in range(_RESTART_DRAWS):
+        q = robot.random_configuration(generator)
+        if clearance.clear(q):
+            return q
+    return None
 
 
 def _lower(new: np.ndarray, old: np.ndarray) -> bool:

@@ -229,6 +229,11 @@ class Stack:
         self.step_norm = math.nan
         self._views = task_views(self.tasks, self._jacobians, self._residuals)
 
+    @property
+    def stepwise(self) -> bool:
+        """Whether a limit gives rows or shortens steps: such a stack resolves one configuration at a time."""
+        return bool(self._row_limits or self._guards)
+
     def workspace(self, count: int = 1) -> Workspace:
         """The compiled :class:`~redik.resolve._kernel.Workspace` of this stack for ``count`` problems."""
         return Workspace(
