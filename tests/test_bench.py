@@ -97,3 +97,12 @@ def test_measure_interleaves_and_reports_quartiles() -> None:
     for timing in timings.values():
         assert 0 < timing.low <= timing.median <= timing.high
     assert "a" in calls and "b" in calls
+
+
+def test_collision_stage_times_the_step_and_its_coal_share(report: dict) -> None:
+    figures = report["collision"]
+    assert figures["pairs"] > 0 and 0 < figures["near"] <= figures["pairs"]
+    assert 0.0 < figures["coal_share"] < 1.0
+    assert figures["redik collision step"]["median_us"] > figures["coal pass"]["median_us"]
+    if peers.available()["pink"]:
+        assert figures["ratio_pink_over_redik"] > 0

@@ -1,88 +1,189 @@
-"""Time one distance-and-gradient evaluation, and the share of it spent in coal.
+"""Time a collision-aware step on the Panda, Pink's beside it, and the share of it spent in coal.
 
 The scene of the collision issue: the Panda (tip ``panda_hand_tcp``) with its
 SRDF self-collision pairs and three primitive obstacles (a sphere beside the
 elbow, a box under the hand, a capsule post), at the SRDF's reference
-posture. One evaluation is :meth:`CollisionPairs.distances
-<redik.model.collision.CollisionPairs.distances>` on kinematics already
-computed: it places the geometry (Pinocchio), runs GJK/EPA on every pair
-(coal, through ``pinocchio.computeDistances``), reads the results and builds
-the gradients (redik). The forward kinematics pass that every task shares is
-timed beside it, on its own data. Run ``python -m redik.benchmarks.collision``.
+posture, the hand asked to move 5 cm towards the sphere. Two geometries of
+the same arm: example-robot-data's ``panda_collision`` (capsules and
+spheres, the fast one) and ``panda`` (the convex hulls of its meshes).
+
+* **redik**: :meth:`Stack.step <redik.Stack.step>` of a
+  :class:`~redik.PoseTask` primary and a :class:`~redik.PostureTask`
+  secondary with :class:`~redik.Collisions` (margin 2 cm, influence 10 cm):
+  the tasks, one coal pass over every pair for the velocity damper's rows,
+  the active-set step, and the guarantee's coal pass at the landing
+  configuration (:meth:`Collisions.admit <redik.Collisions.admit>`).
+* **Pink**: ``pink.solve_ik`` with a ``FrameTask`` and a ``PostureTask`` on
+  the same targets and a ``SelfCollisionBarrier`` over the same pairs (the
+  obstacles are objects of the same geometry model), with daqp; its
+  ``Configuration.update`` runs Pinocchio's collision and distance passes.
+  The barrier holds the pairs within the influence distance at this posture.
+* **coal**: one ``pinocchio.computeDistances`` over every pair, for the share.
+
+Timed interleaved (:mod:`redik.benchmarks.timing`). Run
+``python -m redik.benchmarks.collision`` or ``redik bench``.
 """
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from ..limits import Collisions
 from ..model.collision import CollisionPairs, Obstacle
 from ..model.robot import Robot, load
-from .timing import measure
+from ..solvers.stack import Stack
+from ..tasks import PoseTask, PostureTask
+from .timing import Timing, measure
 
 PANDA_TIP = "panda_hand_tcp"
 #: The Panda's "default" group state in its SRDF.
 REFERENCE = np.array([0.0, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398])
+MARGIN = 0.02
 INFLUENCE = 0.10
+#: The two collision geometries of the Panda in example-robot-data.
+GEOMETRIES = {"capsules": "panda_collision", "convex hulls": "panda"}
 
 
-def panda_scene() -> tuple[Robot, CollisionPairs, np.ndarray]:
-    """The robot, its collision pairs with the three obstacles, and the configuration."""
-    robot = load("panda", tip=PANDA_TIP)
-    kinematics = robot.kinematics(REFERENCE)
+@dataclass(frozen=True)
+class Scene:
+    """The robot, its collision limit with the three obstacles, the tasks and the configuration."""
+
+    robot: Robot
+    collisions: Collisions
+    primary: PoseTask
+    posture: PostureTask
+    q: np.ndarray
+
+
+def obstacles(robot: Robot, q: np.ndarray) -> list[Obstacle]:
+    """A sphere beside the elbow, a box under the hand, a capsule post beside it."""
+    kinematics = robot.kinematics(q)
     elbow = kinematics.placement(robot.frame_id("panda_link4")).translation
     hand = kinematics.placement(robot.frame_id(PANDA_TIP)).translation
-    obstacles = [
+    return [
         Obstacle.sphere(elbow + np.array([0.0, 0.22, 0.0]), 0.05),
         Obstacle.box(pin.SE3(np.eye(3), hand - np.array([0.0, 0.0, 0.12])), [0.3, 0.3, 0.04]),
         Obstacle.capsule(pin.SE3(np.eye(3), hand + np.array([0.0, -0.2, 0.1])), 0.04, 0.6),
     ]
-    return robot, CollisionPairs(robot, obstacles), REFERENCE.copy()
 
 
-def run(rounds: int = 15) -> dict[str, float]:
-    """Median times in microseconds, and the pair counts."""
-    robot, pairs, q = panda_scene()
-    kinematics = robot.kinematics(q)
-    near = pairs.distances(kinematics, INFLUENCE)
-    # The kinematics pass on its own data, so that ``kinematics`` above stays current.
-    model, data = robot.model, robot.model.createData()
-    timings = measure(
-        {
-            "kinematics": lambda: pin.computeJointJacobians(model, data, q),
-            "near pairs": lambda: pairs.distances(kinematics, INFLUENCE),
-            "all pairs": lambda: pairs.distances(kinematics),
-            "placements": lambda: pairs.place(kinematics),
-            "coal": lambda: pin.computeDistances(pairs.model, pairs.data),
-        },
-        rounds=rounds,
-    )
-    figures = {name: timing.median for name, timing in timings.items()}
-    figures["pairs"] = len(pairs)
-    figures["near"] = int(near.pair.size)
-    figures["closest"] = float(near.distance.min()) if near.pair.size else float("nan")
+def panda_scene(geometry: str = "capsules") -> Scene:
+    """The scene of the module documentation, with one of :data:`GEOMETRIES`."""
+    robot = load(GEOMETRIES[geometry], tip=PANDA_TIP)
+    q = REFERENCE.copy()
+    collisions = Collisions(robot, obstacles(robot, q), margin=MARGIN, influence=INFLUENCE)
+    goal = robot.frame_placement(q, PANDA_TIP)
+    goal = pin.SE3(goal.rotation, goal.translation + np.array([0.0, 0.05, 0.0]))
+    return Scene(robot, collisions, PoseTask(robot, PANDA_TIP, goal), PostureTask(robot, q), q)
+
+
+def pairs_only(robot: Robot) -> CollisionPairs:
+    """The scene's pairs alone (for the coal figure), on a GeometryData of their own."""
+    return CollisionPairs(robot, obstacles(robot, REFERENCE))
+
+
+def step_times(scene: Scene, rounds: int = 15, peers: bool = True) -> dict[str, Timing | float]:
+    """Median times (µs) of the subjects of the module documentation, interleaved; and the pair counts.
+
+    The same step without collisions is timed beside them; ``peers=False`` leaves Pink out.
+    """
+    robot, q = scene.robot, scene.q
+    stack = Stack([scene.primary, scene.posture], limits=[scene.collisions])
+    plain = Stack([scene.primary, scene.posture])
+    pairs = pairs_only(robot)
+    pairs.place(robot.kinematics(q))
+    subjects = {
+        "redik collision step": lambda: stack.step(q),
+        "redik step without collisions": lambda: plain.step(q),
+        "coal pass": lambda: pin.computeDistances(pairs.model, pairs.data),
+    }
+    near = int((scene.collisions.pairs.signed_distances(robot.kinematics(q)) < INFLUENCE).sum())
+    if peers:
+        subjects["pink step + SelfCollisionBarrier (daqp)"] = pink_step(scene, near)
+    figures: dict[str, Timing | float] = dict(measure(subjects, rounds=rounds))
+    step = stack.step(q)
+    figures["pairs"] = len(scene.collisions.pairs)
+    figures["near"] = near
+    figures["active"] = len(step.active)
+    figures["scale"] = step.scale
     return figures
 
 
+def pink_step(scene: Scene, barrier_pairs: int) -> Callable[[], object]:
+    """Pink's step on the scene: frame and posture tasks, a self-collision barrier over the pairs."""
+    import pink
+    from pink.barriers import SelfCollisionBarrier
+    from pink.tasks import FrameTask
+    from pink.tasks import PostureTask as PinkPosture
+
+    robot, q = scene.robot, scene.q
+    geometry = scene.collisions.pairs.model
+    data = robot.model.createData()
+    configuration = pink.Configuration(
+        robot.model, data, q, collision_model=geometry, collision_data=geometry.createData()
+    )
+    frame = FrameTask(PANDA_TIP, position_cost=1.0, orientation_cost=1.0)
+    frame.set_target(scene.primary.target)
+    posture = PinkPosture(cost=1e-3)
+    posture.set_target(q)
+    barrier = SelfCollisionBarrier(n_collision_pairs=barrier_pairs, d_min=MARGIN)
+
+    def call() -> object:
+        configuration.update(q)
+        return pink.solve_ik(configuration, [frame, posture], dt=1e-2, solver="daqp", barriers=[barrier])
+
+    return call
+
+
+def summary(figures: dict[str, Timing | float]) -> dict[str, object]:
+    """JSON-ready figures, with the coal share and the ratio to Pink."""
+    out: dict[str, object] = {
+        name: value.summary() if isinstance(value, Timing) else value for name, value in figures.items()
+    }
+    step = figures["redik collision step"]
+    coal = figures["coal pass"]
+    assert isinstance(step, Timing) and isinstance(coal, Timing)
+    # The full pass at q; the guarantee's per-pair check at the landing configuration comes on top.
+    out["coal_share"] = coal.median / step.median
+    pink = figures.get("pink step + SelfCollisionBarrier (daqp)")
+    if isinstance(pink, Timing):
+        out["ratio_pink_over_redik"] = pink.median / step.median
+    return out
+
+
 def main(argv: list[str] | None = None) -> None:
-    """Print the figures of :func:`run`."""
+    """Print the figures of :func:`step_times` for both geometries."""
     parser = argparse.ArgumentParser(prog="python -m redik.benchmarks.collision", description=__doc__)
     parser.add_argument("--rounds", type=int, default=15, help="interleaved timing rounds (default 15)")
-    figures = run(parser.parse_args(argv).rounds)
-    pairs, near = int(figures["pairs"]), int(figures["near"])
-    print(f"Panda, SRDF self-pairs + 3 obstacles: {pairs} pairs, {near} within {INFLUENCE} m "
-          f"(closest {figures['closest'] * 1e3:.1f} mm)")  # fmt: skip
-    for label, total in (("near pairs", figures["near pairs"]), ("all pairs", figures["all pairs"])):
-        coal, placing = figures["coal"], figures["placements"]
-        python = total - coal - placing
-        print(
-            f"  evaluation, {label:>10}: {total:6.1f} us = coal {coal:5.1f} ({coal / total:4.0%}) "
-            f"+ placements {placing:4.1f} ({placing / total:4.0%}) + redik/Python {python:5.1f} "
-            f"({python / total:4.0%})"
-        )
-    print(f"  kinematics pass (shared by every task, not in the above): {figures['kinematics']:.1f} us")
+    parser.add_argument("--no-peers", action="store_true", help="skip Pink")
+    arguments = parser.parse_args(argv)
+    for geometry in GEOMETRIES:
+        figures = summary(step_times(panda_scene(geometry), arguments.rounds, not arguments.no_peers))
+        print(markdown(geometry, figures))
+
+
+def markdown(geometry: str, figures: dict[str, object]) -> str:
+    """One geometry's figures as a few lines of Markdown."""
+    lines = [
+        f"Panda ({geometry}), SRDF self-pairs + 3 obstacles: {figures['pairs']} pairs, {figures['near']} "
+        f"within {INFLUENCE} m, {figures['active']} active, step scale {figures['scale']:.3g}",
+        "",
+        "| subject | median (µs) |",
+        "| --- | --- |",
+    ]
+    for name, value in figures.items():
+        if isinstance(value, dict):
+            lines.append(f"| {name} | {value['median_us']:.1f} |")
+    lines.append("")
+    lines.append(f"coal share of the collision step (its pass over every pair): {figures['coal_share']:.0%}")
+    if "ratio_pink_over_redik" in figures:
+        lines.append(f"Pink / redik: {figures['ratio_pink_over_redik']:.1f}")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

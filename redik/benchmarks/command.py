@@ -52,7 +52,7 @@ def run(arguments: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .._paths import output_folder
-    from . import cold_start, ik, peers, throughput
+    from . import cold_start, collision, ik, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
 
     out = output_folder(arguments.out, "--out")
@@ -64,7 +64,8 @@ def run(arguments: argparse.Namespace) -> int:
     workers = arguments.workers or throughput.default_workers()
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
-    stages = ["cold start", "step", "scaling", "batch", "ik", *(name for name, ok in available.items() if ok)]
+    present = [name for name, ok in available.items() if ok]
+    stages = ["cold start", "step", "scaling", "batch", "ik", "collision", *present]
     report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
@@ -85,6 +86,9 @@ def run(arguments: argparse.Namespace) -> int:
                 if workers > 1:
                     runs.append(throughput.throughput(scene, seeds, workers))
                 report["batch"] = [result.summary() for result in runs]
+            elif stage == "collision":
+                figures = collision.step_times(collision.panda_scene(), rounds, available.get("pink", False))
+                report["collision"] = collision.summary(figures)
             elif stage == "ik":
                 results = ik.run(arms, targets=targets)
                 report["ik"] = [result.summary() for result in results]
@@ -231,6 +235,8 @@ def markdown(report: dict[str, Any]) -> str:
             f"| {batch['identical_to_single_path']} |"
         )
     lines += ["", "## IK benchmark", "", report["ik_table"]]
+    if "collision" in report:
+        lines += ["", "## Collision-aware step", "", collision_markdown(report["collision"])]
     if "pink" in report:
         pink = report["pink"]
         lines += [
@@ -249,6 +255,13 @@ def markdown(report: dict[str, Any]) -> str:
             f"median {rtb['median_ms']:.3f} ms, p95 {rtb['p95_ms']:.3f} ms",
         ]
     return "\n".join(lines)
+
+
+def collision_markdown(figures: dict[str, Any]) -> str:
+    """The collision stage's figures (:func:`redik.benchmarks.collision.markdown`)."""
+    from .collision import markdown as collision_table
+
+    return collision_table("capsules", figures)
 
 
 def _plots(report: dict[str, Any], out: Path) -> None:

@@ -31,10 +31,12 @@ its priorities) in two ways:
    arms). The step is shortened until no pair without a row can cover its
    distance to the margin: a pair beyond :math:`d_i` can approach by at most
    its gap. This costs a matrix product, no coal call.
-2. *Every pair, by coal.* coal then measures every pair at the configuration
-   the step leads to; while a pair there is closer than the margin (than
-   its distance at q, for a pair that was already inside), the step is
-   halved, at most ``HALVINGS`` times, then not taken at all.
+2. *The other pairs, by coal.* coal then measures, at the configuration
+   the step leads to, every pair that the bound does not certify (those
+   that could cover their gap: the pairs within :math:`d_i`, mostly); while
+   one there is closer than the margin (than its distance at q, for a pair
+   that was already inside), the step is halved, at most ``HALVINGS``
+   times, then not taken at all.
 
 So from a configuration with every pair at least :math:`d_s` apart, every
 configuration that a solver reaches is too, as coal measures it.
@@ -175,6 +177,10 @@ class Collisions(Limit):
     def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
         """The fraction of dq that keeps every pair at the margin: the module's bound, then coal's check.
 
+        A pair whose distance cannot fall by its gap to the margin over the
+        step (``motion_bounds @ |dq|`` below it) keeps the margin whatever
+        coal would say, so only the others are measured.
+
         Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
         after ``HALVINGS`` halvings that all failed.
         """
@@ -182,16 +188,19 @@ class Collisions(Limit):
         if at is not kinematics or distance is None:
             distance = self.pairs.signed_distances(kinematics)
         fraction = 1.0
+        reach = self.pairs.motion_bounds @ np.abs(dq)
+        gaps = distance - self.margin
         far = distance >= self.influence
-        if far.any():
-            reach = self.pairs.motion_bounds[far] @ np.abs(dq)
-            gaps = distance[far] - self.margin
-            moving = reach > gaps
-            if moving.any():
-                fraction = float(np.min(gaps[moving] / reach[moving]))
-        floor = np.minimum(distance, self.margin)
+        moving = far & (reach > gaps)
+        if moving.any():
+            fraction = float(np.min(gaps[moving] / reach[moving]))
+        # The bound certifies every pair that cannot cover its gap; coal checks the others.
+        unsure = np.flatnonzero(fraction * reach >= gaps)
+        floor = np.minimum(distance, self.margin)[unsure]
         for _ in range(HALVINGS + 1):
-            landed = self.pairs.signed_distances(self.robot.kinematics(landing(fraction)))
+            if unsure.size == 0:
+                return fraction
+            landed = self.pairs.signed_distances_of(self.robot.kinematics(landing(fraction)), unsure)
             if (landed >= floor).all():
                 return fraction
             fraction *= 0.5

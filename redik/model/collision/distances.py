@@ -186,6 +186,21 @@ class CollisionPairs:
             )
         return distance
 
+    def signed_distances_of(self, kinematics: Kinematics, pairs: np.ndarray) -> np.ndarray:
+        """(len(pairs),) the signed distances of the pairs indexed by ``pairs`` only, one coal call each."""
+        self.place(kinematics)
+        distance = np.fromiter(
+            (pin.computeDistance(self.model, self.data, index).min_distance for index in pairs.tolist()),
+            np.float64,
+            len(pairs),
+        )
+        if not (distance > -_FAILED).all():
+            failed = int(pairs[np.flatnonzero(~(distance > -_FAILED))[0]])
+            raise NumericalError(
+                f"coal's GJK/EPA failed on the pair {self.names[failed]} at q={kinematics.q.tolist()}"
+            )
+        return distance
+
     def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
         """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
 
