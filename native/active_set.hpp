@@ -42,7 +42,8 @@ inline Index most_violated(const Matrix& rows, const Vector& bounds, const doubl
 // the null space of G_a (the primary through primary_within), dq_C counted in the primary's increment.
 inline Resolved resolve_under(const Matrix& rows, const Vector& bounds, const std::uint8_t* active, Index engaged,
                               const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims,
-                              int method, const Matrix& weighting, bool weighted, double damping, double rtol) {
+                              int method, const Matrix& weighting, bool weighted, double damping, double rtol,
+                              const double* weighted_residuals) {
     const Index n = rows.cols;
     Matrix equalities(engaged, n);
     Vector values(static_cast<size_t>(engaged));
@@ -54,7 +55,7 @@ inline Resolved resolve_under(const Matrix& rows, const Vector& bounds, const st
     // Hard constraints: met exactly where they can be, so never damped.
     const LeastSquares above =
         weighted_pseudoinverse(equalities, values.data(), weighting, weighted, 0.0, rtol * frobenius(equalities));
-    return resolve(jacobians, wanted, dims, method, weighting, weighted, damping, rtol, &above);
+    return resolve(jacobians, wanted, dims, method, weighting, weighted, damping, rtol, weighted_residuals, &above);
 }
 
 // Where the box and the rows conflict (every free joint of a violated row saturated), the largest fraction
@@ -81,7 +82,8 @@ inline double row_fraction(const Matrix& rows, const Vector& bounds, const Vecto
 inline Resolved constrain(const Matrix& jacobians, const Vector& wanted, const std::vector<Index>& dims, int method,
                           const Matrix& weighting, bool weighted, double damping, double rtol, bool limited,
                           const double* lower, const double* upper, std::uint8_t* saturated, const Matrix& rows_in,
-                          const Vector& bounds_in, std::uint8_t* active) {
+                          const Vector& bounds_in, std::uint8_t* active,
+                          const double* weighted_residuals = nullptr) {
     const Index n = jacobians.cols, r = rows_in.rows;
     Matrix work = jacobians, rows = rows_in, matrix = weighting;
     Vector target = wanted, bounds = bounds_in;
@@ -92,8 +94,8 @@ inline Resolved constrain(const Matrix& jacobians, const Vector& wanted, const s
     Resolved out;
     for (Index round = 0;; ++round) {
         out = engaged ? resolve_under(rows, bounds, active, engaged, work, target, dims, method, matrix, weighted,
-                                      damping, rtol)
-                      : resolve(work, target, dims, method, matrix, weighted, damping, rtol);
+                                      damping, rtol, weighted_residuals)
+                      : resolve(work, target, dims, method, matrix, weighted, damping, rtol, weighted_residuals);
         if (!out.finite || round == n + r) break;
         const Vector total = total_increment(out);
         if (limited && count < n) {
