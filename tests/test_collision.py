@@ -379,9 +379,11 @@ def test_the_timing_scene_is_collision_free_with_pairs_near(capsys: pytest.Captu
     """``python -m redik.benchmarks.collision`` runs and prints its figures (never asserted on)."""
     from redik.benchmarks import collision
 
-    robot, pairs, q = collision.panda_scene()
-    near = pairs.distances(robot.kinematics(q), collision.INFLUENCE)
-    assert near.pair.size > 0 and near.distance.min() > 0.02
-    collision.main(["--rounds", "1"])
+    for geometry in collision.GEOMETRIES:
+        scene = collision.panda_scene(geometry)
+        pairs = scene.collisions.pairs
+        near = pairs.distances(scene.robot.kinematics(scene.q), collision.INFLUENCE)
+        assert near.pair.size > 0 and near.distance.min() > collision.MARGIN
+    collision.main(["--rounds", "1", "--no-peers"])
     out = capsys.readouterr().out
     assert f"{len(pairs)} pairs, {near.pair.size} within" in out and "coal" in out
