@@ -19,6 +19,7 @@
 #include "lie.hpp"
 #include "limits.hpp"
 #include "methods.hpp"
+#include "pairs.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -232,6 +233,55 @@ class Workspace {
     std::vector<std::uint8_t> saturated_;
     std::vector<Index> bad_rows_;
 };
+
+
+// redik.model.collision.distances.CollisionPairs.kernel: see native/pairs.hpp.
+PairKernel make_pair_kernel(const In<double, 2>& placements, const In<double, 2>& results,
+                            const In<double, 2>& segments, const In<double, 1>& radii, const In<double, 2>& boxes,
+                            const In<std::int64_t, 2>& geometries, const In<std::int64_t, 2>& joints,
+                            const In<bool, 2>& supports, const In<double, 2>& motion, double slack) {
+    const Index count = size(placements, 0), pairs = size(geometries, 0), nv = size(supports, 1);
+    require(size(placements, 1) == 12 && (count == 0 || placements.stride(1) == 1),
+            "placements must be (g, 12), each row contiguous");
+    require(size(results, 0) == pairs && size(results, 1) == 10 && (pairs == 0 || results.stride(1) == 1),
+            "results must be (pairs, 10), each row contiguous");
+    require(size(segments, 0) == count && size(segments, 1) == 6 && size(radii, 0) == count &&
+                size(boxes, 0) == count && size(boxes, 1) == 3,
+            "segments (g, 6), radii (g,) and boxes (g, 3), one per placement");
+    require(size(geometries, 1) == 2 && size(joints, 0) == pairs && size(joints, 1) == 2,
+            "geometries and joints must be (pairs, 2)");
+    require(size(motion, 0) == pairs && size(motion, 1) == nv, "motion must be (pairs, nv)");
+    std::vector<Index> first, second, joints1, joints2;
+    for (Index p = 0; p < pairs; ++p) {
+        first.push_back(geometries(p, 0));
+        second.push_back(geometries(p, 1));
+        joints1.push_back(joints(p, 0));
+        joints2.push_back(joints(p, 1));
+        require(0 <= first.back() && first.back() < count && 0 <= second.back() && second.back() < count,
+                "geometry indices must be rows of placements");
+        require(0 <= joints1.back() && joints1.back() < size(supports, 0) && 0 <= joints2.back() &&
+                    joints2.back() < size(supports, 0), "joint indices must be rows of supports");
+    }
+    std::vector<std::uint8_t> flags;
+    for (Index j = 0; j < size(supports, 0); ++j)
+        for (Index v = 0; v < nv; ++v) flags.push_back(supports(j, v) ? 1 : 0);
+    return PairKernel({placements.data(), placements.stride(0)}, {results.data(), results.stride(0)},
+                      matrix(segments).data, vector(radii), matrix(boxes).data, first, second, joints1, joints2, flags, nv,
+                      matrix(motion).data, slack);
+}
+
+template <class T>
+NumPy<T> buffer(T* data, Index rows) { return NumPy<T>(data, {size_t(rows)}, nb::handle()); }
+
+std::vector<Index> pair_indices(const PairKernel& kernel, const In<std::int64_t, 1>& pairs) {
+    std::vector<Index> out = indices(pairs);
+    for (const Index p : out) require(0 <= p && p < kernel.pairs(), "pair indices must be below the number of pairs");
+    return out;
+}
+
+void require_jacobian(const PairKernel& kernel, const In<double, 2>& jacobian) {
+    require(size(jacobian, 0) == 6 && size(jacobian, 1) == kernel.nv(), "jacobian must be (6, nv)");
+}
 
 }  // namespace
 
@@ -515,27 +565,68 @@ NB_MODULE(_native, m) {
     });
 
     // redik.model.collision.distances
-    m.def("collision_gradients", [](const In<double, 2>& jacobian, const In<bool, 2>& supports,
-                                    const In<std::int64_t, 2>& joints, const In<std::int64_t, 1>& pair,
-                                    const In<double, 2>& point1, const In<double, 2>& point2,
-                                    const In<double, 2>& normal, const Out<double, 2>& out) {
-        const Index nv = size(jacobian, 1), count = size(pair, 0), pairs = size(joints, 0);
-        require(size(jacobian, 0) == 6 && size(supports, 1) == nv, "jacobian (6, nv) and supports (njoints, nv)");
-        require(size(joints, 1) == 2, "joints must be (pairs, 2)");
-        for (const In<double, 2>* points : {&point1, &point2, &normal})
-            require(size(*points, 0) == count && size(*points, 1) == 3, "points and normals of shape (r, 3)");
-        require(size(out, 0) == count && size(out, 1) == nv, "out must be (r, nv)");
-        const Strided<const std::int64_t> reported = strided(pair);
-        const Strided<const std::int64_t> first{joints.data(), pairs, joints.stride(0)};
-        const Strided<const std::int64_t> second{joints.data() + joints.stride(1), pairs, joints.stride(0)};
-        for (Index i = 0; i < count; ++i) {
-            require(0 <= reported[i] && reported[i] < pairs, "pair indices must be below the number of pairs");
-            for (const Index joint : {first[reported[i]], second[reported[i]]})
-                require(0 <= joint && joint < size(supports, 0), "joint indices must be rows of supports");
-        }
-        collision_gradients(view(jacobian), nv, {supports.data(), supports.stride(0), supports.stride(1)}, first,
-                            second, reported, view(point1), view(point2), view(normal), view(out));
-    }, "jacobian"_a, "supports"_a, "joints"_a, "pair"_a, "point1"_a, "point2"_a, "normal"_a, "out"_a.noconvert());
+    nb::class_<PairKernel>(m, "PairKernel")
+        .def(nb::new_(&make_pair_kernel), "placements"_a, "results"_a, "segments"_a, "radii"_a, "boxes"_a,
+             "geometries"_a,
+             "joints"_a, "supports"_a, "motion"_a, "slack"_a)
+        .def("cull", &PairKernel::cull, "threshold"_a)
+        .def("select", [](PairKernel& k, const In<std::int64_t, 1>& pairs) {
+            pair_indices(k, pairs);
+            k.select(strided(pairs));
+        }, "pairs"_a)
+        .def_prop_ro("selected", [](const PairKernel& k) { return numpy(std::vector<Index>(k.selected())); },
+                     nb::rv_policy::move)
+        .def("read", [](const PairKernel& k, double within) {
+            std::vector<Index> pairs;
+            std::vector<double> distances;
+            const Index failed = k.read(within, pairs, distances);
+            return nb::make_tuple(numpy(std::move(pairs)), numpy(std::move(distances)), failed);
+        }, "within"_a)
+        .def("witness", [](const PairKernel& k, const In<double, 2>& jacobian, const In<std::int64_t, 1>& pairs) {
+            require_jacobian(k, jacobian);
+            const std::vector<Index> chosen = pair_indices(k, pairs);
+            const size_t count = chosen.size();
+            std::vector<double> point1(3 * count), point2(3 * count), normal(3 * count), gradient(count * k.nv());
+            k.witness(view(jacobian), chosen, point1.data(), point2.data(), normal.data(), gradient.data());
+            return nb::make_tuple(numpy(std::move(point1), {count, 3}), numpy(std::move(point2), {count, 3}),
+                                  numpy(std::move(normal), {count, 3}),
+                                  numpy(std::move(gradient), {count, size_t(k.nv())}));
+        }, "jacobian"_a, "pairs"_a)
+        .def("know", &PairKernel::know, "margin"_a)
+        .def("damper", [](const PairKernel& k, const In<double, 2>& jacobian, double margin, double influence,
+                          double xi) {
+            require_jacobian(k, jacobian);
+            std::vector<Index> near;
+            std::vector<double> rows, lower;
+            k.damper(view(jacobian), margin, influence, xi, near, rows, lower);
+            const size_t count = near.size();
+            return nb::make_tuple(numpy(std::move(near)), numpy(std::move(rows), {count, size_t(k.nv())}),
+                                  numpy(std::move(lower)));
+        }, "jacobian"_a, "margin"_a, "influence"_a, "xi"_a)
+        .def("uncertified", [](PairKernel& k, const In<double, 1>& dq, double margin) {
+            require(size(dq, 0) == k.nv(), "dq must be (nv,)");
+            k.uncertified(strided(dq), margin);
+            return static_cast<Index>(k.selected().size());
+        }, "dq"_a, "margin"_a)
+        .def("absorb", &PairKernel::absorb)
+        .def("motion_fraction", [](PairKernel& k, double margin, double influence) {
+            const double fraction = k.motion_fraction(margin, influence);
+            return nb::make_tuple(fraction, static_cast<Index>(k.selected().size()));
+        }, "margin"_a, "influence"_a)
+        .def("landed", &PairKernel::landed)
+        .def_prop_ro("map", [](PairKernel& k) {
+            return NumPy<bool>(reinterpret_cast<bool*>(k.map()), {size_t(k.geometries()), size_t(k.geometries())},
+                               nb::handle());
+        }, nb::rv_policy::reference_internal)
+        .def_prop_ro("lower", [](PairKernel& k) { return buffer(k.lower(), k.pairs()); },
+                     nb::rv_policy::reference_internal)
+        .def_prop_ro("distance", [](PairKernel& k) { return buffer(k.distance(), k.pairs()); },
+                     nb::rv_policy::reference_internal)
+        .def_prop_ro("measured", [](PairKernel& k) {
+            return buffer(reinterpret_cast<bool*>(k.measured()), k.pairs());
+        }, nb::rv_policy::reference_internal)
+        .def_prop_ro("reach", [](PairKernel& k) { return buffer(k.reach(), k.pairs()); },
+                     nb::rv_policy::reference_internal);
 
     // redik.solvers.ik
     m.def("trial_step", [](const In<double, 2>& jacobian, const In<double, 1>& residual, double damping,

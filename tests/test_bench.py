@@ -112,6 +112,7 @@ def test_collision_stage_times_the_step_and_its_coal_share(report: dict) -> None
     figures = report["collision"]
     assert figures["pairs"] > 0 and 0 < figures["near"] <= figures["pairs"]
     assert 0.0 < figures["coal_share"] < 1.0
-    assert figures["redik collision step"]["median_us"] > figures["coal pass"]["median_us"]
+    # The pairs that coal measures in a step: the near ones at least (twice: at q and where it lands).
+    assert figures["near"] <= figures["coal_pairs"] < 2 * figures["pairs"]
     if peers.available()["pink"]:
         assert figures["ratio_pink_over_redik"] > 0

@@ -111,3 +111,66 @@ def test_collisions_refuse_bad_settings(panda: redik.Robot) -> None:
         with pytest.raises(redik.InvalidInput, match=needle):
             redik.Collisions(panda, sphere, **keywords)
     assert redik.Collisions(panda, sphere, xi=0.08).xi == 0.08
+
+
+def _full_pass_step(
+    limit: redik.Collisions, q: np.ndarray, dq: np.ndarray
+) -> tuple[list[tuple[str, str]], np.ndarray, np.ndarray, float]:
+    """The rows and the admitted fraction from coal's distance of every pair (the module's rules, uncut)."""
+    robot, pairs = limit.robot, limit.pairs
+    every = pairs.distances(robot.kinematics(q))
+    distance = every.distance
+    near = distance < limit.influence
+    names = [pairs.names[i] for i in np.flatnonzero(near)]
+    lower = (-limit.xi / (limit.influence - limit.margin)) * (distance[near] - limit.margin)
+    # The motion bound, summed in the compiled kernel's order.
+    reach = np.array([sum(b * abs(v) for b, v in zip(row, dq, strict=True)) for row in pairs.motion_bounds])
+    gaps = distance - limit.margin
+    moving = (distance >= limit.influence) & (reach > gaps)
+    fraction = float(np.min(gaps[moving] / reach[moving])) if moving.any() else 1.0
+    unsure = fraction * reach >= gaps
+    floor = np.minimum(distance, limit.margin)[unsure]
+    for _ in range(redik.limits.collision.HALVINGS + 1):
+        if not unsure.any():
+            return names, every.gradient[near], lower, fraction
+        landed = pairs.signed_distances(robot.kinematics(pin.integrate(robot.model, q, fraction * dq)))
+        if (landed[unsure] >= floor).all():
+            return names, every.gradient[near], lower, fraction
+        fraction *= 0.5
+    return names, every.gradient[near], lower, 0.0
+
+
+@pytest.mark.parametrize("robot_name", ["panda_capsules", "panda"])
+def test_the_cull_decides_as_a_full_coal_pass(robot_name: str, request: pytest.FixtureRequest) -> None:
+    """Rows and admitted fractions on random configurations and steps, against coal on every pair.
+
+    coal measures only the pairs whose capsules could be within d_i, then those that the motion
+    bound reaches; the rows, the fraction and every halving must be those of the full pass.
+    """
+    robot = request.getfixturevalue(robot_name)
+    plate = pin.SE3(pin.utils.rotate("z", 0.4), np.array([0.45, 0.0, 0.15]))
+    obstacles = [
+        redik.Obstacle.sphere([0.35, 0.25, 0.45], 0.08),
+        redik.Obstacle.box(plate, [0.3, 0.4, 0.05]),
+        redik.Obstacle.capsule(pin.SE3(np.eye(3), np.array([0.0, -0.45, 0.5])), 0.05, 0.6),
+    ]
+    limit = redik.Collisions(robot, obstacles, allow_start_in_collision=True)
+    rng = np.random.default_rng(17)
+    shortened = measured_more = rows = 0
+    for _ in range(60):
+        q = robot.random_configuration(rng)
+        dq = rng.normal(size=robot.nv) * rng.choice([0.01, 0.1, 0.5])
+        kinematics = robot.kinematics(q)
+        matrix, lower, names = limit.inequalities(kinematics)
+        first = int(limit.pairs.kernel.measured.sum())
+        fraction = limit.admit(kinematics, dq, lambda f, q=q, dq=dq: pin.integrate(robot.model, q, f * dq))
+        expected = _full_pass_step(limit, q, dq)
+        assert names == expected[0]
+        np.testing.assert_allclose(matrix, expected[1], atol=1e-12)
+        np.testing.assert_allclose(lower, expected[2], atol=1e-14)
+        assert fraction == pytest.approx(expected[3], rel=1e-12, abs=0.0)
+        assert first < len(limit.pairs)
+        shortened += fraction < 1.0
+        measured_more += int(limit.pairs.kernel.measured.sum()) > first
+        rows += len(names)
+    assert shortened > 10 and measured_more > 10 and rows > 20

@@ -10,15 +10,22 @@ spheres, the fast one) and ``panda`` (the convex hulls of its meshes).
 * **redik**: :meth:`Stack.step <redik.Stack.step>` of a
   :class:`~redik.PoseTask` primary and a :class:`~redik.PostureTask`
   secondary with :class:`~redik.Collisions` (margin 2 cm, influence 10 cm):
-  the tasks, one coal pass over every pair for the velocity damper's rows,
-  the active-set step, and the guarantee's coal pass at the landing
+  the tasks, the velocity damper's rows (coal measures the pairs that the
+  bounding capsules cannot place beyond the influence distance), the
+  active-set step, and the guarantee's coal check at the landing
   configuration (:meth:`Collisions.admit <redik.Collisions.admit>`).
 * **Pink**: ``pink.solve_ik`` with a ``FrameTask`` and a ``PostureTask`` on
   the same targets and a ``SelfCollisionBarrier`` over the same pairs (the
   obstacles are objects of the same geometry model), with daqp; its
   ``Configuration.update`` runs Pinocchio's collision and distance passes.
   The barrier holds the pairs within the influence distance at this posture.
-* **coal**: one ``pinocchio.computeDistances`` over every pair, for the share.
+* **coal pass**: one ``pinocchio.computeDistances`` over every pair, for scale.
+
+The share of the collision step spent in coal is measured apart, over
+steps at the same configuration: the time inside its coal passes
+(:meth:`CollisionPairs.run <redik.model.collision.CollisionPairs.run>`,
+Pinocchio's activation of the selected pairs and ``computeDistances``)
+over the time of the steps, with the pairs those passes measured.
 
 Timed interleaved (:mod:`redik.benchmarks.timing`). Run
 ``python -m redik.benchmarks.collision`` or ``redik bench``.
@@ -27,6 +34,7 @@ Timed interleaved (:mod:`redik.benchmarks.timing`). Run
 from __future__ import annotations
 
 import argparse
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -111,7 +119,37 @@ def step_times(scene: Scene, rounds: int = 15, peers: bool = True) -> dict[str, 
     figures["near"] = near
     figures["active"] = len(step.active)
     figures["scale"] = step.scale
+    figures["coal_share"], figures["coal_pairs"] = coal_share(stack, scene.collisions, q)
     return figures
+
+
+def coal_share(stack: Stack, collisions: Collisions, q: np.ndarray, steps: int = 300) -> tuple[float, float]:
+    """The share of ``steps`` collision steps at q spent in coal, and the pairs it measured per step.
+
+    Times each pass of :meth:`CollisionPairs.run <redik.model.collision.CollisionPairs.run>`
+    within the steps, through a wrapper on the collision limit's pairs that
+    is removed afterwards.
+    """
+    pairs = collisions.pairs
+    run = pairs.run
+    spent, measured = 0.0, 0
+
+    def timed() -> None:
+        nonlocal spent, measured
+        measured += len(pairs.kernel.selected)
+        start = time.perf_counter()
+        run()
+        spent += time.perf_counter() - start
+
+    pairs.run = timed  # type: ignore[method-assign]
+    try:
+        start = time.perf_counter()
+        for _ in range(steps):
+            stack.step(q)
+        total = time.perf_counter() - start
+    finally:
+        del pairs.run
+    return spent / total, measured / steps
 
 
 def pink_step(scene: Scene, barrier_pairs: int) -> Callable[[], object]:
@@ -141,17 +179,13 @@ def pink_step(scene: Scene, barrier_pairs: int) -> Callable[[], object]:
 
 
 def summary(figures: dict[str, Timing | float]) -> dict[str, object]:
-    """JSON-ready figures, with the coal share and the ratio to Pink."""
+    """JSON-ready figures, with the ratio to Pink."""
     out: dict[str, object] = {
         name: value.summary() if isinstance(value, Timing) else value for name, value in figures.items()
     }
     step = figures["redik collision step"]
-    coal = figures["coal pass"]
-    assert isinstance(step, Timing) and isinstance(coal, Timing)
-    # The full pass at q; the guarantee's per-pair check at the landing configuration comes on top.
-    out["coal_share"] = coal.median / step.median
     pink = figures.get("pink step + SelfCollisionBarrier (daqp)")
-    if isinstance(pink, Timing):
+    if isinstance(pink, Timing) and isinstance(step, Timing):
         out["ratio_pink_over_redik"] = pink.median / step.median
     return out
 
@@ -180,7 +214,10 @@ def markdown(geometry: str, figures: dict[str, object]) -> str:
         if isinstance(value, dict):
             lines.append(f"| {name} | {value['median_us']:.1f} |")
     lines.append("")
-    lines.append(f"coal share of the collision step (its pass over every pair): {figures['coal_share']:.0%}")
+    lines.append(
+        f"coal's share of the collision step: {figures['coal_share']:.0%} (its passes measure "
+        f"{figures['coal_pairs']:.0f} of the {figures['pairs']} pairs per step)"
+    )
     if "ratio_pink_over_redik" in figures:
         lines.append(f"Pink / redik: {figures['ratio_pink_over_redik']:.1f}")
     return "\n".join(lines)

@@ -40,6 +40,16 @@ its priorities) in two ways:
 
 So from a configuration with every pair at least :math:`d_s` apart, every
 configuration that a solver reaches is too, as coal measures it.
+
+**What coal measures.** At q, coal measures only the pairs whose bounds
+could be within :math:`d_i` (bounding capsules and box faces,
+:mod:`redik.model.collision.bounds`); every other pair is beyond
+:math:`d_i`, so it has no row, and its lower bound :math:`\ell \le d`
+stands in for d. Where that could change a
+decision of the guarantee (a pair whose :math:`\ell - d_s` the motion bound
+``L @ |dq|`` reaches), coal measures the pair at q too. Elsewhere the bound
+decides as d would: the pair is certified, since ``L @ |dq| < ℓ - d_s <= d - d_s``.
+So the rows, the errors and every step are those of a full coal pass.
 """
 
 from __future__ import annotations
@@ -52,29 +62,11 @@ import pinocchio as pin
 
 from .. import _checks
 from ..errors import CollisionError, InvalidInput
-from ..model.collision import CollisionPairs, Distances, Obstacle
+from ..model.collision import CollisionPairs, Obstacle
 from ..model.collision.pairs import LinkPairs
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Inequalities, Landing, Limit
-
-
-def velocity_damper(
-    distances: Distances, names: list[tuple[str, str]], margin: float, influence: float, xi: float
-) -> Inequalities:
-    """The rows ``G dq >= h`` of the velocity damper (module documentation) for the pairs closer than d_i.
-
-    Args:
-        distances: the pairs' distances and gradients.
-        names: the names of every pair's bodies, indexed by ``distances.pair``.
-        margin: the safety margin d_s, in metres.
-        influence: the influence distance d_i > d_s.
-        xi: the largest approach of a pair at the influence distance in one step, in metres.
-    """
-    near = distances.distance < influence
-    lower = (-xi / (influence - margin)) * (distances.distance[near] - margin)
-    return Inequalities(distances.gradient[near], lower, [names[i] for i in distances.pair[near]])
-
 
 #: How many times :meth:`Collisions.admit` halves a step that coal finds too close, before taking none.
 HALVINGS = 12
@@ -88,10 +80,9 @@ class Collisions(Limit):
     (:class:`~redik.model.collision.CollisionPairs`). :meth:`inequalities`
     gives the linear rows ``G dq >= h`` of the velocity damper (module
     documentation) for the pairs within the influence distance. They are not
-    a box on dq, so :meth:`bound` leaves the box as it is: the rows are for
-    the solver to resolve above every task, which it does not do yet (the
-    next step of collision support); until then this limit constrains nothing
-    in :class:`~redik.Stack`, :func:`~redik.step` or :func:`~redik.solve`.
+    a box on dq, so :meth:`bound` leaves the box as it is: the solvers
+    resolve the rows above every task (:mod:`redik.resolve.active_set`), then
+    :meth:`admit` shortens the step where the guarantee needs it.
 
     Args:
         robot: the robot.
@@ -154,7 +145,8 @@ class Collisions(Limit):
             robot, obstacles, self_collisions=self_collisions, srdf=srdf, convex=convex, geometry=geometry
         )
         """The pairs of bodies kept apart."""
-        self._at: tuple[Kinematics, np.ndarray] | None = None
+        # The configuration whose distances ``pairs.kernel`` holds (:meth:`_measure`).
+        self._known: Kinematics | None = None
 
     def bound(
         self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
@@ -162,17 +154,20 @@ class Collisions(Limit):
         """Leave the box as it is: this limit's constraints are the rows of :meth:`inequalities`."""
 
     def inequalities(self, kinematics: Kinematics) -> Inequalities:
-        """The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
+        r"""The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
 
+        :math:`G_k = \partial d_k / \partial q` and
+        :math:`h_k = -\xi (d_k - d_s) / (d_i - d_s)` (module documentation).
         The rows follow the order of ``pairs.names``. Raises
         :class:`~redik.CollisionError` if a pair is closer than the margin,
         unless ``allow_start_in_collision`` (see :meth:`check_start`).
         """
-        distance = self.pairs.signed_distances(kinematics)
-        self.check_distances(distance)
-        self._at = (kinematics, distance)
-        near = self.pairs.report(kinematics, distance, self.influence)
-        return velocity_damper(near, self.pairs.names, self.margin, self.influence, self.xi)
+        self._measure(kinematics)
+        near, matrix, lower = self.pairs.kernel.damper(
+            kinematics.joint_jacobians(), self.margin, self.influence, self.xi
+        )
+        names = self.pairs.names
+        return Inequalities(matrix, lower, [names[i] for i in near.tolist()])
 
     def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
         """The fraction of dq that keeps every pair at the margin: the module's bound, then coal's check.
@@ -184,27 +179,44 @@ class Collisions(Limit):
         Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
         after ``HALVINGS`` halvings that all failed.
         """
-        at, distance = self._at if self._at is not None else (None, None)
-        if at is not kinematics or distance is None:
-            distance = self.pairs.signed_distances(kinematics)
-        fraction = 1.0
-        reach = self.pairs.motion_bounds @ np.abs(dq)
-        gaps = distance - self.margin
-        far = distance >= self.influence
-        moving = far & (reach > gaps)
-        if moving.any():
-            fraction = float(np.min(gaps[moving] / reach[moving]))
-        # The bound certifies every pair that cannot cover its gap; coal checks the others.
-        unsure = np.flatnonzero(fraction * reach >= gaps)
-        floor = np.minimum(distance, self.margin)[unsure]
+        pairs, kernel = self.pairs, self.pairs.kernel
+        if self._known is not kinematics:
+            self._measure(kinematics)
+        # Pairs known by a bound only, which the bound may not certify: coal decides (module documentation).
+        if kernel.uncertified(dq, self.margin):
+            if pairs.placed is not kinematics:
+                pairs.place(kinematics)
+            pairs.run()
+            pairs.check(kernel.absorb())
+        # Pairs beyond d_i shorten the step until none can cover its gap; coal checks those not certified.
+        fraction, unsure = kernel.motion_fraction(self.margin, self.influence)
         for _ in range(HALVINGS + 1):
-            if unsure.size == 0:
+            if not unsure:
                 return fraction
-            landed = self.pairs.signed_distances_of(self.robot.kinematics(landing(fraction)), unsure)
-            if (landed >= floor).all():
+            pairs.place_at(landing(fraction))
+            pairs.run()
+            keeps, failed = kernel.landed()
+            pairs.check(failed)
+            if keeps:
                 return fraction
             fraction *= 0.5
         return 0.0
+
+    def _measure(self, kinematics: Kinematics) -> None:
+        """Every pair's distance at q into ``pairs.kernel``: coal's where the capsules could be within d_i.
+
+        The others keep their bound, which is at least d_i. Checks the start
+        (:meth:`check_distances`): a pair closer than the margin is within
+        d_i, so coal measured it.
+        """
+        pairs = self.pairs
+        pairs.select_within(kinematics, self.influence)
+        pairs.run()
+        failed, inside = pairs.kernel.know(self.margin)
+        pairs.check(failed)
+        if inside:
+            self.check_distances(pairs.kernel.distance)
+        self._known = kinematics
 
     def check_start(self, kinematics: Kinematics) -> None:
         """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.

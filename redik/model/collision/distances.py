@@ -36,8 +36,10 @@ from ... import _checks, _native
 from ...errors import InvalidInput, NumericalError
 from ..kinematics import Kinematics
 from ..robot import Robot
+from .bounds import SLACK, bounding_shapes
 from .obstacle import Obstacle
 from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
+from .views import DISTANCE, geometry_views
 
 #: GJK and EPA stop when the distance is known to this, relative to it. With
 #: coal's default (1e-6) the witness points, hence the gradients, can be off by
@@ -47,8 +49,6 @@ from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
 #: (Panda, UR5, Kinova at random configurations), returning 0 or -DBL_MAX for
 #: bodies decimetres apart; at 1e-12 none did in 77,600.
 TOLERANCE = 1e-12
-# coal's marker of a failed GJK/EPA: -DBL_MAX; no real distance is near it.
-_FAILED = 1e300
 
 
 class Distances(NamedTuple):
@@ -144,17 +144,32 @@ class CollisionPairs:
         for request in self.data.distanceRequests:
             request.gjk_tolerance = TOLERANCE
             request.epa_tolerance = TOLERANCE
-        # The result objects point into ``data``; listing them once saves a
-        # binding call per pair and evaluation.
-        self._results = list(self.data.distanceResults)
         self.names = [(links[first], links[second]) for first, second in pairs]
-        self._joints = np.array(
+        geometries = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+        joints = np.array(
             [[model.geometryObjects[g].parentJoint for g in pair] for pair in pairs], dtype=np.int64
         ).reshape(-1, 2)
-        self._supports = _supports(robot.model)
-        self.motion_bounds = _motion_bounds(robot.model, model, pairs, self._supports)
+        supports = _supports(robot.model)
+        self.motion_bounds = _motion_bounds(robot.model, model, pairs, supports)
         """(pairs, nv) Lipschitz bounds: over any step dq, no pair's distance changes by more than
         ``motion_bounds @ |dq|`` (see :func:`_motion_bounds`)."""
+        placements, results = geometry_views(model, self.data)
+        # The views read self.data's memory: the kernel keeps them (and self keeps data).
+        self._views = (placements, results)
+        self.kernel = _native.PairKernel(
+            placements, results, *bounding_shapes(model), geometries, joints, supports,
+            self.motion_bounds, SLACK,
+        )  # fmt: skip
+        """The compiled side (``native/pairs.hpp``): the capsules' bounds (:mod:`.bounds`), which pairs
+        the next coal pass measures (its ``map``, Pinocchio's active pairs), and what the pass found."""
+        self._every = np.arange(len(pairs))
+        # Obstacles are placed by Pinocchio with the robot, from their geometry objects' placements,
+        # which follow the obstacles' poses (each pose set is a new SE3: a changed one is a new object).
+        self._obstacle_objects = [model.geometryObjects[index] for index in self._obstacle_ids]
+        self._synced: list[pin.SE3 | None] = [None] * len(self.obstacles)
+        # Joint placements for the configurations that no Kinematics holds (a step's landing).
+        self._joint_data = robot.model.createData()
+        self._placed: Kinematics | np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.names)
@@ -163,10 +178,30 @@ class CollisionPairs:
         """Place every body in ``data``: the robot at the q of ``kinematics``, obstacles at their poses."""
         if kinematics.robot is not self.robot:
             raise InvalidInput("kinematics belongs to another Robot object than these collision pairs")
+        self._follow_obstacles()
         kinematics.place_geometry(self.model, self.data)
-        placements = self.data.oMg
-        for index, obstacle in zip(self._obstacle_ids, self.obstacles, strict=True):
-            placements[index] = obstacle._pose
+        self._placed = kinematics
+
+    def place_at(self, q: np.ndarray) -> None:
+        """Place every body at a configuration q (nq,) that no :class:`Kinematics` holds (a step's landing).
+
+        Runs the forward kinematics on a Pinocchio ``Data`` of these pairs'
+        own, so that the robot's data, which the tasks read, stays where it is.
+        """
+        self._follow_obstacles()
+        pin.updateGeometryPlacements(self.robot.model, self._joint_data, self.model, self.data, q)
+        self._placed = q
+
+    @property
+    def placed(self) -> Kinematics | np.ndarray | None:
+        """Where the bodies were placed last: the Kinematics of :meth:`place` or the q of :meth:`place_at`."""
+        return self._placed
+
+    def _follow_obstacles(self) -> None:
+        for position, (obstacle, item) in enumerate(zip(self.obstacles, self._obstacle_objects, strict=True)):
+            if obstacle._pose is not self._synced[position]:
+                item.placement = obstacle._pose
+                self._synced[position] = obstacle._pose
 
     def signed_distances(self, kinematics: Kinematics) -> np.ndarray:
         """(pairs,) the signed distance of every pair at the configuration of ``kinematics``, in metres.
@@ -175,64 +210,78 @@ class CollisionPairs:
         on the joint placements that ``kinematics`` already holds; no gradient.
         """
         self.place(kinematics)
-        pin.computeDistances(self.model, self.data)
-        results = self._results
-        distance = np.fromiter((result.min_distance for result in results), np.float64, len(results))
-        if not (distance > -_FAILED).all():
-            failed = int(np.flatnonzero(~(distance > -_FAILED))[0])
-            raise NumericalError(
-                f"coal's GJK/EPA failed on the pair {self.names[failed]} at q={kinematics.q.tolist()} "
-                f"(it returned the distance {distance[failed]})"
-            )
-        return distance
+        return self.measure(self._every)
 
     def signed_distances_of(self, kinematics: Kinematics, pairs: np.ndarray) -> np.ndarray:
-        """(len(pairs),) the signed distances of the pairs indexed by ``pairs`` only, one coal call each."""
+        """(len(pairs),) the signed distances of the pairs indexed by ``pairs`` only; coal skips the rest."""
         self.place(kinematics)
-        distance = np.fromiter(
-            (pin.computeDistance(self.model, self.data, index).min_distance for index in pairs.tolist()),
-            np.float64,
-            len(pairs),
+        return self.measure(pairs)
+
+    def measure(self, pairs: np.ndarray) -> np.ndarray:
+        """(len(pairs),) the signed distances of the pairs indexed by ``pairs``, where the bodies are now."""
+        self.kernel.select(pairs)
+        self.run()
+        return self.read()[1]
+
+    def run(self) -> None:
+        """One coal pass (``pinocchio.computeDistances``) over the pairs that the kernel selected.
+
+        The others are made inactive for it and keep their last results; the
+        results are read in place (:mod:`.views`).
+        """
+        self.data.setActiveCollisionPairs(self.model, self.kernel.map)
+        pin.computeDistances(self.model, self.data)
+
+    def read(self, within: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+        """The pairs of the last :meth:`run` that coal found closer than ``within``, and their distances.
+
+        Raises:
+            NumericalError: coal failed on one of them (it marks a failed
+                GJK/EPA with -DBL_MAX).
+        """
+        pairs, distances, failed = self.kernel.read(within)
+        self.check(failed)
+        return pairs, distances
+
+    def check(self, failed: int) -> None:
+        """Raise the :class:`~redik.NumericalError` of the pair ``failed`` on which coal failed (if >= 0)."""
+        if failed < 0:
+            return
+        placed = self._placed.q if isinstance(self._placed, Kinematics) else self._placed
+        where = "" if placed is None else f" at q={np.asarray(placed).tolist()}"
+        raise NumericalError(
+            f"coal's GJK/EPA failed on the pair {self.names[failed]}{where} "
+            f"(it returned the distance {self._views[1][failed, DISTANCE]})"
         )
-        if not (distance > -_FAILED).all():
-            failed = int(pairs[np.flatnonzero(~(distance > -_FAILED))[0]])
-            raise NumericalError(
-                f"coal's GJK/EPA failed on the pair {self.names[failed]} at q={kinematics.q.tolist()}"
-            )
-        return distance
+
+    def select_within(self, kinematics: Kinematics, within: float) -> None:
+        """Place the bodies at ``kinematics``; select the pairs that may be closer than ``within`` (m).
+
+        Each pair's distance is bounded from below by the bodies' bounding
+        capsules and box faces, without coal (:mod:`.bounds`; the bounds are
+        ``kernel.lower``). The pairs whose bound is below ``max(within, 0)``
+        are selected (``kernel.selected``); every other pair is at least
+        ``within`` apart. The next :meth:`run` measures the selected pairs.
+        """
+        self.place(kinematics)
+        self.kernel.cull(max(within, 0.0))
 
     def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
         """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
 
-        One coal pass over every pair (:meth:`signed_distances`), then the
-        witness points and gradients of those reported, from the Jacobians
-        that ``kinematics`` already holds.
+        coal measures every pair or, for a finite ``within``, only those that
+        :meth:`select_within` selects; then the witness points and gradients of those
+        reported, from the Jacobians that ``kinematics`` already holds.
         """
-        distance = self.signed_distances(kinematics)
-        return self.report(kinematics, distance, within)
-
-    def report(self, kinematics: Kinematics, distance: np.ndarray, within: float = np.inf) -> Distances:
-        """The :class:`Distances` of the pairs closer than ``within``, right after :meth:`signed_distances`.
-
-        ``distance`` (pairs,) is what that call returned at the same configuration.
-        """
-        results = self._results
         if within == np.inf:
-            pair = np.arange(len(results))
+            self.place(kinematics)
+            self.kernel.select(self._every)
         else:
-            pair = np.flatnonzero(distance < _checks.number(within, "within"))
-        count = len(pair)
-        point1, point2, normal = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 3))
-        for row, index in enumerate(pair.tolist()):
-            result = results[index]
-            point1[row] = result.getNearestPoint1()
-            point2[row] = result.getNearestPoint2()
-            normal[row] = result.normal
-        gradient = np.empty((count, self.robot.nv))
-        _gradients(
-            kinematics.joint_jacobians(), self._supports, self._joints, pair, point1, point2, normal, gradient
-        )
-        return Distances(pair, distance[pair], point1, point2, normal, gradient)
+            self.select_within(kinematics, _checks.number(within, "within"))
+        self.run()
+        pair, distance = self.read(within)
+        point1, point2, normal, gradient = self.kernel.witness(kinematics.joint_jacobians(), pair)
+        return Distances(pair, distance, point1, point2, normal, gradient)
 
     def __getstate__(self) -> None:
         # coal's convex hulls and Pinocchio's GeometryData do not pickle.
@@ -320,22 +369,3 @@ def _motion_bounds(
         only_first, only_second = moves_first & ~moves_second, moves_second & ~moves_first
         bounds[row] = radii[first] * only_first + radii[second] * only_second
     return bounds
-
-
-def _gradients(
-    jacobian: np.ndarray,
-    supports: np.ndarray,
-    joints: np.ndarray,
-    pair: np.ndarray,
-    point1: np.ndarray,
-    point2: np.ndarray,
-    normal: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """``out[i] = (n; p2 x n)^T J_2 - (n; p1 x n)^T J_1`` for each reported pair i, see the module.
-
-    ``jacobian`` is the world-frame joint Jacobian (6, nv); ``J_k`` is its
-    columns that move body k (``supports[joints[pair[i], k]]``), the others zero.
-    Compiled (``native/contract.hpp``).
-    """
-    _native.collision_gradients(jacobian, supports, joints, pair, point1, point2, normal, out)
