@@ -438,3 +438,171 @@ def test_ellipsoid_at_a_frame_needs_a_shown_configuration(viewer: redik.Viewer, 
         viewer, redik.InvalidInput, lambda: viewer.ellipsoid(ellipsoid, at="link3", axes="xy"), "show(q)"
     )
     viewer.ellipsoid(ellipsoid, at=[0.5, 0.5, 0.0], axes="xy")  # a point needs none
+
+
+# -- obstacles and clearance -------------------------------------------------------------
+
+PANDA_Q = np.array([0.2, -0.4, 0.1, -2.0, 0.1, 1.8, 0.6])
+
+
+def _geometry(node: dict[str, Any]) -> dict[str, Any]:
+    return node["set_object"]["object"]["geometries"][0]
+
+
+def test_obstacles_are_drawn_at_their_poses_and_move_with_them(
+    viewer: redik.Viewer, panda: redik.Robot, tmp_path
+) -> None:
+    tilted = pin.SE3(pin.utils.rotate("x", 0.7), np.array([0.3, -0.3, 0.4]))
+    (tmp_path / "tetra.obj").write_text(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+    )
+    bodies = [
+        redik.Obstacle.sphere([0.4, 0.2, 0.5], 0.08),
+        redik.Obstacle.sphere([0.0, 0.2, 0.5], 0.03),
+        redik.Obstacle.box(tilted, [0.3, 0.4, 0.05]),
+        redik.Obstacle.capsule(tilted, 0.05, 0.4),
+        redik.Obstacle.mesh(tmp_path / "tetra.obj", tilted, scale=0.1),
+        redik.Obstacle.mesh(tmp_path / "tetra.obj", tilted, scale=0.1, convex=True, name="hull"),
+    ]
+    viewer.obstacles(bodies)
+    nodes = scene(viewer)
+    for label, body in zip(
+        ["sphere[0]", "sphere[1]", "box", "capsule", "tetra", "hull"], bodies, strict=True
+    ):
+        np.testing.assert_allclose(
+            matrix(nodes[f"/meshcat/obstacles/{label}"]["set_transform"]), body.pose.homogeneous
+        )
+    assert _geometry(nodes["/meshcat/obstacles/sphere[0]/sphere"])["radius"] == 0.08
+    box = _geometry(nodes["/meshcat/obstacles/box/box"])
+    assert [box["width"], box["height"], box["depth"]] == pytest.approx([0.3, 0.4, 0.05])
+    body = nodes["/meshcat/obstacles/capsule/body"]
+    assert _geometry(body)["height"] == pytest.approx(0.4) and _geometry(body)["radiusTop"] == 0.05
+    # meshcat's cylinder stands on y: turned onto the capsule's z, its ends at +-0.2
+    np.testing.assert_allclose(matrix(body["set_transform"]) @ [0, 0.2, 0, 1], [0, 0, 0.2, 1], atol=1e-12)
+    np.testing.assert_allclose(
+        matrix(nodes["/meshcat/obstacles/capsule/end_1"]["set_transform"])[:3, 3], [0, 0, 0.2]
+    )
+    assert "/meshcat/obstacles/tetra/mesh" in nodes and "/meshcat/obstacles/hull/hull" in nodes
+    bodies[0].pose = [0.1, 0.1, 0.1]
+    viewer.show(Q1)  # a moved obstacle is redrawn where it is now
+    np.testing.assert_allclose(
+        matrix(scene(viewer)["/meshcat/obstacles/sphere[0]"]["set_transform"])[:3, 3], [0.1] * 3
+    )
+    viewer.obstacles(bodies[2])
+    assert not any(path.startswith("/meshcat/obstacles/sphere") for path in scene(viewer))
+    limit = redik.Collisions(panda, bodies[:1], self_collisions=False)
+    with redik.Viewer(panda) as view:
+        view.obstacles(limit)
+        assert "/meshcat/obstacles/sphere/sphere" in scene(view)
+
+
+def test_bad_obstacles_are_refused_and_leave_the_view_unchanged(viewer: redik.Viewer) -> None:
+    import coal
+
+    viewer.obstacles(redik.Obstacle.sphere([0.0, 0.0, 0.0], 0.1))
+    plane = redik.Obstacle(coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0), pin.SE3.Identity(), name="floor")
+    _rejects(
+        viewer, redik.InvalidInput, lambda: viewer.obstacles([plane]), "cannot draw 'floor'", "Halfspace"
+    )
+    _rejects(viewer, redik.InvalidInput, lambda: viewer.obstacles("ball"), "redik.Obstacle")
+    _rejects(viewer, redik.InvalidInput, lambda: viewer.obstacles([plane.geometry]), "obstacles[0]")
+
+
+def _segment_ends(node: dict[str, Any]) -> np.ndarray:
+    """Where a clearance rod (a unit cylinder along y, scaled) puts its two ends."""
+    transform = matrix(node["set_transform"])
+    return np.array([transform @ [0.0, -0.5, 0.0, 1.0], transform @ [0.0, 0.5, 0.0, 1.0]])[:, :3]
+
+
+def test_clearance_segments_join_the_witness_points_in_the_colour_of_their_distance(
+    panda_capsules: redik.Robot,
+) -> None:
+    from redik.viewer.clearance import BANDS, band
+
+    robot = panda_capsules
+    elbow = robot.frame_placement(PANDA_Q, "panda_link4").translation
+    ball = redik.Obstacle.sphere(elbow + np.array([0.0, 0.0, 0.16]), 0.05)
+    limit = redik.Collisions(robot, ball, influence=0.15)
+    near = limit.pairs.distances(robot.kinematics(PANDA_Q), limit.influence)
+    assert near.pair.size >= 2
+    with redik.Viewer(robot) as view:
+        view.clearance(limit, PANDA_Q)
+        nodes = scene(view)
+        for row, index in enumerate(near.pair):
+            path = f"/meshcat/clearance/{index}"
+            assert nodes[path]["properties"]["visible"] is True
+            ends = _segment_ends(nodes[f"{path}/rod"])
+            np.testing.assert_allclose(ends, [near.point1[row], near.point2[row]], atol=1e-9)
+            np.testing.assert_allclose(matrix(nodes[f"{path}/end"]["set_transform"])[:3, 3], near.point2[row])
+            shown = [k for k in range(BANDS) if nodes[f"{path}/rod/band_{k}"]["properties"]["visible"]]
+            assert shown == [band(near.distance[row], limit.margin, limit.influence)]
+        assert band(limit.margin, limit.margin, limit.influence) == 0
+        assert band(limit.influence, limit.margin, limit.influence) == BANDS - 1
+        # Moved away, the pairs leave the influence distance and their segments hide.
+        limit.pairs.obstacles[0].pose = [3.0, 0.0, 0.0]
+        view.show(PANDA_Q)
+        nodes = scene(view)
+        assert all(
+            nodes[f"/meshcat/clearance/{index}"]["properties"]["visible"] is False for index in near.pair
+        )
+
+
+def test_clearance_segments_follow_the_animation(panda_capsules: redik.Robot) -> None:
+    robot = panda_capsules
+    elbow = robot.frame_placement(PANDA_Q, "panda_link4").translation
+    ball = redik.Obstacle.sphere(elbow + np.array([0.0, 0.0, 0.16]), 0.05)
+    limit = redik.Collisions(robot, ball, influence=0.15)
+    later = PANDA_Q + np.array([0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0])
+    measured = [limit.pairs.distances(robot.kinematics(q), limit.influence) for q in (PANDA_Q, later)]
+    with redik.Viewer(robot) as view:
+        view.show(PANDA_Q)
+        view.play([PANDA_Q, later], fps=1.0)
+        view.clearance(limit)  # after play: the segments join the animation
+        command = next(c for c in commands(view.static_html()) if c["type"] == "set_animation")
+    clips = {entry["path"]: entry["clip"] for entry in command["animations"]}
+    for frame, near in enumerate(measured):
+        for row, index in enumerate(near.pair):
+            tracks = {t["name"]: t["keys"] for t in clips[f"/meshcat/clearance/{index}/end"]["tracks"]}
+            key = next(k for k in tracks[".position"] if k["time"] == frame)
+            np.testing.assert_allclose(key["value"], near.point2[row], atol=1e-6)
+            rod = {t["name"]: t["keys"] for t in clips[f"/meshcat/clearance/{index}/rod"]["tracks"]}
+            length = float(np.linalg.norm(near.point2[row] - near.point1[row]))
+            assert next(k for k in rod[".scale"] if k["time"] == frame)["value"][1] == pytest.approx(length)
+    every = set(measured[0].pair) | set(measured[1].pair)
+    for index in every:
+        visible = {k["time"]: k["value"] for k in clips[f"/meshcat/clearance/{index}"]["tracks"][0]["keys"]}
+        assert visible == {frame: index in near.pair for frame, near in enumerate(measured)}
+
+
+def test_clearance_refuses_what_it_cannot_draw(viewer: redik.Viewer, panda_capsules: redik.Robot) -> None:
+    limit = redik.Collisions(panda_capsules, redik.Obstacle.sphere([3.0, 0.0, 0.0], 0.1))
+    _rejects(viewer, redik.InvalidInput, lambda: viewer.clearance(limit, Q1), "another Robot")
+    _rejects(viewer, redik.InvalidInput, lambda: viewer.clearance("pairs"), "Collisions, ClearanceTask")
+    with redik.Viewer(panda_capsules) as view:
+        _rejects(view, redik.InvalidInput, lambda: view.clearance(limit), "show(q)")
+        _rejects(view, redik.InvalidInput, lambda: view.clearance(limit.pairs, PANDA_Q), "influence=")
+        _rejects(view, redik.InvalidInput, lambda: view.clearance(limit, PANDA_Q, margin=0.2), "greater than")
+        task = redik.ClearanceTask(panda_capsules, limit.pairs.obstacles, influence=0.2)
+        view.clearance(task, PANDA_Q)
+        view.clearance(limit.pairs, PANDA_Q, influence=0.3)
+
+
+def test_fit_frames_the_points_centred_and_as_large_as_the_margin_allows() -> None:
+    """Projected by an independent pinhole model, the points fill the page to the margin along one axis."""
+    import pixels
+
+    from redik.viewer.camera import fitted
+
+    rng = np.random.default_rng(4)
+    width, height, margin = 1600, 1000, 1.25
+    for _ in range(30):
+        cloud = rng.normal(size=(40, 3)) * rng.uniform(0.05, 2.0, size=3) + rng.uniform(-2.0, 2.0, size=3)
+        direction = rng.normal(size=3)
+        direction[2] = np.clip(direction[2], -0.9, 0.9) * np.linalg.norm(direction[:2])
+        target, position = fitted(cloud, direction, width / height, margin, pad=0.0, floor=0.0)
+        np.testing.assert_allclose(np.cross(position - target, direction), 0.0, atol=1e-9)
+        pixel = pixels.Camera(target, position, width, height).project(cloud)
+        low, high = pixel.min(axis=0), pixel.max(axis=0)
+        np.testing.assert_allclose(0.5 * (low + high), [width / 2, height / 2], atol=1e-6)
+        filled = (high - low) / [width, height]
+        assert filled.max() == pytest.approx(1.0 / margin, rel=1e-9) and filled.min() <= 1.0 / margin + 1e-9

@@ -26,7 +26,9 @@ import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 
+import coal
 import numpy as np
+import pinocchio as pin
 import pixels
 import pytest
 from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET, PLANAR_4R, ROOT
@@ -37,6 +39,7 @@ from redik.viewer import browser as chromium
 from redik.viewer import scenes, shapes
 from redik.viewer.camera import frame_positions
 from redik.viewer.canvas import BACKGROUND, SKELETON_RADIUS
+from redik.viewer.clearance import BANDS, POINT_RADIUS, SEGMENT_RADIUS, band
 from redik.viewer.markers import ARROW_LENGTH, ARROW_RADIUS, TARGET_RADIUS
 
 WIDTH, HEIGHT = 800, 600
@@ -404,3 +407,157 @@ def test_talos_is_drawn_where_pinocchio_places_it(
     tab.close()
     assert len(parts) == talos.visual_model.ngeoms > 30
     assert_drawn(pixels.changed(shown, empty), parts)
+
+
+# -- obstacles and clearance -------------------------------------------------------------------
+
+PANDA_Q = np.array([0.2, -0.4, 0.1, -2.0, 0.1, 1.8, 0.6])
+
+
+def obstacle_points(obstacle: redik.Obstacle) -> np.ndarray:
+    """World points whose convex hull is the obstacle (a sphere, a box, a capsule or a tetrahedron)."""
+    shape = obstacle.geometry
+    if isinstance(shape, coal.Capsule):
+        ball = pixels.sphere_points(shape.radius)
+        local = np.vstack([ball + np.array([0.0, 0.0, z]) for z in (-shape.halfLength, shape.halfLength)])
+    elif isinstance(shape, coal.BVHModelBase):
+        local = np.asarray(shape.vertices())
+    else:
+        local = pixels.shape_points(shape)
+    pose = obstacle.pose
+    return local @ pose.rotation.T + pose.translation
+
+
+def test_obstacles_are_drawn_where_they_are_and_where_they_move(
+    browser: chromium.Chromium, panda_capsules: redik.Robot, tmp_path: Path
+) -> None:
+    (tmp_path / "tetra.obj").write_text(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+    )
+    tilted = pin.SE3(pin.utils.rotate("x", 0.9) @ pin.utils.rotate("z", 0.4), np.array([0.0, 0.45, 0.3]))
+    bodies = [
+        redik.Obstacle.sphere([0.45, 0.3, 0.5], 0.08),
+        redik.Obstacle.box(pin.SE3(pin.utils.rotate("z", 0.5), np.array([0.4, -0.3, 0.1])), [0.3, 0.2, 0.1]),
+        redik.Obstacle.capsule(tilted, 0.05, 0.3),
+        redik.Obstacle.mesh(
+            tmp_path / "tetra.obj", pin.SE3(np.eye(3), np.array([-0.3, -0.2, 0.5])), scale=0.2
+        ),
+    ]
+    with redik.Viewer(panda_capsules) as view:  # the robot stays hidden
+        view.fit(np.vstack([obstacle_points(body) for body in bodies]), margin=1.2)
+        empty = static(browser, view, tmp_path)
+        view.obstacles(bodies)
+        drawn = static(browser, view, tmp_path)
+        bodies[0].pose = [0.1, 0.3, 0.6]
+        view.show(PANDA_Q)  # placing the robot redraws the obstacles where they are now
+        view.hide()
+        moved = static(browser, view, tmp_path)
+        predicted = camera(view)
+    parts = {body.name: pixels.convex_silhouette(obstacle_points(body), predicted) for body in bodies}
+    assert_drawn(pixels.changed(moved, empty), parts)
+    parts["sphere"] = pixels.convex_silhouette(
+        obstacle_points(bodies[0]) - [0.1, 0.3, 0.6] + [0.45, 0.3, 0.5], predicted
+    )
+    assert_drawn(pixels.changed(drawn, empty), parts)
+
+
+def _segment_parts(near: object, size: float, view: pixels.Camera) -> dict[str, np.ndarray]:
+    """The predicted silhouettes of each pair's rod and end balls."""
+    angle = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False)
+    parts = {}
+    for row, index in enumerate(near.pair):  # type: ignore[attr-defined]
+        start, end = near.point1[row], near.point2[row]  # type: ignore[attr-defined]
+        axis = (end - start) / np.linalg.norm(end - start)
+        side = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 1.0, 0.0])
+        side /= np.linalg.norm(side)
+        rim = (
+            SEGMENT_RADIUS
+            * size
+            * (np.outer(np.cos(angle), side) + np.outer(np.sin(angle), np.cross(axis, side)))
+        )
+        parts[f"rod {index}"] = pixels.convex_silhouette(np.vstack([start + rim, end + rim]), view)
+        for name, point in (("start", start), ("end", end)):
+            parts[f"{name} {index}"] = pixels.convex_silhouette(
+                point + pixels.sphere_points(POINT_RADIUS * size), view
+            )
+    return parts
+
+
+def _beside(robot: redik.Robot, capsule: str, q: np.ndarray, distance: float, radius: float) -> np.ndarray:
+    """The centre of a ball of ``radius`` ``distance`` away from a capsule of the robot, off its middle."""
+    geometry = robot.collision_model
+    item = next(item for item in geometry.geometryObjects if item.name == capsule)
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, q)
+    placement = data.oMi[item.parentJoint] * item.placement
+    return placement.translation + (item.geometry.radius + radius + distance) * placement.rotation[:, 0]
+
+
+def test_clearance_segments_join_the_witness_points_coloured_by_distance(
+    browser: chromium.Chromium, panda_capsules: redik.Robot, tmp_path: Path
+) -> None:
+    robot = panda_capsules
+    close = redik.Obstacle.sphere(_beside(robot, "panda_link3_capsule_0", PANDA_Q, 0.025, 0.04), 0.04)
+    far = redik.Obstacle.sphere(_beside(robot, "panda_link6_capsule_0", PANDA_Q, 0.13, 0.04), 0.04)
+    limit = redik.Collisions(robot, [close, far], margin=0.02, influence=0.15, self_collisions=False)
+    near = limit.pairs.distances(robot.kinematics(PANDA_Q), limit.influence)
+    bands = [band(d, limit.margin, limit.influence) for d in near.distance]
+    assert min(bands) <= 1 and max(bands) >= BANDS - 3
+    with redik.Viewer(robot) as view:
+        view.obstacles(limit)
+        view.clearance(limit, PANDA_Q)
+        view.fit(np.vstack([near.point1, near.point2]), margin=1.6)
+        page = view.save(tmp_path / "clearance.html")
+        parts = _segment_parts(near, view.size, camera(view))
+    tab = open_view(browser, page.as_uri())
+    shown = pixels.image(tab.screenshot())
+    tab.evaluate(visible("/meshcat/clearance", False))
+    without = pixels.image(tab.screenshot())
+    tab.close()
+    # The segments are overlays: nothing hides them.
+    assert_drawn(pixels.changed(shown, without), parts)
+    checked = 0
+    for row, (index, shade) in enumerate(zip(near.pair, bands, strict=True)):
+        others = np.any([mask for name, mask in parts.items() if name != f"rod {index}"], axis=0)
+        core = pixels.shrink(parts[f"rod {index}"]) & ~pixels.grow(others)
+        if core.sum() < 20:
+            continue
+        red, green, _ = shown[core].mean(axis=0)
+        if shade <= 2:
+            assert red > 1.4 * green, (
+                f"pair {limit.pairs.names[index]} at {near.distance[row]:.3f} m is not red"
+            )
+        elif shade >= BANDS - 3:
+            assert green > 1.4 * red, (
+                f"pair {limit.pairs.names[index]} at {near.distance[row]:.3f} m is not green"
+            )
+        checked += shade <= 2 or shade >= BANDS - 3
+    assert checked >= 2
+
+
+def test_clearance_segments_follow_the_animation(
+    browser: chromium.Chromium, panda_capsules: redik.Robot, tmp_path: Path
+) -> None:
+    robot = panda_capsules
+    later = PANDA_Q + np.array([0.0, 0.3, 0.0, 0.3, 0.0, -0.2, 0.0])
+    ball = redik.Obstacle.sphere(_beside(robot, "panda_link3_capsule_0", PANDA_Q, 0.03, 0.05), 0.05)
+    limit = redik.Collisions(robot, ball, margin=0.02, influence=0.15)
+    measured = [limit.pairs.distances(robot.kinematics(q), limit.influence) for q in (PANDA_Q, later)]
+    assert all(near.pair.size for near in measured)
+    with redik.Viewer(robot) as view:
+        view.clearance(limit, PANDA_Q)
+        view.play([PANDA_Q, later], fps=1.0)
+        view.fit(np.vstack([np.vstack([near.point1, near.point2]) for near in measured]), margin=1.6)
+        page = view.save(tmp_path / "animated.html")
+        predicted = [_segment_parts(near, view.size, camera(view)) for near in measured]
+    tab = open_view(browser, page.as_uri())
+    tab.evaluate(visible("/meshcat/robot", False))
+    shots = {}
+    for frame, time in enumerate((0.0, 1.0)):
+        tab.evaluate(f"viewer.animator.pause(); viewer.animator.seek({time})")
+        shots[frame] = pixels.image(tab.screenshot())
+    tab.evaluate(visible("/meshcat/clearance", False))
+    empty = pixels.image(tab.screenshot())
+    tab.close()
+    for frame, parts in enumerate(predicted):
+        assert_drawn(pixels.changed(shots[frame], empty), parts)

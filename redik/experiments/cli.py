@@ -1,4 +1,4 @@
-"""``redik paper``: Section 6 and the workspace study; ``redik view --paper`` and ``--whole-body``."""
+"""``redik paper``: Section 6 and the workspace study; the named views of ``redik view``."""
 
 from __future__ import annotations
 
@@ -100,3 +100,26 @@ with the waypoints and the start and farthest lean as ghosts.
 """,
     draw=_whole_body_view,
 )
+
+
+def _obstacles_view(viewer: Viewer) -> Scene:
+    from .obstacles import obstacles_view
+
+    return obstacles_view(viewer)
+
+
+OBSTACLES_VIEW = NamedView(
+    flag="obstacles",
+    help="the capsule Panda's hand on a line past a sphere on its elbow's path (notebook 03)",
+    description="""\
+With --obstacles (redik view panda_collision --tip panda_hand_tcp): the
+hand follows a 30 cm line past a 5 cm sphere set on the elbow's path, by best
+projection with Collisions (2 cm margin, 10 cm influence) while the rest of
+the redundancy lowers the torques of a 20 N load. The view replays the run
+with the sphere and, between coal's closest points, the segments of the pairs
+within the influence distance, red at the margin and green at the influence
+distance; a ghost shows the arm in the sphere without avoidance.
+""",
+    draw=_obstacles_view,
+)
+"""``redik view panda_collision --tip panda_hand_tcp --obstacles``: notebook 03's scene."""

@@ -41,11 +41,22 @@ def look(scene: meshcat.Visualizer, target: ArrayLike, position: ArrayLike) -> t
 def fitted(
     points: ArrayLike, direction: ArrayLike, aspect: float, margin: float, pad: float, floor: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Camera target and position (3,) looking along ``direction`` at ``points`` (N, 3), filling the view.
+    r"""Camera target and position (3,) looking along ``direction`` at ``points`` (N, 3), filling the view.
 
     Each point is padded by ``pad`` (m) along every axis; ``aspect`` is the
     width/height of the page, ``margin`` the room left around the points
     (1 = none), ``floor`` (m) the smallest radius a view frames.
+
+    With the camera's axes fixed (forward f, right r, up u) and the camera at
+    :math:`c = X r + Y u + Z f`, a point p is within the view's horizontal
+    half-angle, :math:`|(p - c) \cdot r| \le s_x (p - c) \cdot f`, when
+    :math:`X - s_x Z \ge \max_p p \cdot (r - s_x f)` and
+    :math:`-X - s_x Z \ge \max_p p \cdot (-r - s_x f)`: their sum bounds Z
+    alone, and the same holds with u and :math:`s_y`. The nearest camera
+    that sees every point takes the smaller of the two bounds, in closed
+    form; then X and Y centre the points on the page (their extreme
+    projections opposite), which only moves them further in. The target is
+    on the view's axis, as deep as the points' centre.
     """
     cloud = (_points(points, "points")[:, None, :] + pad * np.vstack([np.eye(3), -np.eye(3)])).reshape(-1, 3)
     heading = _checks.vector(direction, 3, "direction")
@@ -53,28 +64,44 @@ def fitted(
     margin = _checks.number(margin, "margin", minimum=1.0)
     if not np.linalg.norm(heading) > 0.0:
         raise InvalidInput("direction must not be zero")
-    back = heading / np.linalg.norm(heading)
-    right = np.cross(-back, shapes.Z_AXIS)
+    forward = -heading / np.linalg.norm(heading)
+    right = np.cross(forward, shapes.Z_AXIS)
     if not np.linalg.norm(right) > 1e-6:
         raise InvalidInput(
             "direction must not be vertical: the camera keeps z up (tilt it a little, "
             "such as (0, -0.001, 1) for a top view with y up)"
         )
     right /= np.linalg.norm(right)
-    up = np.cross(right, -back)
-    half = np.tan(np.radians(0.5 * CAMERA_FOV)) * np.array([aspect, 1.0])
-    target = 0.5 * (cloud.min(axis=0) + cloud.max(axis=0))
-    radius = max(float(np.linalg.norm(cloud - target, axis=1).max()), floor)
-    distance = radius / np.sin(np.radians(0.5 * CAMERA_FOV))  # every point starts in front
-    for _ in range(6):
-        # Project (pinhole, as three.js does), centre the picture, then scale it to the view.
-        offset = cloud - (target + distance * back)
-        depth = np.maximum(offset @ -back, 1e-9)
-        screen = np.stack([offset @ right, offset @ up], axis=1) / depth[:, None] / half
-        low, high = screen.min(axis=0), screen.max(axis=0)
-        target = target + distance * (0.5 * (low + high) * half) @ np.stack([right, up])
-        distance *= max(margin * 0.5 * float(np.max(high - low)), 1e-3)
-    return target, target + distance * back
+    up = np.cross(right, forward)
+    center = 0.5 * (cloud.min(axis=0) + cloud.max(axis=0))
+    cloud = np.vstack([cloud, center + floor * np.vstack([np.eye(3), -np.eye(3)])])
+    slopes = np.tan(np.radians(0.5 * CAMERA_FOV)) * np.array([aspect, 1.0]) / margin
+    axes = (right, up)
+    depth = min(
+        -((cloud @ (axis - slope * forward)).max() + (cloud @ (-axis - slope * forward)).max()) / (2 * slope)
+        for axis, slope in zip(axes, slopes, strict=True)
+    )
+    ahead = cloud @ forward - depth  # > 0: every point is in front
+    position = depth * forward + sum(_centred(cloud @ axis, ahead) * axis for axis in axes)
+    return position + float((center - position) @ forward) * forward, position
+
+
+def _centred(across: np.ndarray, ahead: np.ndarray) -> float:
+    """The camera's offset X along one axis that centres the points: max (a - X) / d = -min (a - X) / d.
+
+    ``across`` (N,) are the points' coordinates a along the axis and
+    ``ahead`` (N,) their depths d in front of the camera; the imbalance falls
+    as X grows, so bisection finds where it vanishes.
+    """
+    low, high = float(across.min()), float(across.max())
+    for _ in range(80):
+        middle = 0.5 * (low + high)
+        projections = (across - middle) / ahead
+        if projections.max() + projections.min() > 0.0:
+            low = middle
+        else:
+            high = middle
+    return 0.5 * (low + high)
 
 
 def frame_positions(robot: Robot, q: ArrayLike) -> np.ndarray:

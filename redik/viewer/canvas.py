@@ -3,9 +3,11 @@
 A :class:`Canvas` owns the connection to the meshcat server, the robot's
 visual model, the configuration last shown and the markers that follow the
 robot. The drawing helpers (:mod:`.markers`, :mod:`.ghosts`,
-:mod:`.ellipsoids`) build :class:`~.shapes.Part` lists and hand them to
-:meth:`Canvas.draw`; a marker that moves with the robot also registers a
-:data:`Follower`, which :meth:`Canvas.place` and the animations evaluate at
+:mod:`.ellipsoids`, :mod:`.obstacles`, :mod:`.clearance`) build
+:class:`~.shapes.Part` lists and hand them to :meth:`Canvas.draw`; a marker
+that moves with the robot also registers a :data:`Follower` (its pose from
+the robot's frames), or a :class:`Tracker` (what its nodes show at each
+configuration), which :meth:`Canvas.place` and the animations evaluate at
 every configuration.
 """
 
@@ -15,6 +17,8 @@ import contextlib
 import io
 import warnings
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import Protocol
 
 import meshcat
 import numpy as np
@@ -29,6 +33,26 @@ from . import shapes
 
 Follower = Callable[[pin.Data], np.ndarray]
 """The (4, 4) world pose of a marker, from the robot's data with its frame placements updated."""
+
+
+@dataclass(frozen=True)
+class NodeState:
+    """What one node of the scene shows at one configuration; ``None`` leaves a field as it is."""
+
+    pose: np.ndarray | None = None
+    """(4, 4) rigid placement in its parent's frame."""
+    scale: np.ndarray | None = None
+    """(3,) scale along the node's own axes, applied before the pose."""
+    visible: bool | None = None
+
+
+class Tracker(Protocol):
+    """A marker whose nodes change with the configuration (:mod:`.clearance`)."""
+
+    def states(self, configurations: np.ndarray) -> list[dict[str, NodeState]]:
+        """Each configuration's (T, nq) node states, by meshcat path; draws any node they need first."""
+        ...
+
 
 CONNECT_TIMEOUT = 5.0
 """Seconds a meshcat server given by ``zmq_url`` has to answer before the viewer gives up."""
@@ -61,6 +85,7 @@ class Canvas:
         self.meshcat = connect(zmq_url)
         self.q: np.ndarray | None = None
         self._followers: dict[str, Follower] = {}
+        self._trackers: dict[str, Tracker] = {}
         self._visible = True
         self._animated = False
         visual = robot.visual_model
@@ -104,11 +129,18 @@ class Canvas:
         self._followers[path] = pose
         self.meshcat[path].set_transform(pose(self.view.data))
 
+    def track(self, path: str, tracker: Tracker) -> None:
+        """Let the nodes under ``path`` change with the configuration, as ``tracker`` says, from now on."""
+        self._trackers[path] = tracker
+        if self.q is not None:
+            self.show_states(tracker.states(self.q[None])[0])
+
     def erase(self, path: str) -> None:
-        """Remove what is at ``path`` and below it, followers included."""
+        """Remove what is at ``path`` and below it, followers and trackers included."""
         self.meshcat[path].delete()
-        for followed in [p for p in self._followers if p == path or p.startswith(path + "/")]:
-            del self._followers[followed]
+        for registry in (self._followers, self._trackers):
+            for followed in [p for p in registry if p == path or p.startswith(path + "/")]:
+                del registry[followed]
 
     def place(self, q: np.ndarray) -> None:
         """Put the robot, and every marker that follows it, at configuration q (nq,)."""
@@ -117,6 +149,25 @@ class Canvas:
         self.q = q
         for path, pose in self._followers.items():
             self.meshcat[path].set_transform(pose(self.view.data))
+        self.show_states(self.states(q[None])[0])
+
+    def states(self, configurations: np.ndarray) -> list[dict[str, NodeState]]:
+        """Every tracker's node states at each configuration (T, nq), by meshcat path."""
+        merged: list[dict[str, NodeState]] = [{} for _ in configurations]
+        for tracker in self._trackers.values():
+            for frame, states in zip(merged, tracker.states(configurations), strict=True):
+                frame.update(states)
+        return merged
+
+    def show_states(self, states: dict[str, NodeState]) -> None:
+        """Set each node of ``states`` as it says, in the live scene."""
+        for path, state in states.items():
+            node = self.meshcat[path]
+            if state.pose is not None:
+                scale = np.ones(3) if state.scale is None else state.scale
+                node.set_transform(state.pose @ np.diag([*scale, 1.0]))
+            if state.visible is not None:
+                node.set_property("visible", state.visible)
 
     @property
     def robot_shown(self) -> bool:

@@ -143,7 +143,9 @@ def run(arguments: argparse.Namespace) -> int:
         if html is not None:
             print(f"wrote {viewer.save(html, scene.title, scene.caption)}")
         if screenshot is not None:
-            print(f"wrote {viewer.screenshot(screenshot, width, height, caption=scene.caption)}")
+            print(
+                f"wrote {viewer.screenshot(screenshot, width, height, caption=scene.caption, at=scene.still)}"
+            )
         if serve:
             print(f"live view: {viewer.url}  (Ctrl-C to stop)", flush=True)
             try:

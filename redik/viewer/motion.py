@@ -38,12 +38,22 @@ def configurations(robot: Robot, motion: Motion, name: str) -> np.ndarray:
 def animation(canvas: Canvas, configurations: np.ndarray, fps: float) -> Animation:
     """One keyframe per configuration (T, nq) for the robot and every marker that follows it.
 
+    Trackers' nodes get their pose, scale and visibility at every keyframe.
     The canvas is left placed at the last configuration.
     """
     clip = Animation(default_framerate=fps)
-    for frame, q in enumerate(configurations):
+    tracked = canvas.states(configurations)
+    for frame, (q, states) in enumerate(zip(configurations, tracked, strict=True)):
         with clip.at_frame(canvas.meshcat, frame) as keyframe:
             for path, pose in canvas.poses(q).items():
                 keyframe[path].set_transform(pose)
+            for path, state in states.items():
+                node = keyframe[path]
+                if state.pose is not None:
+                    node.set_transform(state.pose)
+                if state.scale is not None:
+                    node.set_property("scale", "vector3", [float(v) for v in state.scale])
+                if state.visible is not None:
+                    node.set_property("visible", "boolean", bool(state.visible))
     canvas.place(configurations[-1])
     return clip

@@ -32,13 +32,20 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 })(%s);
 """
 
-STILL = (
-    "viewer.animator.pause(); viewer.animator.seek(viewer.animator.duration);"
-    ' viewer.set_property(["Grid"], "visible", false);'
-    ' viewer.set_property(["Axes"], "visible", false);'
-    ' for (const panel of document.querySelectorAll(".dg.main")) panel.style.display = "none";'
-)
-"""JavaScript that turns a page into a still: the animation's last frame; no control panel, grid or axes."""
+
+def still(at: float | None = None) -> str:
+    """JavaScript that turns a page into a still: the animation at ``at`` seconds (default its end).
+
+    The control panel, the grid and the axes are hidden.
+    """
+    time = "viewer.animator.duration" if at is None else f"Math.min({float(at)!r}, viewer.animator.duration)"
+    return (
+        f"viewer.animator.pause(); viewer.animator.seek({time});"
+        ' viewer.set_property(["Grid"], "visible", false);'
+        ' viewer.set_property(["Axes"], "visible", false);'
+        ' for (const panel of document.querySelectorAll(".dg.main")) panel.style.display = "none";'
+    )
+
 
 _STYLE = """
 body { margin: 0; font-family: sans-serif; }

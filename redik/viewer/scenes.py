@@ -52,6 +52,8 @@ class Scene:
     caption: str
     shown: list[Shown] = field(default_factory=list)
     motion: Result | None = None
+    still: float | None = None
+    """The time (s) of the animation that a screenshot shows; ``None``: its end."""
 
     def table(self) -> str:
         """One line per configuration: label, q, |tau| and source."""

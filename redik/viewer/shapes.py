@@ -25,8 +25,12 @@ def hex_color(rgb: np.ndarray) -> int:
 
 
 def material(rgb: np.ndarray, opacity: float = 1.0, *, overlay: bool = False) -> mg.GenericMaterial:
-    """A Phong material; an ``overlay`` one ignores depth, so nothing in front can hide it."""
-    extra = {"depthTest": False, "depthWrite": False} if overlay else {}
+    """A Phong material; an ``overlay`` one ignores depth, so nothing in front can hide it.
+
+    An overlay is drawn with the see-through objects, which three.js draws
+    after the opaque ones, so that its draw order puts it over both.
+    """
+    extra = {"depthTest": False, "depthWrite": False, "transparent": True} if overlay else {}
     return mg.MeshPhongMaterial(color=hex_color(rgb), opacity=float(opacity), **extra)
 
 

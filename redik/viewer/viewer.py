@@ -2,7 +2,8 @@
 
 :class:`Viewer` checks its arguments and keeps the view's state; what it draws
 comes from :mod:`.canvas` (the meshcat scene), :mod:`.camera`, :mod:`.motion`,
-:mod:`.ghosts`, :mod:`.markers`, :mod:`.ellipsoids` and :mod:`.page`.
+:mod:`.ghosts`, :mod:`.markers`, :mod:`.ellipsoids`, :mod:`.obstacles`,
+:mod:`.clearance` and :mod:`.page`.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
@@ -21,7 +23,7 @@ from .. import _checks
 from ..ellipsoid import Ellipsoid
 from ..errors import InvalidInput, ViewerError
 from ..model.robot import Robot
-from . import camera, ellipsoids, ghosts, markers, page
+from . import camera, clearance, ellipsoids, ghosts, markers, obstacles, page
 from .canvas import Canvas
 from .motion import Motion, animation, configurations
 
@@ -75,6 +77,8 @@ class Viewer:
         self._canvas = Canvas(robot, zmq_url)
         self.size = self._canvas.size
         self._closed = False
+        # The motion that play() animates, (configurations, fps, repeat), until show() stops it.
+        self._played: tuple[np.ndarray, float, int] | None = None
         self.fit(camera.frame_positions(robot, robot.neutral()), margin=1.4)
         if open:
             self._canvas.meshcat.open()
@@ -123,6 +127,7 @@ class Viewer:
         """Draw the robot at configuration q (nq,); stops an animation from :meth:`play`."""
         q = self.robot.configuration(q)
         self._canvas.animate(None)
+        self._played = None
         self._canvas.place(q)
         self._canvas.show_robot(True)
 
@@ -157,13 +162,64 @@ class Viewer:
         The animation starts as soon as a page shows it (and on every reload),
         runs ``repeat`` times at ``fps`` frames per second and stops on the
         last configuration, which the view also keeps as its pose. The arrows
-        of :meth:`force` move with their frames.
+        of :meth:`force` move with their frames, and the segments of
+        :meth:`clearance` with the pairs they join.
         """
         sequence = configurations(self.robot, motion, "motion")
         fps = _checks.number(fps, "fps", positive=True)
         repeat = _checks.count(repeat, "repeat", minimum=1)
         self._canvas.animate(animation(self._canvas, sequence, fps), repeat)
+        self._played = (sequence, fps, repeat)
         self._canvas.show_robot(True)
+
+    @_open_only
+    def obstacles(self, bodies: object) -> None:
+        """Draw obstacles where they are: spheres, boxes, capsules, meshes (and any coal primitive).
+
+        ``bodies`` is a :class:`~redik.Obstacle`, a list of them, or a
+        :class:`~redik.Collisions`, :class:`~redik.ClearanceTask` or
+        :class:`~redik.model.collision.CollisionPairs`, whose obstacles are
+        drawn. Replaces the obstacles drawn before. An obstacle whose pose is
+        set later moves there at the next :meth:`show` or :meth:`play`.
+        """
+        obstacles.draw(self._canvas, obstacles.obstacle_list(bodies))
+
+    @_open_only
+    def clearance(
+        self, pairs: object, q: ArrayLike | None = None, *, margin: float | None = None,
+        influence: float | None = None,
+    ) -> None:  # fmt: skip
+        """Draw the closest-point segments of the pairs within the influence distance, coloured by distance.
+
+        Each segment joins the witness points of a pair (coal's closest
+        points, its deepest ones where the bodies overlap); it is red at the
+        margin or closer and turns green towards the influence distance. The
+        segments follow the robot in :meth:`show` and :meth:`play`: coal
+        measures the pairs again at every configuration. Replaces the
+        segments drawn before.
+
+        Args:
+            pairs: a :class:`~redik.Collisions` (its margin and influence by
+                default), a :class:`~redik.ClearanceTask` (its influence,
+                margin 0) or :class:`~redik.model.collision.CollisionPairs`
+                (give ``influence``), of this viewer's robot.
+            q: show the robot at this configuration (nq,) too; by default the
+                segments are drawn where the robot is, as last shown or played.
+            margin: the distance drawn red, m.
+            influence: the distance drawn green, m; farther pairs are not drawn.
+        """
+        tracker = clearance.Clearance.of(self._canvas, pairs, margin, influence)
+        shown = None if q is None else self.robot.configuration(q)
+        if shown is None and self._canvas.q is None:
+            raise InvalidInput(
+                "show(q) a configuration first, or pass q: the segments join bodies where they are"
+            )
+        self._canvas.erase("clearance")
+        self._canvas.track("clearance", tracker)
+        if shown is not None:
+            self.show(shown)
+        elif self._played is not None:
+            self.play(*self._played[:2], repeat=self._played[2])  # the new segments join the animation
 
     @_open_only
     def target(self, target: ArrayLike | pin.SE3, radius: float | None = None, name: str = "target") -> None:
@@ -212,10 +268,14 @@ class Viewer:
 
     @_open_only
     def clear(self) -> None:
-        """Remove ghosts, labels, targets, arrows, ellipsoids and the animation; keep the robot."""
-        for group in ("ghosts", "labels", "targets", "forces", "ellipsoids"):
+        """Remove ghosts, labels, targets, arrows, ellipsoids, obstacles, clearance and the animation.
+
+        The robot stays.
+        """
+        for group in ("ghosts", "labels", "targets", "forces", "ellipsoids", "obstacles", "clearance"):
             self._canvas.erase(group)
         self._canvas.animate(None)
+        self._played = None
 
     @_open_only
     def static_html(self, title: str = "redik", caption: str | None = None) -> str:
@@ -237,20 +297,22 @@ class Viewer:
     @_open_only
     def screenshot(
         self, path: str | os.PathLike[str], width: int = 1280, height: int = 800,
-        title: str = "redik", caption: str | None = None,
+        title: str = "redik", caption: str | None = None, at: float | None = None,
     ) -> Path:  # fmt: skip
         """Render :meth:`static_html` to a PNG in headless Chromium, at the end of any animation.
 
-        Needs Chromium (``apt-get install chromium``); raises
-        :class:`~redik.ViewerError` without it. meshcat's control panel, its
-        floor grid and its world axes are left out: SwiftShader, the software
-        WebGL that headless Chromium uses, draws only some of the grid's lines.
+        ``at`` (s) renders the animation at that time instead. Needs Chromium
+        (``apt-get install chromium``); raises :class:`~redik.ViewerError`
+        without it. meshcat's control panel, its floor grid and its world axes
+        are left out: SwiftShader, the software WebGL that headless Chromium
+        uses, draws only some of the grid's lines.
         """
         from . import browser
 
+        at = None if at is None else _checks.number(at, "at", minimum=0.0)
         with tempfile.TemporaryDirectory(prefix="redik-view-") as folder:
             scene = self.save(Path(folder) / "view.html", title, caption)
-            return browser.render(scene.as_uri(), path, width, height, script=page.STILL)
+            return browser.render(scene.as_uri(), path, width, height, script=page.still(at))
 
     def _repr_html_(self) -> str:
         # Jupyter shows the static page, so notebooks need no live server to display it.

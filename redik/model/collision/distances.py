@@ -25,7 +25,6 @@ where two faces turn parallel.
 from __future__ import annotations
 
 import os
-from collections import Counter
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -37,7 +36,7 @@ from ...errors import InvalidInput, NumericalError
 from ..kinematics import Kinematics
 from ..robot import Robot
 from .bounds import SLACK, bounding_shapes
-from .obstacle import Obstacle
+from .obstacle import Obstacle, labels
 from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
 from .views import DISTANCE, geometry_views
 
@@ -130,7 +129,7 @@ class CollisionPairs:
                 f"{robot.name!r} has no collision geometry on a moving link to keep away from the obstacles"
             )
         self._obstacle_ids = []
-        for label, obstacle in zip(_labels(self.obstacles), self.obstacles, strict=True):
+        for label, obstacle in zip(labels(self.obstacles), self.obstacles, strict=True):
             index = model.addGeometryObject(
                 pin.GeometryObject(label, 0, 0, obstacle._pose, obstacle.geometry)
             )
@@ -305,15 +304,6 @@ def _obstacle_list(obstacles: Obstacle | Sequence[Obstacle]) -> list[Obstacle]:
                 f"obstacles[{position}] must be a redik.Obstacle, got {type(obstacle).__name__}"
             )
     return list(obstacles)
-
-
-def _labels(obstacles: list[Obstacle]) -> list[str]:
-    """Each obstacle's name, followed by its index when another obstacle has the same one."""
-    counts = Counter(obstacle.name for obstacle in obstacles)
-    return [
-        obstacle.name if counts[obstacle.name] == 1 else f"{obstacle.name}[{index}]"
-        for index, obstacle in enumerate(obstacles)
-    ]
 
 
 def _supports(model: pin.Model) -> np.ndarray:

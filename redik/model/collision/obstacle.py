@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+from collections import Counter
+from collections.abc import Sequence
 from pathlib import Path
 
 import coal
@@ -126,6 +128,15 @@ class Obstacle:
 
 
 _KINDS = {coal.Sphere: "sphere", coal.Box: "box", coal.Capsule: "capsule"}
+
+
+def labels(obstacles: Sequence[Obstacle]) -> list[str]:
+    """Each obstacle's name, followed by its index when another obstacle has the same one."""
+    counts = Counter(obstacle.name for obstacle in obstacles)
+    return [
+        obstacle.name if counts[obstacle.name] == 1 else f"{obstacle.name}[{index}]"
+        for index, obstacle in enumerate(obstacles)
+    ]
 
 
 def convex_hull(mesh: coal.BVHModelBase) -> coal.ConvexBase:
