@@ -569,7 +569,7 @@ NB_MODULE(_native, m) {
         .def(nb::new_(&make_pair_kernel), "placements"_a, "results"_a, "segments"_a, "radii"_a, "boxes"_a,
              "geometries"_a,
              "joints"_a, "supports"_a, "motion"_a, "slack"_a)
-        .def("cull", &PairKernel::cull, "threshold"_a)
+        .def("cull", &PairKernel::cull, "threshold"_a, "margin"_a = std::numeric_limits<double>::quiet_NaN())
         .def("select", [](PairKernel& k, const In<std::int64_t, 1>& pairs) {
             pair_indices(k, pairs);
             k.select(strided(pairs));

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -62,8 +63,9 @@ class PairKernel {
 
     // lower[p] = the pair's largest gap, between its bounding capsules along the direction of their segments'
     // nearest points and between a box and the other's capsule along the box's face normals, minus slack,
-    // at the placements now; selects the pairs whose bound is below threshold.
-    void cull(double threshold) {
+    // at the placements now; selects the pairs whose bound is below threshold and, with a margin, those
+    // that the last uncertified() motion bound would not certify either, lower - margin <= reach.
+    void cull(double threshold, double margin = std::numeric_limits<double>::quiet_NaN()) {
         for (Index g = 0; g < geometries_; ++g) {
             const double* placement = placements_[g];
             const double* local = segments_.data() + 6 * g;
@@ -84,7 +86,7 @@ class PairKernel {
             if (is_box(other)) gap = std::max(gap, box_of(other, a, radii_[one]));
             if (is_box(one)) gap = std::max(gap, box_of(one, b, radii_[other]));
             lower_[p] = gap - slack_;
-            if (lower_[p] < threshold) add(p);
+            if (lower_[p] < threshold || lower_[p] - margin <= reach_[p]) add(p);
         }
     }
 

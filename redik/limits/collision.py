@@ -203,14 +203,18 @@ class Collisions(Limit):
         return 0.0
 
     def _measure(self, kinematics: Kinematics) -> None:
-        """Every pair's distance at q into ``pairs.kernel``: coal's where the capsules could be within d_i.
+        """Every pair's distance at q into ``pairs.kernel``: coal's where the bounds could be within d_i.
 
         The others keep their bound, which is at least d_i. Checks the start
         (:meth:`check_distances`): a pair closer than the margin is within
         d_i, so coal measured it.
         """
         pairs = self.pairs
-        pairs.select_within(kinematics, self.influence)
+        pairs.place(kinematics)
+        # With the pairs that may be within d_i, those that the last step's motion bound did not
+        # certify: a step is usually like the one before, and admit would measure them in a pass
+        # of their own. Measuring a pair only adds what coal knows; no decision changes.
+        pairs.kernel.cull(self.influence, self.margin)
         pairs.run()
         failed, inside = pairs.kernel.know(self.margin)
         pairs.check(failed)
