@@ -18,6 +18,7 @@ OUTPUT_BUDGET = 2_000_000
 """Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB)."""
 PAGES = {
     "02_panda_null_space.ipynb": ["panda_self_motion.html"],
+    "03_obstacles.ipynb": ["panda_obstacles.html"],
     "05_whole_body.ipynb": ["talos_whole_body.html"],
 }
 """The viewer pages each notebook writes next to itself and links."""

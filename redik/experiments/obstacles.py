@@ -128,14 +128,34 @@ def pass_the_sphere(
     return Run(np.array(configurations), distance, elbow, torque, error, active, saturated)
 
 
-def obstacles_view(viewer: redik.Viewer, steps: int = STEPS) -> Scene:
-    """The best projection's run with Collisions replayed, with the sphere and the clearance segments.
+@dataclass(frozen=True)
+class Passing:
+    """The sphere on the elbow's path, and one method's runs past it with and without avoidance."""
+
+    sphere: redik.Obstacle
+    avoided: Run
+    entered: Run
+
+
+def passing_runs(robot: redik.Robot, method: redik.Method = "best", steps: int = STEPS) -> Passing:
+    """The sphere on the elbow's path and the runs of ``method`` past it, with and without Collisions."""
+    sphere = sphere_on_the_elbow_path(robot, steps)
+    return Passing(
+        sphere,
+        pass_the_sphere(robot, sphere, method, avoid=True, steps=steps),
+        pass_the_sphere(robot, sphere, method, avoid=False, steps=steps),
+    )
+
+
+def obstacles_view(viewer: redik.Viewer, passing: Passing | None = None, steps: int = STEPS) -> Scene:
+    """A run with Collisions replayed, with the sphere and the clearance segments.
 
     The segments join the witness points of the pairs within the influence
     distance at every frame, red at the margin, green at the influence
     distance. The still (:attr:`Scene.still`) is the step at which the arm
     comes closest to the sphere; a ghost shows the run without avoidance at
-    the same step, in the sphere.
+    the same step, in the sphere. ``passing`` holds the sphere and the two
+    runs (default: :func:`passing_runs` of the best projection, ``steps`` long).
 
     Raises:
         InvalidInput: the viewer's robot is not the capsule Panda with the hand's frame as its tip.
@@ -146,9 +166,9 @@ def obstacles_view(viewer: redik.Viewer, steps: int = STEPS) -> Scene:
             "--obstacles needs the capsule Panda (redik view panda_collision --tip panda_hand_tcp "
             f"--obstacles), got {robot!r}"
         )
-    sphere = sphere_on_the_elbow_path(robot, steps)
-    avoided = pass_the_sphere(robot, sphere, "best", avoid=True, steps=steps)
-    entered = pass_the_sphere(robot, sphere, "best", avoid=False, steps=steps)
+    passing = passing or passing_runs(robot, "best", steps)
+    sphere, avoided, entered = passing.sphere, passing.avoided, passing.entered
+    steps = len(avoided.q) - 1
     closest = int(np.argmin(avoided.elbow))
     limit = redik.Collisions(robot, sphere, MARGIN, INFLUENCE, allow_start_in_collision=True)
     viewer.clear()
