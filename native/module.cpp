@@ -5,12 +5,15 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/pair.h>
+#include <nanobind/stl/shared_ptr.h>
 #include <nanobind/stl/tuple.h>
 
 #include <omp.h>
 
 #include <algorithm>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +22,7 @@
 #include "lie.hpp"
 #include "limits.hpp"
 #include "methods.hpp"
+#include "reach.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -225,6 +229,82 @@ class Workspace {
     std::vector<std::uint8_t> saturated_;
     std::vector<Index> bad_rows_;
 };
+
+// redik.solvers.reach: the kinematics of any Pinocchio model, computed by Python callbacks.
+class PythonKinematics final : public FrameKinematics {
+  public:
+    PythonKinematics(nb::callable frame, nb::callable integrate, Index nq, Index nv, Vector neutral)
+        : FrameKinematics(nq, nv, std::move(neutral)), frame_(std::move(frame)), integrate_(std::move(integrate)) {}
+
+    void frame(const double* q, double* placement, double* jacobian) override {
+        const nb::tuple result = nb::cast<nb::tuple>(frame_(copy(q, nq)));
+        require(result.size() == 2, "the frame callback returns (placement (4, 4), jacobian (6, nv))");
+        read(nb::cast<In<double, 2>>(result[0]), 4, 4, placement);
+        read(nb::cast<In<double, 2>>(result[1]), 6, nv, jacobian);
+    }
+
+    void integrate(const double* q, const double* dq, double* out) override {
+        read(nb::cast<In<double, 1>>(integrate_(copy(q, nq), copy(dq, nv))), nq, out);
+    }
+
+    bool threadsafe() const override { return false; }
+
+  private:
+    static NumPy<double> copy(const double* x, Index n) { return numpy(Vector(x, x + n), {size_t(n)}); }
+    static void read(const In<double, 2>& a, Index rows, Index cols, double* out) {
+        require(size(a, 0) == rows && size(a, 1) == cols, "a kinematics callback returned an array of the wrong shape");
+        const View v = view(a);
+        for (Index i = 0; i < rows; ++i)
+            for (Index j = 0; j < cols; ++j) out[i * cols + j] = v(i, j);
+    }
+    static void read(const In<double, 1>& a, Index n, double* out) {
+        require(size(a, 0) == n, "the integrate callback returns q of shape (nq,)");
+        const Strided<const double> v = strided(a);
+        for (Index i = 0; i < n; ++i) out[i] = v[i];
+    }
+
+    nb::callable frame_, integrate_;
+};
+
+Rigid rigid(const View& m) {
+    Rigid out;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) out.r[i][j] = m(i, j);
+        out.p[i] = m(i, 3);
+    }
+    return out;
+}
+
+// A target of Reach: T^{-1} (4, 4) flattened, or a point (3,).
+Target target(const Dense<1>& values) {
+    require(size(values, 0) == 16 || size(values, 0) == 3, "target must be T^-1 (16,) or a point (3,)");
+    return {values.data(), size(values, 0) == 16};
+}
+
+// Releases the GIL for its lifetime, unless the kinematics calls Python.
+class Unlocked {
+  public:
+    explicit Unlocked(const Reach& reach) {
+        if (reach.kinematics().threadsafe()) released_.emplace();
+    }
+
+  private:
+    std::optional<nb::gil_scoped_release> released_;
+};
+
+NumPy<bool> flags(std::vector<std::uint8_t>&& values) {
+    auto* owned = new std::vector<std::uint8_t>(std::move(values));
+    const size_t n = owned->size();
+    owned->reserve(1);
+    nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<std::uint8_t>*>(p); });
+    return NumPy<bool>(reinterpret_cast<bool*>(owned->data()), {n}, owner);
+}
+
+nb::tuple attempt(Attempt&& a, Iterates&& iterates, Index nq) {
+    const size_t rows = iterates.norms.size();
+    return nb::make_tuple(numpy(std::move(a.q)), a.energy, a.steps, a.converged,
+                          numpy(std::move(iterates.q), {rows, size_t(nq)}), numpy(std::move(iterates.norms)));
+}
 
 }  // namespace
 
@@ -508,31 +588,136 @@ NB_MODULE(_native, m) {
                             second, reported, view(point1), view(point2), view(normal), view(out));
     }, "jacobian"_a, "supports"_a, "joints"_a, "pair"_a, "point1"_a, "point2"_a, "normal"_a, "out"_a.noconvert());
 
-    // redik.solvers.ik
-    m.def("trial_step", [](const In<double, 2>& jacobian, const In<double, 1>& residual, double damping,
-                           const In<double, 1>& q, const In<double, 1>& lower, const In<double, 1>& upper,
-                           const In<std::int64_t, 1>& index, const Out<double, 1>& step_lower,
-                           const Out<double, 1>& step_upper, const Out<double, 1>& step) {
-        const Index nv = size(jacobian, 1), nq = size(q, 0);
-        require(size(residual, 0) == size(jacobian, 0), "jacobian (m, nv) and residual (m,)");
-        require(size(lower, 0) == nq && size(upper, 0) == nq, "q, lower and upper of shape (nq,)");
-        require(size(index, 0) == nv && size(step_lower, 0) == nv && size(step_upper, 0) == nv && size(step, 0) == nv,
-                "index, step_lower, step_upper and step of shape (nv,)");
-        for (Index v = 0; v < nv; ++v) require(strided(index)[v] < nq, "index entries must be below nq");
-        const Strided<double> low = strided(step_lower), high = strided(step_upper), out = strided(step);
-        for (Index v = 0; v < nv; ++v) {
-            low[v] = -std::numeric_limits<double>::infinity();
-            high[v] = std::numeric_limits<double>::infinity();
-        }
-        tangent_bounds(strided(q), strided(lower), strided(upper), strided(index), low, high);
-        Vector lower_bounds(static_cast<size_t>(nv)), upper_bounds(static_cast<size_t>(nv)), dq(static_cast<size_t>(nv));
-        for (Index v = 0; v < nv; ++v) {
-            lower_bounds[v] = low[v];
-            upper_bounds[v] = high[v];
-        }
-        damped_step(matrix(jacobian), vector(residual).data(), damping, lower_bounds.data(), upper_bounds.data(),
-                    dq.data());
-        for (Index v = 0; v < nv; ++v) out[v] = dq[v];
-    }, "jacobian"_a, "residual"_a, "damping"_a, "q"_a, "lower"_a, "upper"_a, "index"_a, "step_lower"_a.noconvert(),
-       "step_upper"_a.noconvert(), "step"_a.noconvert());
+    // redik.solvers.reach
+    nb::class_<FrameKinematics>(m, "FrameKinematics")
+        .def_ro("nq", &FrameKinematics::nq)
+        .def_ro("nv", &FrameKinematics::nv)
+        .def_prop_ro("threadsafe", &FrameKinematics::threadsafe);
+    nb::class_<Chain, FrameKinematics>(m, "Chain")
+        .def("__init__", [](Chain* self, const In<std::int64_t, 1>& kinds, const In<double, 2>& axes,
+                            const In<std::int64_t, 1>& q_index, const In<std::int64_t, 1>& v_index,
+                            const In<double, 3>& placements, const In<std::int64_t, 1>& support,
+                            const In<double, 2>& frame, const In<double, 1>& neutral, Index nv) {
+            const Index count = size(kinds, 0), nq = size(neutral, 0);
+            require(size(axes, 0) == count && size(axes, 1) == 3 && size(q_index, 0) == count &&
+                        size(v_index, 0) == count && size(placements, 0) == count && size(placements, 1) == 4 &&
+                        size(placements, 2) == 4 && size(frame, 0) == 4 && size(frame, 1) == 4,
+                    "kinds, q_index, v_index (J,), axes (J, 3), placements (J, 4, 4) and frame (4, 4)");
+            std::vector<ChainJoint> joints(static_cast<size_t>(count));
+            const View3 placed = view(placements);
+            for (Index k = 0; k < count; ++k) {
+                ChainJoint& joint = joints[k];
+                joint.kind = static_cast<int>(strided(kinds)[k]);
+                require(joint.kind == REVOLUTE || joint.kind == PRISMATIC || joint.kind == REVOLUTE_UNBOUNDED,
+                        "joint kinds are 0 (revolute), 1 (prismatic) or 2 (unbounded revolute)");
+                joint.q = strided(q_index)[k];
+                joint.v = strided(v_index)[k];
+                require(0 <= joint.q && joint.q + (joint.kind == REVOLUTE_UNBOUNDED ? 2 : 1) <= nq && 0 <= joint.v &&
+                            joint.v < nv, "joint coordinates within q (nq,) and the tangent space (nv,)");
+                for (int i = 0; i < 3; ++i) joint.axis[i] = view(axes)(k, i);
+                joint.placement = rigid({placements.data() + k * placed.stride0, placed.stride1, placed.stride2});
+            }
+            std::vector<Index> path = indices(support);
+            for (Index k : path) require(0 <= k && k < count, "support entries index the joints");
+            new (self) Chain(std::move(joints), std::move(path), rigid(view(frame)), nq, nv, vector(neutral));
+        }, "kinds"_a, "axes"_a, "q_index"_a, "v_index"_a, "placements"_a, "support"_a, "frame"_a, "neutral"_a, "nv"_a);
+    nb::class_<PythonKinematics, FrameKinematics>(m, "PythonKinematics")
+        .def("__init__", [](PythonKinematics* self, nb::callable frame, nb::callable integrate,
+                            const In<double, 1>& neutral, Index nv) {
+            new (self) PythonKinematics(std::move(frame), std::move(integrate), size(neutral, 0), nv, vector(neutral));
+        }, "frame"_a, "integrate"_a, "neutral"_a, "nv"_a);
+    m.def("frame_kinematics", [](FrameKinematics& kinematics, const In<double, 1>& q) {
+        require(size(q, 0) == kinematics.nq, "q must be (nq,)");
+        Vector placement(16), jacobian(static_cast<size_t>(6 * kinematics.nv));
+        kinematics.frame(vector(q).data(), placement.data(), jacobian.data());
+        return nb::make_tuple(numpy(std::move(placement), {4, 4}),
+                              numpy(std::move(jacobian), {6, size_t(kinematics.nv)}));
+    });
+    m.def("integrate", [](FrameKinematics& kinematics, const In<double, 1>& q, const In<double, 1>& dq) {
+        require(size(q, 0) == kinematics.nq && size(dq, 0) == kinematics.nv, "q (nq,) and dq (nv,)");
+        Vector out(static_cast<size_t>(kinematics.nq));
+        kinematics.integrate(vector(q).data(), vector(dq).data(), out.data());
+        return numpy(std::move(out));
+    });
+    nb::class_<Reach>(m, "Reach")
+        .def("__init__", [](Reach* self, std::shared_ptr<FrameKinematics> kinematics, const In<double, 1>& lower,
+                            const In<double, 1>& upper, const In<std::int64_t, 1>& index, const In<bool, 1>& periodic,
+                            double tol) {
+            const Index nq = kinematics->nq, nv = kinematics->nv;
+            require(size(lower, 0) == nq && size(upper, 0) == nq && size(periodic, 0) == nq && size(index, 0) == nv,
+                    "lower, upper, periodic (nq,) and index (nv,)");
+            std::vector<Index> bounds = indices(index);
+            for (Index i : bounds) require(i < nq, "index entries must be below nq");
+            std::vector<std::uint8_t> wrapped(static_cast<size_t>(nq));
+            for (Index i = 0; i < nq; ++i) wrapped[i] = strided(periodic)[i];
+            new (self) Reach(std::move(kinematics), vector(lower), vector(upper), std::move(bounds), std::move(wrapped),
+                             tol);
+        }, "kinematics"_a, "lower"_a, "upper"_a, "index"_a, "periodic"_a, "tol"_a)
+        .def("descend", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal, Index max_iter) {
+            const Index nq = reach.kinematics().nq;
+            require(size(q, 0) == nq, "q must be (nq,)");
+            const Target t = target(goal);
+            Vector start = vector(q);
+            Iterates iterates;
+            Attempt outcome;
+            {
+                const Unlocked unlocked(reach);
+                outcome = reach.descend(std::move(start), t, max_iter, &iterates);
+            }
+            return attempt(std::move(outcome), std::move(iterates), nq);
+        }, "q"_a, "target"_a, "max_iter"_a)
+        .def("solve", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal, Index max_iter,
+                         Index restarts, std::uint64_t seed) {
+            const Index nq = reach.kinematics().nq;
+            require(size(q, 0) == nq, "q must be (nq,)");
+            const Target t = target(goal);
+            const Vector start = vector(q);
+            Solved solved;
+            {
+                const Unlocked unlocked(reach);
+                solved = reach.solve(start, t, max_iter, restarts, seed, true);
+            }
+            return nb::make_tuple(attempt(std::move(solved.attempt), std::move(solved.iterates), nq), solved.iterations,
+                                  solved.restarts);
+        }, "q"_a, "target"_a, "max_iter"_a, "restarts"_a, "seed"_a)
+        .def("errors", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal) {
+            require(size(q, 0) == reach.kinematics().nq, "q must be (nq,)");
+            const Target t = target(goal);
+            const Vector at = vector(q);
+            const Unlocked unlocked(reach);
+            return reach.errors(at.data(), t);
+        }, "q"_a, "target"_a)
+        .def("solve_batch", [](const Reach& reach, const Dense<2>& starts, const Dense<2>& goals, Index max_iter,
+                               Index restarts, const In<std::uint64_t, 1>& seeds) {
+            const Index count = size(starts, 0), nq = reach.kinematics().nq, dim = size(goals, 1);
+            require(size(starts, 1) == nq, "starts must be (n, nq)");
+            require(size(goals, 0) == count && (dim == 16 || dim == 3) && size(seeds, 0) == count,
+                    "targets (n, 16) or (n, 3) and seeds (n,) for starts (n, nq)");
+            std::vector<std::uint64_t> streams(static_cast<size_t>(count));
+            for (Index b = 0; b < count; ++b) streams[b] = strided(seeds)[b];
+            Vector q(static_cast<size_t>(count * nq)), position(static_cast<size_t>(count)),
+                rotation(static_cast<size_t>(count));
+            std::vector<std::uint8_t> converged(static_cast<size_t>(count));
+            std::vector<Index> iterations(static_cast<size_t>(count)), used(static_cast<size_t>(count));
+            const double *first = starts.data(), *values = goals.data();
+            auto solve_one = [&](Index b) {
+                const Target t{values + b * dim, dim == 16};
+                Solved solved = reach.solve(Vector(first + b * nq, first + (b + 1) * nq), t, max_iter, restarts,
+                                            streams[b], false);
+                std::copy(solved.attempt.q.begin(), solved.attempt.q.end(), q.begin() + b * nq);
+                converged[b] = solved.attempt.converged;
+                iterations[b] = solved.iterations;
+                used[b] = solved.restarts;
+                const auto errors = reach.errors(solved.attempt.q.data(), t);
+                position[b] = errors.first;
+                rotation[b] = errors.second;
+            };
+            const bool threads = reach.kinematics().threadsafe();
+            const Unlocked unlocked(reach);
+#pragma omp parallel for schedule(dynamic) if (threads)
+            for (Index b = 0; b < count; ++b) solve_one(b);
+            return nb::make_tuple(numpy(std::move(q), {size_t(count), size_t(nq)}), flags(std::move(converged)),
+                                  numpy(std::move(iterations)), numpy(std::move(used)), numpy(std::move(position)),
+                                  numpy(std::move(rotation)));
+        }, "starts"_a, "targets"_a, "max_iter"_a, "restarts"_a, "seeds"_a);
 }

@@ -1,5 +1,7 @@
 """Types of the compiled kernels (C++ in native/); each is documented where redik calls it."""
 
+from collections.abc import Callable
+
 import numpy as np
 
 compiler: str
@@ -169,16 +171,58 @@ def collision_gradients(
     out: np.ndarray,
 ) -> None: ...
 
-# redik.solvers.ik
-def trial_step(
-    jacobian: np.ndarray,
-    residual: np.ndarray,
-    damping: float,
-    q: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    index: np.ndarray,
-    step_lower: np.ndarray,
-    step_upper: np.ndarray,
-    step: np.ndarray,
-) -> None: ...
+# redik.solvers.reach
+class FrameKinematics:
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def threadsafe(self) -> bool: ...
+
+class Chain(FrameKinematics):
+    def __init__(
+        self,
+        kinds: np.ndarray,
+        axes: np.ndarray,
+        q_index: np.ndarray,
+        v_index: np.ndarray,
+        placements: np.ndarray,
+        support: np.ndarray,
+        frame: np.ndarray,
+        neutral: np.ndarray,
+        nv: int,
+    ) -> None: ...
+
+class PythonKinematics(FrameKinematics):
+    def __init__(
+        self,
+        frame: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+        integrate: Callable[[np.ndarray, np.ndarray], np.ndarray],
+        neutral: np.ndarray,
+        nv: int,
+    ) -> None: ...
+
+def frame_kinematics(kinematics: FrameKinematics, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+def integrate(kinematics: FrameKinematics, q: np.ndarray, dq: np.ndarray) -> np.ndarray: ...
+
+_Attempt = tuple[np.ndarray, float, int, bool, np.ndarray, np.ndarray]
+
+class Reach:
+    def __init__(
+        self,
+        kinematics: FrameKinematics,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        index: np.ndarray,
+        periodic: np.ndarray,
+        tol: float,
+    ) -> None: ...
+    def descend(self, q: np.ndarray, target: np.ndarray, max_iter: int) -> _Attempt: ...
+    def solve(
+        self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int
+    ) -> tuple[_Attempt, int, int]: ...
+    def errors(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]: ...
+    def solve_batch(
+        self, starts: np.ndarray, targets: np.ndarray, max_iter: int, restarts: int, seeds: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...

@@ -5,7 +5,7 @@
 
 from __future__ import annotations
 
-import math
+import secrets
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,34 +15,29 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks, _native
+from .. import _checks
 from ..errors import ChainError, InvalidInput, RedundancyWarning
 from ..limits.position import clamp, wrap
-from ..model.kinematics import Kinematics
+from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from ..resolve._kernel import COST, RESIDUAL_NORM
 from ..tasks import PoseTask, PositionTask, Task
 from .options import OptionKeywords, Options
+from .reach import Reach, cached_reach
 from .solve import History, Result
 from .stack import Stack
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
 
-# Levenberg-Marquardt: damping^2 = lambda E; lambda adapts to the trial outcomes.
-_LAMBDA_START = 1e-2
-_LAMBDA_DOWN = 2.0
-_LAMBDA_UP = 8.0
-_LAMBDA_MIN = 1e-12
-# Stuck: E has not fallen below _STALL_RATIO times its value _STALL_WINDOW trials ago.
-_STALL_WINDOW = 5
-_STALL_RATIO = 0.5
 # Secondary phase: trust radius on max |dq_i|, and the corrector's iteration budget.
 _RADIUS_START = 0.25
 _RADIUS_MAX = 1.0
 _CORRECTOR_ITER = 10
 # Relative change of every secondary cost below which the walk has converged.
 _COST_RTOL = 1e-10
+# What the secondary walk resolves its steps with when no option is given.
+_DEFAULT_OPTIONS = Options().replace(limits=True)
 
 
 @dataclass(frozen=True)
@@ -67,118 +62,19 @@ class IKResult(Result):
 
 
 @dataclass(frozen=True)
-class _Attempt:
-    q: np.ndarray
-    energy: float
-    steps: int
-    converged: bool
+class Goal:
+    """A validated IK target: the frame, and the target as :class:`~redik.solvers.reach.Reach` reads it."""
 
+    frame_id: int
+    target: pin.SE3 | np.ndarray
+    """The pose, or the point (3,), as given."""
+    values: np.ndarray
+    """``T^{-1}`` flattened (16,) for a pose, the point (3,) for a point."""
 
-class _Reach:
-    """Levenberg-Marquardt on the primary alone, saturated at the joint limits.
-
-    Two buffer sets hold the residual and Jacobian of the current point and
-    of the trial point, so that a rejected trial costs one kinematics pass and
-    nothing else; the step is one compiled call (:func:`redik.resolve.damped.damped_step`).
-
-    The convergence test reads the residual: for a pose, ``r = log6 = (v, w)``
-    gives the rotation angle ``|w|`` exactly and bounds the position error,
-    ``|p - p_target| = |V(w) v| <= |v|`` (the singular values of the SO(3)
-    Jacobian V are 1 and ``sinc(|w|/2)``), so the test is conservative by a
-    factor ``1 - |w|^2/24`` at most. :meth:`errors` gives the exact errors.
-    """
-
-    def __init__(self, task: PoseTask | PositionTask, tol: float) -> None:
-        self.task = task
-        self.robot = task.robot
-        self.tol = tol
-        nv = self.robot.nv
-        linear = 3
-        self._buffers = []
-        for _ in range(2):
-            residual = np.empty(task.dim)
-            self._buffers.append((residual, np.empty((task.dim, nv)), residual[:linear], residual[linear:]))
-        self._step = np.empty(nv)
-        self._step_lower = np.empty(nv)
-        self._step_upper = np.empty(nv)
-        # Full-turn joints are wrapped by whole turns instead of being stopped at a limit.
-        index = self.robot.limit_index.copy()
-        index[(index >= 0) & self.robot.periodic[np.maximum(index, 0)]] = -1
-        self._index = index
-
-    def errors(self, q: np.ndarray) -> tuple[float, float]:
-        """The exact position error (m) and rotation angle error (rad) at q."""
-        kinematics = Kinematics(self.robot, q)
-        if isinstance(self.task, PoseTask):
-            return self.task.errors(kinematics)
-        offset = kinematics.placement(self.task.frame_id).translation - self.task.target
-        return math.sqrt(offset @ offset), 0.0
-
-    def descend(self, q: np.ndarray, max_iter: int, iterates: list[tuple[np.ndarray, float]]) -> _Attempt:
-        """Iterate from q (within the limits) until converged, stuck or ``max_iter`` trials.
-
-        Appends every accepted iterate (q, |r|) to ``iterates``, starting with q.
-        """
-        robot, task = self.robot, self.task
-        tol2 = self.tol * self.tol
-        model, lower, upper, index, periodic = (
-            robot.model,
-            robot.lower,
-            robot.upper,
-            self._index,
-            robot.periodic,
-        )
-        step, step_lower, step_upper = self._step, self._step_lower, self._step_upper
-        current, trial = self._buffers
-        task.write(Kinematics(robot, q), current[0], current[1])
-        energy = 0.5 * current[0].dot(current[0])
-        iterates.append((q, math.sqrt(2.0 * energy)))
-        converged = _within(current, tol2)
-        scale = _LAMBDA_START
-        energies = [energy]
-        steps = 0
-        while not converged and steps < max_iter:
-            _trial_step(current[1], current[0], math.sqrt(scale * energy), q, lower, upper, index,
-                        step_lower, step_upper, step)  # fmt: skip
-            candidate = pin.integrate(model, q, step)
-            wrap(candidate, lower, upper, periodic)
-            task.write(Kinematics(robot, candidate), trial[0], trial[1])
-            trial_energy = 0.5 * trial[0].dot(trial[0])
-            steps += 1
-            if trial_energy < energy:
-                current, trial = trial, current
-                q, energy = candidate, trial_energy
-                converged = _within(current, tol2)
-                iterates.append((q, math.sqrt(2.0 * energy)))
-                scale = max(scale / _LAMBDA_DOWN, _LAMBDA_MIN)
-            else:
-                scale *= _LAMBDA_UP
-            energies.append(energy)
-            if len(energies) > _STALL_WINDOW and energy > _STALL_RATIO * energies[-1 - _STALL_WINDOW]:
-                break
-        return _Attempt(q, energy, steps, converged)
-
-
-def _within(buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], tol2: float) -> bool:
-    """Both parts of the residual (linear, angular) are within tol."""
-    linear, angular = buffers[2], buffers[3]
-    return bool(linear.dot(linear) <= tol2 and angular.dot(angular) <= tol2)
-
-
-def _trial_step(
-    jacobian: np.ndarray,
-    residual: np.ndarray,
-    damping: float,
-    q: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    index: np.ndarray,
-    step_lower: np.ndarray,
-    step_upper: np.ndarray,
-    step: np.ndarray,
-) -> None:
-    """The saturated Levenberg-Marquardt step at q, in one compiled call."""
-    _native.trial_step(jacobian, residual, damping, q, lower, upper, index, step_lower, step_upper, step)
+    @property
+    def pose(self) -> bool:
+        """Whether the target is a full pose (6-D) rather than a point (3-D)."""
+        return self.values.shape[0] == 16
 
 
 def ik(
@@ -199,22 +95,28 @@ def ik(
 
     It runs in two phases.
 
-    **Reach** (the primary alone). Levenberg-Marquardt on the residual r of a
-    :class:`~redik.PoseTask` (``log6`` of the pose error, with its exact
-    Jacobian) or of a :class:`~redik.PositionTask`. Each trial step is the damped
+    **Reach** (the primary alone). Levenberg-Marquardt on the residual r of the
+    pose, ``log6(T^{-1} M(q))`` with its exact Jacobian (as
+    :class:`~redik.PoseTask`), or of the point, ``p(q) - p_target`` (as
+    :class:`~redik.PositionTask`). Each trial step is the damped
     least-squares increment
 
     .. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
 
-    saturated at the joint limits (below), one compiled call
-    (:func:`redik.resolve.damped.damped_step`). A trial is accepted when it lowers E;
-    ``lambda`` then halves, else it grows eightfold and the step is retried from
-    the same point. The damping scales with E, so the iteration turns into
-    Gauss-Newton, with its quadratic convergence, near the solution. An attempt
-    is *stuck* when E has not halved over the last 5 trials (a local minimum,
-    often with a joint pressed against its limit, or a crawl near a
-    singularity); ``ik`` then restarts from a configuration drawn uniformly within
-    the limits, up to ``restarts`` times.
+    saturated at the joint limits (below; :func:`redik.resolve.damped.damped_step`).
+    A trial is accepted when it lowers E; ``lambda`` then halves, else it grows
+    eightfold and the step is retried from the same point. The damping scales
+    with E, so the iteration turns into Gauss-Newton, with its quadratic
+    convergence, near the solution. The target is met when the linear and the
+    angular parts of r are both within ``tol``: ``|w|`` is the rotation angle,
+    and ``|v|`` bounds the position error (``p - p_target = V(w) v``, whose
+    singular values are 1 and ``sinc(|w|/2)``). An attempt is *stuck* when E
+    has not halved over the last 5 trials (a local minimum, often with a joint
+    pressed against its limit, or a crawl near a singularity); ``ik`` then
+    restarts from a configuration drawn uniformly within the limits, up to
+    ``restarts`` times. The whole phase, restarts included, is one compiled
+    call (:mod:`redik.solvers.reach`, which also says where its kinematics
+    come from).
 
     **Joint limits** are saturated in the null space (SNS; Flacco, De Luca and
     Khatib, ICRA 2012): when the increment would take joints out of their range,
@@ -240,6 +142,7 @@ def ik(
 
     Never raises for an unreachable target: the result then has
     ``success=False`` and the best q found (lowest residual of all attempts).
+    :func:`redik.ik_batch` solves many targets at once, with the same results.
 
     Args:
         robot: the robot (from :func:`redik.load`).
@@ -256,7 +159,10 @@ def ik(
         max_iter: trial steps per attempt; also the number of predictor steps
             of the secondary walk.
         restarts: random restarts allowed when an attempt is stuck.
-        rng: seed or generator for the restarts (``None``: fresh entropy).
+        rng: where the restarts' configurations come from: an integer seeds
+            them (the same seed, the same result); a numpy Generator gives one
+            seed, drawn at every call whether restarts are needed or not; ``None``
+            fresh entropy.
         options: how the secondary walk resolves its predictor steps
             (:class:`~redik.Options`: the method, the gains, the weighting...);
             the keyword arguments build one. The position limits always hold.
@@ -271,90 +177,121 @@ def ik(
         RedundancyWarning: a secondary task was given, but the target uses
             every degree of freedom (a 6-D pose on a 6-joint arm); it is skipped.
     """
-    if not isinstance(robot, Robot):
-        raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
-    primary = _primary_task(robot, frame, target)
+    _check_robot(robot)
+    goal = goal_of(robot, frame, target)
     lower_levels = _secondary_tasks(robot, secondary)
-    walk_options = Options.build(options, keywords).replace(limits=True)
-    tol = _checks.number(tol, "tol", positive=True)
-    max_iter = _checks.count(max_iter, "max_iter", minimum=1)
-    restarts = _checks.count(restarts, "restarts")
-    _checks.seed(rng)
-    start = _middle(robot) if q0 is None else robot.configuration(q0, "q0").copy()
-    wrap(start, robot.lower, robot.upper, robot.periodic)
+    # Options are built only when asked for: building them costs a tenth of a solve.
+    walk_options = (
+        Options.build(options, keywords).replace(limits=True)
+        if options is not None or keywords
+        else _DEFAULT_OPTIONS
+    )
+    tol, max_iter, restarts = settings(tol, max_iter, restarts)
+    seed = restart_seed(rng)
+    start = first_seed(robot, q0)
 
-    reach = _Reach(primary, tol)
-    outcome, iterates, iterations, used = _reach_with_restarts(reach, start, max_iter, restarts, rng)
-    qs = [row[0] for row in iterates]
-    norms = [row[1] for row in iterates]
+    reach = cached_reach(robot, goal.frame_id, tol)
+    outcome, iterations, used = reach.solve(start, goal.values, max_iter, restarts, seed)
+    qs, norms = outcome.iterates, outcome.norms
     q, converged = outcome.q, outcome.converged
-    walk_rows: list[tuple[np.ndarray, float, np.ndarray]] = []
-    if outcome.converged and lower_levels:
-        if robot.nv <= primary.dim:
-            warnings.warn(
-                f"the {primary.dim}-D target uses all {robot.nv} degrees of freedom of {robot.name!r}: "
-                "no redundancy is left, so the secondary task is skipped",
-                RedundancyWarning,
-                stacklevel=2,
-            )
-        else:
-            stack = Stack([primary, *lower_levels], walk_options)
-            walk = _serve(reach, stack, outcome, max_iter)
-            iterations += walk.steps
-            q, converged = walk.q, walk.converged
-            walk_rows = walk.rows
-    # One kinematics pass per iterate, shared by every lower level's cost.
-    costs = np.array(
-        [[task.cost_at(kinematics) for task in lower_levels] for kinematics in map(robot.kinematics, qs)]
-    ).reshape(len(qs), -1)
-    if walk_rows:
-        qs += [row[0] for row in walk_rows]
-        norms += [row[1] for row in walk_rows]
-        costs = np.vstack([costs, *[row[2] for row in walk_rows]])
-    errors = reach.errors(q)
+    costs = np.empty((len(qs), 0))
+    if lower_levels:
+        # One kinematics pass per iterate, shared by every lower level's cost.
+        costs = np.array(
+            [[task.cost_at(kinematics) for task in lower_levels] for kinematics in map(robot.kinematics, qs)]
+        ).reshape(len(qs), -1)
+        if outcome.converged:
+            primary = _primary_task(robot, goal)
+            if robot.nv <= primary.dim:
+                warnings.warn(
+                    f"the {primary.dim}-D target uses all {robot.nv} degrees of freedom of {robot.name!r}: "
+                    "no redundancy is left, so the secondary task is skipped",
+                    RedundancyWarning,
+                    stacklevel=2,
+                )
+            else:
+                walk = _serve(reach, goal, Stack([primary, *lower_levels], walk_options), outcome.q, max_iter)
+                iterations += walk.steps
+                q, converged = walk.q, walk.converged
+                if walk.rows:
+                    qs = np.vstack([qs, *[row[0] for row in walk.rows]])
+                    norms = np.concatenate([norms, [row[1] for row in walk.rows]])
+                    costs = np.vstack([costs, *[row[2] for row in walk.rows]])
+    position_error, rotation_error = reach.errors(q, goal.values)
     return IKResult(
         q=q,
         converged=converged,
         iterations=iterations,
-        history=History(np.array(qs), np.array(norms), costs),
+        history=History(qs, norms, costs),
         method=walk_options.method,
         success=outcome.converged,
         restarts=used,
-        position_error=errors[0],
-        rotation_error=errors[1] if isinstance(primary, PoseTask) else None,
+        position_error=position_error,
+        rotation_error=rotation_error if goal.pose else None,
     )
 
 
-def _reach_with_restarts(
-    reach: _Reach, start: np.ndarray, max_iter: int, restarts: int, rng: np.random.Generator | int | None
-) -> tuple[_Attempt, list[tuple[np.ndarray, float]], int, int]:
-    """Descend from ``start``, then from random configurations until one converges.
+def goal_of(robot: Robot, frame: str | int, target: pin.SE3 | ArrayLike) -> Goal:
+    """Check the frame and the target of an IK problem."""
+    frame_id = robot.frame_id(frame)
+    if robot.model.frames[frame_id].parentJoint == 0:
+        name = robot.model.frames[frame_id].name
+        raise ChainError(
+            f"no joint of {robot.name!r} moves frame {name!r}: it is fixed to the base, "
+            "so it cannot be placed; choose a frame on the chain"
+        )
+    if isinstance(target, pin.SE3):
+        inverse = np.empty((4, 4))
+        if not rigid_inverse(target.homogeneous, inverse):
+            raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
+        return Goal(frame_id, target, inverse.reshape(16))
+    if np.shape(target) != (3,):
+        raise InvalidInput(
+            f"target must be a pinocchio.SE3 pose or a 3-D point (x, y, z), got {type(target).__name__} "
+            f"of shape {np.shape(target)}"
+        )
+    point = _checks.vector(target, 3, "target")
+    return Goal(frame_id, point, point)
 
-    Returns the converged attempt (or the one with the lowest residual) with
-    its iterates, the trial steps of all attempts and the restarts used.
+
+def settings(tol: float, max_iter: int, restarts: int) -> tuple[float, int, int]:
+    """Check the reach phase's parameters (see :func:`ik`)."""
+    return (
+        _checks.number(tol, "tol", positive=True),
+        _checks.count(max_iter, "max_iter", minimum=1),
+        _checks.count(restarts, "restarts"),
+    )
+
+
+def restart_seed(rng: np.random.Generator | int | None) -> int:
+    """The 64-bit seed of a solve's restarts (see ``rng`` in :func:`ik`).
+
+    An integer is the seed itself (modulo 2^64); a Generator gives one draw
+    (``integers(0, 2**64, dtype=uint64)``, so that n calls draw what one call
+    with ``size=n`` would); any other seed of numpy goes through ``default_rng``.
     """
-    robot = reach.robot
-    generator: np.random.Generator | None = None
-    best: tuple[_Attempt, list[tuple[np.ndarray, float]]] | None = None
-    iterations = 0
-    attempt = 0
-    while True:
-        if attempt == 0:
-            seed = start
-        else:
-            # Built only when needed: default_rng costs as much as a few trial steps.
-            generator = np.random.default_rng(rng) if generator is None else generator
-            seed = robot.random_configuration(generator)
-        iterates: list[tuple[np.ndarray, float]] = []
-        outcome = reach.descend(seed, max_iter, iterates)
-        iterations += outcome.steps
-        if outcome.converged:
-            return outcome, iterates, iterations, attempt
-        if best is None or outcome.energy < best[0].energy:
-            best = (outcome, iterates)
-        if attempt == restarts:
-            return best[0], best[1], iterations, attempt
-        attempt += 1
+    _checks.seed(rng)
+    if isinstance(rng, (int, np.integer)):
+        return int(rng) % _SEEDS
+    if rng is None:
+        return secrets.randbits(64)
+    generator = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    return int(generator.integers(0, _SEEDS, dtype=np.uint64))
+
+
+_SEEDS = 2**64
+
+
+def first_seed(robot: Robot, q0: ArrayLike | None, name: str = "q0") -> np.ndarray:
+    """The first attempt's start: q0 brought within the limits, or the middle of every joint range."""
+    start = _middle(robot) if q0 is None else robot.configuration(q0, name).copy()
+    wrap(start, robot.lower, robot.upper, robot.periodic)
+    return start
+
+
+def _check_robot(robot: object) -> None:
+    if not isinstance(robot, Robot):
+        raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
 
 
 @dataclass(frozen=True)
@@ -365,11 +302,10 @@ class _Walk:
     rows: list[tuple[np.ndarray, float, np.ndarray]]
 
 
-def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk:
+def _serve(reach: Reach, goal: Goal, stack: Stack, q: np.ndarray, max_iter: int) -> _Walk:
     """The secondary phase: at most ``max_iter`` predictor-corrector steps, the primary within tol."""
     robot = stack.robot
     tol = reach.tol
-    q = start.q
     increments, summary = stack.iterate(q)
     direction = increments[0].copy()
     costs = summary[COST, 1:].copy()
@@ -382,7 +318,7 @@ def _serve(reach: _Reach, stack: Stack, start: _Attempt, max_iter: int) -> _Walk
             return _Walk(q, steps, True, rows)
         candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
         clamp(candidate, robot.lower, robot.upper)
-        corrected = reach.descend(candidate, _CORRECTOR_ITER, [])
+        corrected = reach.descend(candidate, goal.values, _CORRECTOR_ITER)
         steps += 1 + corrected.steps
         if corrected.converged:
             increments, summary = stack.iterate(corrected.q)
@@ -410,22 +346,11 @@ def _lower(new: np.ndarray, old: np.ndarray) -> bool:
     return False
 
 
-def _primary_task(robot: Robot, frame: str | int, target: pin.SE3 | ArrayLike) -> PoseTask | PositionTask:
-    frame_id = robot.frame_id(frame)
-    if robot.model.frames[frame_id].parentJoint == 0:
-        name = robot.model.frames[frame_id].name
-        raise ChainError(
-            f"no joint of {robot.name!r} moves frame {name!r}: it is fixed to the base, "
-            "so it cannot be placed; choose a frame on the chain"
-        )
-    if isinstance(target, pin.SE3):
-        return PoseTask(robot, frame_id, target)
-    if np.shape(target) != (3,):
-        raise InvalidInput(
-            f"target must be a pinocchio.SE3 pose or a 3-D point (x, y, z), got {type(target).__name__} "
-            f"of shape {np.shape(target)}"
-        )
-    return PositionTask(robot, frame_id, target)
+def _primary_task(robot: Robot, goal: Goal) -> PoseTask | PositionTask:
+    """The reach phase's residual as a task, for the secondary walk's stack."""
+    if isinstance(goal.target, pin.SE3):
+        return PoseTask(robot, goal.frame_id, goal.target)
+    return PositionTask(robot, goal.frame_id, goal.target)
 
 
 def _secondary_tasks(robot: Robot, secondary: Task | Sequence[Task] | None) -> list[Task]:
