@@ -24,17 +24,23 @@ constexpr double PI = 3.141592653589793;
 // kind 1: (phi^2 + 2 cos phi - 2) / (2 phi^4) = sum (-1)^k phi^2k / (2k + 4)!
 // kind 2: (2 phi - 3 sin phi + phi cos phi) / (2 phi^5) = sum (-1)^k (k + 1) phi^2k / (2k + 5)!
 inline double series(double phi2, int kind) {
+    // libm's tgamma, as the reference calls it: at 13, 14 and 15 it is an ulp off the factorial. The terms are
+    // computed once: tgamma costs more than the rest of a pose residual.
+    struct Terms {
+        double values[3][6];
+        Terms() {
+            for (int k = 0; k < 6; ++k) {
+                values[0][k] = 1.0 / std::tgamma(static_cast<double>(2 * k + 4));
+                values[1][k] = 1.0 / std::tgamma(static_cast<double>(2 * k + 5));
+                values[2][k] = static_cast<double>(k + 1) / std::tgamma(static_cast<double>(2 * k + 6));
+            }
+        }
+    };
+    static const Terms terms;
     double total = 0.0;
     double power = 1.0;
     for (int k = 0; k < 6; ++k) {
-        // libm's tgamma, as the reference calls it: at 13, 14 and 15 it is an ulp off the factorial.
-        double term;
-        if (kind == 0)
-            term = 1.0 / std::tgamma(static_cast<double>(2 * k + 4));
-        else if (kind == 1)
-            term = 1.0 / std::tgamma(static_cast<double>(2 * k + 5));
-        else
-            term = static_cast<double>(k + 1) / std::tgamma(static_cast<double>(2 * k + 6));
+        const double term = terms.values[kind][k];
         total += k % 2 == 0 ? term * power : -term * power;
         power *= phi2;
     }

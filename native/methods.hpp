@@ -258,65 +258,97 @@ inline Resolved saturate(const Matrix& jacobians, const Vector& wanted, const st
     return out;
 }
 
-// Levenberg-Marquardt step of a single task, saturated at the bounds of dq (see damped.py).
+// Levenberg-Marquardt step of a single task, saturated at the bounds of dq (see damped.py). The object holds
+// the scratch space for n joints, so that the IK loop, which takes one step per trial, allocates nothing.
+class DampedStep {
+  public:
+    explicit DampedStep(Index n)
+        : n_(n),
+          gram_(static_cast<size_t>(n * n)),
+          low_(static_cast<size_t>(n * n)),
+          gradient_(static_cast<size_t>(n)),
+          rhs_(static_cast<size_t>(n)),
+          saturated_(static_cast<size_t>(n)),
+          free_(static_cast<size_t>(n)) {}
+
+    // jacobian (m, n) row-major, residual (m,), bounds and dq (n,).
+    void operator()(const double* jacobian, Index m, const double* residual, double damping, const double* lower,
+                    const double* upper, double* dq) {
+        const Index n = n_;
+        double* gram = gram_.data();
+        double* low = low_.data();
+        double* rhs = rhs_.data();
+        Index* free = free_.data();
+        std::uint8_t* saturated = saturated_.data();
+        double trace = 0.0;
+        for (Index i = 0; i < n; ++i) {
+            for (Index j = i; j < n; ++j) {
+                double acc = 0.0;
+                for (Index a = 0; a < m; ++a) acc += jacobian[a * n + i] * jacobian[a * n + j];
+                gram[i * n + j] = acc;
+                gram[j * n + i] = acc;
+            }
+            trace += gram[i * n + i];
+            double acc = 0.0;
+            for (Index a = 0; a < m; ++a) acc += jacobian[a * n + i] * residual[a];
+            gradient_[i] = acc;
+        }
+        for (Index i = 0; i < n; ++i) {
+            dq[i] = 0.0;
+            saturated[i] = 0;
+        }
+        if (trace == 0.0) return;  // J = 0: no joint moves the task
+        const double shift = py_max(damping * damping, 1e-12 * trace);
+        for (Index round = 0; round < n + 1; ++round) {
+            Index count = 0;
+            for (Index i = 0; i < n; ++i)
+                if (!saturated[i]) free[count++] = i;
+            // Cholesky of the free block, then the two triangular solves, in place.
+            for (Index p = 0; p < count; ++p) {
+                const Index i = free[p];
+                const double* row = gram + i * n;
+                double acc = -gradient_[i];
+                if (round > 0)
+                    for (Index j = 0; j < n; ++j)
+                        if (saturated[j]) acc -= row[j] * dq[j];
+                rhs[p] = acc;
+                double* lp = low + p * n;
+                for (Index c = 0; c < p + 1; ++c) {
+                    const double* lc = low + c * n;
+                    double value = row[free[c]] + (c == p ? shift : 0.0);
+                    for (Index k = 0; k < c; ++k) value -= lp[k] * lc[k];
+                    lp[c] = c == p ? std::sqrt(value) : value / lc[c];
+                }
+            }
+            for (Index p = 0; p < count; ++p) {
+                const double* lp = low + p * n;
+                double acc = rhs[p];
+                for (Index k = 0; k < p; ++k) acc -= lp[k] * rhs[k];
+                rhs[p] = acc / lp[p];
+            }
+            for (Index p = count - 1; p >= 0; --p) {
+                double acc = rhs[p];
+                for (Index k = p + 1; k < count; ++k) acc -= low[k * n + p] * rhs[k];
+                rhs[p] = acc / low[p * n + p];
+            }
+            for (Index p = 0; p < count; ++p) dq[free[p]] = rhs[p];
+            const Critical critical = most_critical(dq, saturated, lower, upper, n);
+            if (critical.index < 0) return;
+            saturated[critical.index] = 1;
+            dq[critical.index] = critical.bound;
+        }
+    }
+
+  private:
+    Index n_;
+    Vector gram_, low_, gradient_, rhs_;
+    std::vector<std::uint8_t> saturated_;
+    std::vector<Index> free_;
+};
+
 inline void damped_step(const Matrix& jacobian, const double* residual, double damping, const double* lower,
                         const double* upper, double* dq) {
-    const Index m = jacobian.rows, n = jacobian.cols;
-    Matrix gram(n, n);
-    Vector gradient(static_cast<size_t>(n), 0.0);
-    double trace = 0.0;
-    for (Index i = 0; i < n; ++i) {
-        for (Index j = i; j < n; ++j) {
-            double acc = 0.0;
-            for (Index a = 0; a < m; ++a) acc += jacobian(a, i) * jacobian(a, j);
-            gram(i, j) = acc;
-            gram(j, i) = acc;
-        }
-        trace += gram(i, i);
-        double acc = 0.0;
-        for (Index a = 0; a < m; ++a) acc += jacobian(a, i) * residual[a];
-        gradient[i] = acc;
-    }
-    for (Index i = 0; i < n; ++i) dq[i] = 0.0;
-    if (trace == 0.0) return;  // J = 0: no joint moves the task
-    const double shift = py_max(damping * damping, 1e-12 * trace);
-    std::vector<std::uint8_t> saturated(static_cast<size_t>(n), 0);
-    std::vector<Index> free(static_cast<size_t>(n));
-    Matrix low(n, n);
-    Vector rhs(static_cast<size_t>(n), 0.0);
-    for (Index round = 0; round < n + 1; ++round) {
-        Index count = 0;
-        for (Index i = 0; i < n; ++i)
-            if (!saturated[i]) free[count++] = i;
-        // Cholesky of the free block, then the two triangular solves, in place.
-        for (Index p = 0; p < count; ++p) {
-            const Index i = free[p];
-            double acc = -gradient[i];
-            for (Index j = 0; j < n; ++j)
-                if (saturated[j]) acc -= gram(i, j) * dq[j];
-            rhs[p] = acc;
-            for (Index c = 0; c < p + 1; ++c) {
-                double value = gram(i, free[c]) + (c == p ? shift : 0.0);
-                for (Index k = 0; k < c; ++k) value -= low(p, k) * low(c, k);
-                low(p, c) = c == p ? std::sqrt(value) : value / low(c, c);
-            }
-        }
-        for (Index p = 0; p < count; ++p) {
-            double acc = rhs[p];
-            for (Index k = 0; k < p; ++k) acc -= low(p, k) * rhs[k];
-            rhs[p] = acc / low(p, p);
-        }
-        for (Index p = count - 1; p >= 0; --p) {
-            double acc = rhs[p];
-            for (Index k = p + 1; k < count; ++k) acc -= low(k, p) * rhs[k];
-            rhs[p] = acc / low(p, p);
-        }
-        for (Index p = 0; p < count; ++p) dq[free[p]] = rhs[p];
-        const Critical critical = most_critical(dq, saturated.data(), lower, upper, n);
-        if (critical.index < 0) return;
-        saturated[critical.index] = 1;
-        dq[critical.index] = critical.bound;
-    }
+    DampedStep(jacobian.cols)(jacobian.data.data(), jacobian.rows, residual, damping, lower, upper, dq);
 }
 
 }  // namespace redik

@@ -671,14 +671,17 @@ NB_MODULE(_native, m) {
             const Index nq = reach.kinematics().nq;
             require(size(q, 0) == nq, "q must be (nq,)");
             const Target t = target(goal);
-            const Vector start = vector(q);
+            Vector start = vector(q);
             Solved solved;
             {
                 const Unlocked unlocked(reach);
-                solved = reach.solve(start, t, max_iter, restarts, seed, true);
+                solved = reach.solve(std::move(start), t, max_iter, restarts, seed, true);
             }
-            return nb::make_tuple(attempt(std::move(solved.attempt), std::move(solved.iterates), nq), solved.iterations,
-                                  solved.restarts);
+            Attempt& a = solved.attempt;
+            const size_t rows = solved.iterates.norms.size();
+            return nb::make_tuple(numpy(std::move(a.q)), a.converged, numpy(std::move(solved.iterates.q), {rows, size_t(nq)}),
+                                  numpy(std::move(solved.iterates.norms)), solved.iterations, solved.restarts,
+                                  solved.position_error, solved.rotation_error);
         }, "q"_a, "target"_a, "max_iter"_a, "restarts"_a, "seed"_a)
         .def("errors", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal) {
             require(size(q, 0) == reach.kinematics().nq, "q must be (nq,)");
@@ -708,9 +711,8 @@ NB_MODULE(_native, m) {
                 converged[b] = solved.attempt.converged;
                 iterations[b] = solved.iterations;
                 used[b] = solved.restarts;
-                const auto errors = reach.errors(solved.attempt.q.data(), t);
-                position[b] = errors.first;
-                rotation[b] = errors.second;
+                position[b] = solved.position_error;
+                rotation[b] = solved.rotation_error;
             };
             const bool threads = reach.kinematics().threadsafe();
             const Unlocked unlocked(reach);

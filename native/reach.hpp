@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -20,8 +21,12 @@ constexpr double LAMBDA_START = 1e-2;
 constexpr double LAMBDA_DOWN = 2.0;
 constexpr double LAMBDA_UP = 8.0;
 constexpr double LAMBDA_MIN = 1e-12;
-// Stuck: E has not fallen below STALL_RATIO times its value STALL_WINDOW trials ago.
+// Stuck: E has not fallen below STALL_RATIO times its value STALL_WINDOW trials ago, or NEAR_WINDOW trials ago
+// once E < NEAR_ENERGY (|r| below 1.4 cm or 0.8 degrees), where the iteration can crawl towards a target
+// that needs a singular configuration, at the edge of the workspace.
 constexpr Index STALL_WINDOW = 5;
+constexpr Index NEAR_WINDOW = 10;
+constexpr double NEAR_ENERGY = 1e-4;
 constexpr double STALL_RATIO = 0.5;
 
 // SplitMix64 (Steele, Lea and Flood, OOPSLA 2014): the restarts' configurations from one 64-bit seed,
@@ -80,6 +85,8 @@ struct Solved {
     Iterates iterates; // its accepted iterates (when asked for)
     Index iterations = 0;
     Index restarts = 0;
+    double position_error = 0.0;  // m
+    double rotation_error = 0.0;  // rad, 0 for a point
 };
 
 class Reach {
@@ -111,14 +118,15 @@ class Reach {
         Index steps = 0;
         Vector step_lower(static_cast<size_t>(nv)), step_upper(static_cast<size_t>(nv)), dq(static_cast<size_t>(nv));
         Vector candidate(static_cast<size_t>(nq));
+        DampedStep step(nv);
         while (!converged && steps < max_iter) {
             for (Index v = 0; v < nv; ++v) {
                 step_lower[v] = -std::numeric_limits<double>::infinity();
                 step_upper[v] = std::numeric_limits<double>::infinity();
             }
             tangent_bounds(in(q), in(lower_), in(upper_), {index_.data(), nv, 1}, out(step_lower), out(step_upper));
-            damped_step(current.jacobian, current.residual.data(), std::sqrt(scale * energy), step_lower.data(),
-                        step_upper.data(), dq.data());
+            step(current.jacobian.data.data(), dim, current.residual.data(), std::sqrt(scale * energy),
+                 step_lower.data(), step_upper.data(), dq.data());
             kinematics_->integrate(q.data(), dq.data(), candidate.data());
             wrap(out(candidate), in(lower_), in(upper_), {reinterpret_cast<const bool*>(periodic_.data()), nq, 1});
             evaluate(candidate.data(), target, trial, scratch);
@@ -135,21 +143,24 @@ class Reach {
                 scale *= LAMBDA_UP;
             }
             energies.push_back(energy);
-            const size_t count = energies.size();
-            if (count > STALL_WINDOW && energy > STALL_RATIO * energies[count - 1 - STALL_WINDOW]) break;
+            const Index count = static_cast<Index>(energies.size());
+            const Index window = energy < NEAR_ENERGY ? NEAR_WINDOW : STALL_WINDOW;
+            if (count > window && energy > STALL_RATIO * energies[count - 1 - window]) break;
         }
         return {std::move(q), energy, steps, converged};
     }
 
-    // Descend from start, then from configurations drawn uniformly within the limits until one converges.
-    Solved solve(const Vector& start, const Target& target, Index max_iter, Index restarts, std::uint64_t seed,
+    // Bring start within the limits (wrapped, or clipped), descend from it, then from configurations drawn
+    // uniformly within the limits until one converges; with the exact errors where it ends.
+    Solved solve(Vector start, const Target& target, Index max_iter, Index restarts, std::uint64_t seed,
                  bool keep_iterates) const {
+        wrap(out(start), in(lower_), in(upper_), {reinterpret_cast<const bool*>(periodic_.data()), kinematics_->nq, 1});
         Random random(seed);
         Solved best;
         for (Index attempt = 0;; ++attempt) {
             Iterates iterates;
-            Attempt outcome = descend(attempt == 0 ? start : random_configuration(random), target, max_iter,
-                                      keep_iterates ? &iterates : nullptr);
+            Attempt outcome = descend(attempt == 0 ? std::move(start) : random_configuration(random), target,
+                                      max_iter, keep_iterates ? &iterates : nullptr);
             best.iterations += outcome.steps;
             if (attempt == 0 || outcome.converged || outcome.energy < best.attempt.energy) {
                 best.attempt = std::move(outcome);
@@ -157,6 +168,7 @@ class Reach {
             }
             if (best.attempt.converged || attempt == restarts) {
                 best.restarts = attempt;
+                std::tie(best.position_error, best.rotation_error) = errors(best.attempt.q.data(), target);
                 return best;
             }
         }

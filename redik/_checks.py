@@ -77,7 +77,7 @@ def number(value: object, name: str, *, minimum: float | None = None, positive: 
     if type(value) is not float and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
         raise InvalidInput(f"{name} must be a real number, got {value!r}")
     result = float(value)
-    if not np.isfinite(result):
+    if not math.isfinite(result):
         raise InvalidInput(f"{name} must be finite, got {result}")
     if positive and not result > 0.0:
         raise InvalidInput(f"{name} must be > 0, got {result}")
@@ -88,7 +88,8 @@ def number(value: object, name: str, *, minimum: float | None = None, positive: 
 
 def count(value: object, name: str, *, minimum: int = 0) -> int:
     """A non-negative integer (an iteration count, a number of restarts)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+    # type() first: the ABC check costs more than the rest of a call.
+    if type(value) is not int and (isinstance(value, bool) or not isinstance(value, numbers.Integral)):
         raise InvalidInput(f"{name} must be an integer, got {value!r}")
     if value < minimum:
         raise InvalidInput(f"{name} must be >= {minimum}, got {value}")

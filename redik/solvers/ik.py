@@ -9,15 +9,15 @@ import secrets
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
-from ..errors import ChainError, InvalidInput, RedundancyWarning
-from ..limits.position import clamp, wrap
+from ..errors import InvalidInput, RedundancyWarning
+from ..limits.position import clamp
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from ..resolve._kernel import COST, RESIDUAL_NORM
@@ -61,20 +61,13 @@ class IKResult(Result):
     """Rotation angle between the frame and the target at q, in radians (None for a point)."""
 
 
-@dataclass(frozen=True)
-class Goal:
-    """A validated IK target: the frame, and the target as :class:`~redik.solvers.reach.Reach` reads it."""
+class Goal(NamedTuple):
+    """A checked IK target, as given and as :class:`~redik.solvers.reach.Reach` reads it."""
 
-    frame_id: int
     target: pin.SE3 | np.ndarray
-    """The pose, or the point (3,), as given."""
+    """The pose, or the point (3,)."""
     values: np.ndarray
     """``T^{-1}`` flattened (16,) for a pose, the point (3,) for a point."""
-
-    @property
-    def pose(self) -> bool:
-        """Whether the target is a full pose (6-D) rather than a point (3-D)."""
-        return self.values.shape[0] == 16
 
 
 def ik(
@@ -112,9 +105,11 @@ def ik(
     and ``|v|`` bounds the position error (``p - p_target = V(w) v``, whose
     singular values are 1 and ``sinc(|w|/2)``). An attempt is *stuck* when E
     has not halved over the last 5 trials (a local minimum, often with a joint
-    pressed against its limit, or a crawl near a singularity); ``ik`` then
-    restarts from a configuration drawn uniformly within the limits, up to
-    ``restarts`` times. The whole phase, restarts included, is one compiled
+    pressed against its limit), or over the last 10 once ``E < 1e-4`` (|r|
+    below 1.4 cm or 0.8 degrees), where the iteration may crawl towards a
+    target that only a singular configuration reaches, at the edge of the
+    workspace; ``ik`` then restarts from a configuration drawn uniformly
+    within the limits, up to ``restarts`` times. The whole phase, restarts included, is one compiled
     call (:mod:`redik.solvers.reach`, which also says where its kinematics
     come from).
 
@@ -178,7 +173,8 @@ def ik(
             every degree of freedom (a 6-D pose on a 6-joint arm); it is skipped.
     """
     _check_robot(robot)
-    goal = goal_of(robot, frame, target)
+    reach = cached_reach(robot, frame, tol)
+    goal = goal_of(target)
     lower_levels = _secondary_tasks(robot, secondary)
     # Options are built only when asked for: building them costs a tenth of a solve.
     walk_options = (
@@ -186,22 +182,20 @@ def ik(
         if options is not None or keywords
         else _DEFAULT_OPTIONS
     )
-    tol, max_iter, restarts = settings(tol, max_iter, restarts)
-    seed = restart_seed(rng)
-    start = first_seed(robot, q0)
-
-    reach = cached_reach(robot, goal.frame_id, tol)
-    outcome, iterations, used = reach.solve(start, goal.values, max_iter, restarts, seed)
-    qs, norms = outcome.iterates, outcome.norms
-    q, converged = outcome.q, outcome.converged
+    max_iter, restarts = counts(max_iter, restarts)
+    start = _middle(robot) if q0 is None else robot.configuration(q0, "q0", copy=False)
+    solved = reach.solve(start, goal.values, max_iter, restarts, restart_seed(rng))
+    q, converged, iterations = solved.q, solved.converged, solved.iterations
+    position_error, rotation_error = solved.position_error, solved.rotation_error
+    qs, norms = solved.iterates, solved.norms
     costs = np.empty((len(qs), 0))
     if lower_levels:
         # One kinematics pass per iterate, shared by every lower level's cost.
         costs = np.array(
             [[task.cost_at(kinematics) for task in lower_levels] for kinematics in map(robot.kinematics, qs)]
         ).reshape(len(qs), -1)
-        if outcome.converged:
-            primary = _primary_task(robot, goal)
+        if solved.converged:
+            primary = _primary_task(robot, reach.frame_id, goal)
             if robot.nv <= primary.dim:
                 warnings.warn(
                     f"the {primary.dim}-D target uses all {robot.nv} degrees of freedom of {robot.name!r}: "
@@ -210,57 +204,46 @@ def ik(
                     stacklevel=2,
                 )
             else:
-                walk = _serve(reach, goal, Stack([primary, *lower_levels], walk_options), outcome.q, max_iter)
+                walk = _serve(reach, goal, Stack([primary, *lower_levels], walk_options), solved.q, max_iter)
                 iterations += walk.steps
                 q, converged = walk.q, walk.converged
+                position_error, rotation_error = reach.errors(q, goal.values)
                 if walk.rows:
                     qs = np.vstack([qs, *[row[0] for row in walk.rows]])
                     norms = np.concatenate([norms, [row[1] for row in walk.rows]])
                     costs = np.vstack([costs, *[row[2] for row in walk.rows]])
-    position_error, rotation_error = reach.errors(q, goal.values)
     return IKResult(
         q=q,
         converged=converged,
         iterations=iterations,
         history=History(qs, norms, costs),
         method=walk_options.method,
-        success=outcome.converged,
-        restarts=used,
+        success=solved.converged,
+        restarts=solved.restarts,
         position_error=position_error,
-        rotation_error=rotation_error if goal.pose else None,
+        rotation_error=rotation_error if isinstance(goal.target, pin.SE3) else None,
     )
 
 
-def goal_of(robot: Robot, frame: str | int, target: pin.SE3 | ArrayLike) -> Goal:
-    """Check the frame and the target of an IK problem."""
-    frame_id = robot.frame_id(frame)
-    if robot.model.frames[frame_id].parentJoint == 0:
-        name = robot.model.frames[frame_id].name
-        raise ChainError(
-            f"no joint of {robot.name!r} moves frame {name!r}: it is fixed to the base, "
-            "so it cannot be placed; choose a frame on the chain"
-        )
+def goal_of(target: pin.SE3 | ArrayLike) -> Goal:
+    """Check the target of an IK problem: a proper pose, or a finite point."""
     if isinstance(target, pin.SE3):
         inverse = np.empty((4, 4))
         if not rigid_inverse(target.homogeneous, inverse):
             raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
-        return Goal(frame_id, target, inverse.reshape(16))
+        return Goal(target, inverse.reshape(16))
     if np.shape(target) != (3,):
         raise InvalidInput(
             f"target must be a pinocchio.SE3 pose or a 3-D point (x, y, z), got {type(target).__name__} "
             f"of shape {np.shape(target)}"
         )
     point = _checks.vector(target, 3, "target")
-    return Goal(frame_id, point, point)
+    return Goal(point, point)
 
 
-def settings(tol: float, max_iter: int, restarts: int) -> tuple[float, int, int]:
-    """Check the reach phase's parameters (see :func:`ik`)."""
-    return (
-        _checks.number(tol, "tol", positive=True),
-        _checks.count(max_iter, "max_iter", minimum=1),
-        _checks.count(restarts, "restarts"),
-    )
+def counts(max_iter: int, restarts: int) -> tuple[int, int]:
+    """Check the reach phase's budgets (see :func:`ik`)."""
+    return _checks.count(max_iter, "max_iter", minimum=1), _checks.count(restarts, "restarts")
 
 
 def restart_seed(rng: np.random.Generator | int | None) -> int:
@@ -270,23 +253,17 @@ def restart_seed(rng: np.random.Generator | int | None) -> int:
     (``integers(0, 2**64, dtype=uint64)``, so that n calls draw what one call
     with ``size=n`` would); any other seed of numpy goes through ``default_rng``.
     """
+    if isinstance(rng, np.random.Generator):
+        return int(rng.integers(0, _SEEDS, dtype=np.uint64))
     _checks.seed(rng)
-    if isinstance(rng, (int, np.integer)):
-        return int(rng) % _SEEDS
     if rng is None:
         return secrets.randbits(64)
-    generator = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
-    return int(generator.integers(0, _SEEDS, dtype=np.uint64))
+    if isinstance(rng, (int, np.integer)):
+        return int(rng) % _SEEDS
+    return int(np.random.default_rng(rng).integers(0, _SEEDS, dtype=np.uint64))
 
 
 _SEEDS = 2**64
-
-
-def first_seed(robot: Robot, q0: ArrayLike | None, name: str = "q0") -> np.ndarray:
-    """The first attempt's start: q0 brought within the limits, or the middle of every joint range."""
-    start = _middle(robot) if q0 is None else robot.configuration(q0, name).copy()
-    wrap(start, robot.lower, robot.upper, robot.periodic)
-    return start
 
 
 def _check_robot(robot: object) -> None:
@@ -346,11 +323,11 @@ def _lower(new: np.ndarray, old: np.ndarray) -> bool:
     return False
 
 
-def _primary_task(robot: Robot, goal: Goal) -> PoseTask | PositionTask:
+def _primary_task(robot: Robot, frame_id: int, goal: Goal) -> PoseTask | PositionTask:
     """The reach phase's residual as a task, for the secondary walk's stack."""
     if isinstance(goal.target, pin.SE3):
-        return PoseTask(robot, goal.frame_id, goal.target)
-    return PositionTask(robot, goal.frame_id, goal.target)
+        return PoseTask(robot, frame_id, goal.target)
+    return PositionTask(robot, frame_id, goal.target)
 
 
 def _secondary_tasks(robot: Robot, secondary: Task | Sequence[Task] | None) -> list[Task]:

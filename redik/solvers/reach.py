@@ -28,12 +28,13 @@ from __future__ import annotations
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import cast
+from typing import NamedTuple, cast
 
 import numpy as np
 import pinocchio as pin
 
-from .. import _native
+from .. import _checks, _native
+from ..errors import ChainError
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 
@@ -123,15 +124,49 @@ class Attempt:
     """(k,) their residual norms |r|."""
 
 
+class Solved(NamedTuple):
+    """A whole reach phase: the attempt it kept, what it cost, and the exact errors where it ends.
+
+    A named tuple rather than a dataclass: it is built once per solve, where a
+    microsecond counts.
+    """
+
+    q: np.ndarray
+    """(nq,) the converged attempt's last iterate, or that of the attempt with the lowest E."""
+    converged: bool
+    """That attempt met the target within tol."""
+    iterates: np.ndarray
+    """(k, nq) its accepted iterates, its start first."""
+    norms: np.ndarray
+    """(k,) their residual norms |r|."""
+    iterations: int
+    """Trial steps of all attempts."""
+    restarts: int
+    """Restarts used."""
+    position_error: float
+    """|p(q) - p_target| in metres."""
+    rotation_error: float
+    """The rotation angle between the frame and the target in radians (0 for a point)."""
+
+
 class Reach:
     """Levenberg-Marquardt on the pose or the position of one frame, within the joint limits.
 
     Built once per robot, frame and tolerance (:func:`cached_reach`). Each
     call takes its target as ``T^{-1}`` flattened (16,) for a pose, or as the
     point (3,).
+
+    Raises:
+        ChainError: no joint of the robot moves the frame.
     """
 
     def __init__(self, robot: Robot, frame_id: int, tol: float) -> None:
+        frame = robot.model.frames[frame_id]
+        if frame.parentJoint == 0:
+            raise ChainError(
+                f"no joint of {robot.name!r} moves frame {frame.name!r}: it is fixed to the base, "
+                "so it cannot be placed; choose a frame on the chain"
+            )
         self.robot = robot
         self.frame_id = frame_id
         self.tol = tol
@@ -145,16 +180,13 @@ class Reach:
         """One attempt from q (within the limits): until converged, stuck or ``max_iter`` trial steps."""
         return Attempt(*self._native.descend(q, target, max_iter))
 
-    def solve(
-        self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int
-    ) -> tuple[Attempt, int, int]:
-        """Descend from q, then from random configurations (drawn from ``seed``) until one converges.
+    def solve(self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int) -> Solved:
+        """Bring q within the limits and descend from it, then from random configurations drawn from ``seed``.
 
-        Returns the converged attempt (or the one with the lowest E), the trial
-        steps of all attempts, and the restarts used.
+        Stops at the first attempt that converges, or after ``restarts``
+        restarts with the attempt of lowest E.
         """
-        outcome, iterations, used = self._native.solve(q, target, max_iter, restarts, seed)
-        return Attempt(*outcome), iterations, used
+        return Solved._make(self._native.solve(q, target, max_iter, restarts, seed))
 
     def errors(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]:
         """The exact position error (m) and rotation angle error (rad, 0 for a point) at q."""
@@ -163,18 +195,34 @@ class Reach:
     def solve_batch(
         self, starts: np.ndarray, targets: np.ndarray, max_iter: int, restarts: int, seeds: np.ndarray
     ) -> tuple[np.ndarray, ...]:
-        """:meth:`solve` for each row, on the threads of :func:`redik.set_threads`, without histories.
+        """:meth:`solve` for each row of ``starts`` (n, nq), ``targets`` (n, 16) or (n, 3) and ``seeds`` (n,).
 
+        Runs on the compiled kernels' threads (``redik._native.set_threads``)
+        when the kinematics are compiled, without keeping the iterates.
         Returns q (n, nq), converged (n,), iterations (n,), restarts (n,) and
         the position and rotation errors (n,).
         """
         return self._native.solve_batch(starts, targets, max_iter, restarts, seeds)
 
 
-def cached_reach(robot: Robot, frame_id: int, tol: float) -> Reach:
-    """The :class:`Reach` of a robot's frame at ``tol``, built on first use and kept with the robot."""
-    key = (Reach, frame_id, tol)
-    found = robot.solver_cache.get(key)
+def cached_reach(robot: Robot, frame: str | int, tol: float) -> Reach:
+    """The :class:`Reach` of a robot's frame at ``tol``, built on first use and kept with the robot.
+
+    The key holds the types of ``frame`` and ``tol`` beside their values, so
+    that ``tol=True`` never finds the Reach of ``tol=1``; an unhashable one
+    gets a new Reach, whose checks raise.
+
+    Raises:
+        FrameNotFound: ``frame`` is not a frame of the robot.
+        ChainError: no joint of the robot moves it.
+        InvalidInput: ``tol`` is not a positive number.
+    """
+    key = (Reach, frame, type(frame), tol, type(tol))
+    cache = robot.solver_cache
+    try:
+        found = cache.get(key)
+    except TypeError:
+        return Reach(robot, robot.frame_id(frame), _checks.number(tol, "tol", positive=True))
     if found is None:
-        found = robot.solver_cache[key] = Reach(robot, frame_id, tol)
+        found = cache[key] = Reach(robot, robot.frame_id(frame), _checks.number(tol, "tol", positive=True))
     return found
