@@ -691,7 +691,7 @@ NB_MODULE(_native, m) {
             return reach.errors(at.data(), t);
         }, "q"_a, "target"_a)
         .def("solve_batch", [](const Reach& reach, const Dense<2>& starts, const Dense<2>& goals, Index max_iter,
-                               Index restarts, const In<std::uint64_t, 1>& seeds) {
+                               Index restarts, const In<std::uint64_t, 1>& seeds, int threads) {
             const Index count = size(starts, 0), nq = reach.kinematics().nq, dim = size(goals, 1);
             require(size(starts, 1) == nq, "starts must be (n, nq)");
             require(size(goals, 0) == count && (dim == 16 || dim == 3) && size(seeds, 0) == count,
@@ -714,12 +714,14 @@ NB_MODULE(_native, m) {
                 position[b] = solved.position_error;
                 rotation[b] = solved.rotation_error;
             };
-            const bool threads = reach.kinematics().threadsafe();
-            const Unlocked unlocked(reach);
-#pragma omp parallel for schedule(dynamic) if (threads)
-            for (Index b = 0; b < count; ++b) solve_one(b);
+            const int team = reach.kinematics().threadsafe() ? (threads > 0 ? threads : omp_get_max_threads()) : 1;
+            {
+                const Unlocked unlocked(reach);
+#pragma omp parallel for schedule(dynamic) num_threads(team)
+                for (Index b = 0; b < count; ++b) solve_one(b);
+            }
             return nb::make_tuple(numpy(std::move(q), {size_t(count), size_t(nq)}), flags(std::move(converged)),
                                   numpy(std::move(iterations)), numpy(std::move(used)), numpy(std::move(position)),
                                   numpy(std::move(rotation)));
-        }, "starts"_a, "targets"_a, "max_iter"_a, "restarts"_a, "seeds"_a);
+        }, "starts"_a, "targets"_a, "max_iter"_a, "restarts"_a, "seeds"_a, "threads"_a = 0);
 }

@@ -221,8 +221,14 @@ class Reach:
     def descend(self, q: np.ndarray, target: np.ndarray, max_iter: int) -> _Attempt: ...
     def solve(
         self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int
-    ) -> tuple[_Attempt, int, int]: ...
+    ) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray, int, int, float, float]: ...
     def errors(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]: ...
     def solve_batch(
-        self, starts: np.ndarray, targets: np.ndarray, max_iter: int, restarts: int, seeds: np.ndarray
+        self,
+        starts: np.ndarray,
+        targets: np.ndarray,
+        max_iter: int,
+        restarts: int,
+        seeds: np.ndarray,
+        threads: int = 0,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...

@@ -20,6 +20,18 @@ PAPER_FORCE = np.array([0.0, 1.0, 0.0])
 
 
 @pytest.fixture(scope="session")
+def zoo_arms() -> dict[str, redik.Robot]:
+    """The arms of the zoo, each loaded on first use by :func:`zoo_arm` and kept for the session."""
+    return {}
+
+
+def zoo_arm(arms: dict[str, redik.Robot], name: str) -> redik.Robot:
+    if name not in arms:
+        arms[name] = redik.zoo.load_arm(name)
+    return arms[name]
+
+
+@pytest.fixture(scope="session")
 def planar() -> redik.Robot:
     return redik.load(PLANAR_4R)
 

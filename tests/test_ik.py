@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import zoo_arm
 
 import redik
 from redik import zoo
@@ -16,16 +17,14 @@ from redik.limits import position as limits
 TOL = 1e-6
 
 
-@pytest.fixture(scope="module")
-def arms() -> dict[str, redik.Robot]:
-    """Each arm of the zoo, loaded once (baxter's arms share nothing but the file)."""
-    return {}
+@pytest.fixture()
+def arms(zoo_arms: dict[str, redik.Robot]) -> dict[str, redik.Robot]:
+    """Each arm of the zoo, loaded once for the session (baxter's arms share nothing but the file)."""
+    return zoo_arms
 
 
 def _arm(arms: dict[str, redik.Robot], name: str) -> redik.Robot:
-    if name not in arms:
-        arms[name] = zoo.load_arm(name)
-    return arms[name]
+    return zoo_arm(arms, name)
 
 
 def _inside(robot: redik.Robot, q: np.ndarray) -> bool:

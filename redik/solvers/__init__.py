@@ -2,6 +2,7 @@
 
 from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
+from .ik_batch import IKBatchResult, ik_batch
 from .options import Options
 from .solve import History, Result, solve
 from .stack import Stack, Step, step
@@ -11,6 +12,7 @@ __all__ = [
     "BatchResult",
     "Controller",
     "History",
+    "IKBatchResult",
     "IKResult",
     "Options",
     "Result",
@@ -18,6 +20,7 @@ __all__ = [
     "Step",
     "TrackResult",
     "ik",
+    "ik_batch",
     "solve",
     "solve_batch",
     "step",

@@ -149,6 +149,23 @@ class Solved(NamedTuple):
     """The rotation angle between the frame and the target in radians (0 for a point)."""
 
 
+class Solutions(NamedTuple):
+    """Many reach phases (:meth:`Reach.solve_batch`): one row per problem, as :class:`Solved` has it."""
+
+    q: np.ndarray
+    """(n, nq)"""
+    converged: np.ndarray
+    """(n,) bool"""
+    iterations: np.ndarray
+    """(n,)"""
+    restarts: np.ndarray
+    """(n,)"""
+    position_error: np.ndarray
+    """(n,) m"""
+    rotation_error: np.ndarray
+    """(n,) rad, zeros for points"""
+
+
 class Reach:
     """Levenberg-Marquardt on the pose or the position of one frame, within the joint limits.
 
@@ -193,16 +210,22 @@ class Reach:
         return self._native.errors(q, target)
 
     def solve_batch(
-        self, starts: np.ndarray, targets: np.ndarray, max_iter: int, restarts: int, seeds: np.ndarray
-    ) -> tuple[np.ndarray, ...]:
+        self,
+        starts: np.ndarray,
+        targets: np.ndarray,
+        max_iter: int,
+        restarts: int,
+        seeds: np.ndarray,
+        threads: int = 0,
+    ) -> Solutions:
         """:meth:`solve` for each row of ``starts`` (n, nq), ``targets`` (n, 16) or (n, 3) and ``seeds`` (n,).
 
-        Runs on the compiled kernels' threads (``redik._native.set_threads``)
-        when the kinematics are compiled, without keeping the iterates.
-        Returns q (n, nq), converged (n,), iterations (n,), restarts (n,) and
-        the position and rotation errors (n,).
+        The solves share out over ``threads`` threads without the GIL (``0``:
+        as many as :func:`redik.resolve._kernel.set_threads` allows) when the
+        kinematics are compiled, and run in turn otherwise; no iterates are
+        kept. Each row is what :meth:`solve` gives for it.
         """
-        return self._native.solve_batch(starts, targets, max_iter, restarts, seeds)
+        return Solutions._make(self._native.solve_batch(starts, targets, max_iter, restarts, seeds, threads))
 
 
 def cached_reach(robot: Robot, frame: str | int, tol: float) -> Reach:

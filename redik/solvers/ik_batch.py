@@ -1,0 +1,244 @@
+"""IK for many targets at once: a dataset of poses, a reachability map.
+
+:func:`ik_batch` gives, target by target, what :func:`redik.ik` gives: the
+same reach phase (:mod:`redik.solvers.reach`), from the same seeds, with the
+same restarts. Where the robot's kinematics are compiled (the serial arms),
+the solves run in one compiled loop shared out over this process's cores,
+without the GIL; otherwise, or on request, they are split into work units
+that run in processes of this machine or in any ``concurrent.futures.Executor``
+(:mod:`redik.solvers.executors`: Dask, Ray).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from .. import _checks
+from ..errors import InvalidInput, RedikError
+from ..model.lie import rigid_inverse
+from ..model.robot import Robot
+from .ik import _check_robot, _middle, counts, restart_seed
+from .reach import Solutions, cached_reach
+
+_SEEDS = 2**64
+
+
+@dataclass(frozen=True)
+class IKBatchResult:
+    """The outcome of :func:`ik_batch`, one row per target: what :class:`~redik.IKResult` says of each."""
+
+    q: np.ndarray
+    """(n, nq) the configuration found for each target."""
+    success: np.ndarray
+    """(n,) bool: the target is met within ``tol`` with q inside the limits."""
+    iterations: np.ndarray
+    """(n,) trial steps over all attempts."""
+    restarts: np.ndarray
+    """(n,) random restarts used."""
+    position_error: np.ndarray
+    """(n,) |p(q) - p_target| in metres."""
+    rotation_error: np.ndarray | None
+    """(n,) the rotation angle between the frame and each target in radians (None for points)."""
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+    @property
+    def success_rate(self) -> float:
+        """The share of the targets met."""
+        return float(self.success.mean())
+
+
+def ik_batch(
+    robot: Robot,
+    frame: str | int,
+    targets: Sequence[pin.SE3] | ArrayLike,
+    q0: ArrayLike | None = None,
+    *,
+    tol: float = 1e-6,
+    max_iter: int = 100,
+    restarts: int = 200,
+    rng: np.random.Generator | int | None = None,
+    workers: int = 1,
+    executor: Executor | None = None,
+) -> IKBatchResult:
+    """:func:`redik.ik` for many targets, with the results of separate calls.
+
+    Target i gets exactly what ``ik(robot, frame, targets[i], q0[i], tol=tol,
+    max_iter=max_iter, restarts=restarts, rng=generator)`` returns when the
+    calls are made in turn with one ``generator = np.random.default_rng(rng)``
+    (the same Generator if ``rng`` is one): the same q, success, iterations,
+    restarts and errors, to the bit. Each call draws one seed from the
+    generator, so the seeds are drawn up front, one per target, and the
+    solves can run in any order and place. There is no secondary task here:
+    call :func:`redik.ik` with the returned q as ``q0`` for that.
+
+    Where they run:
+
+    * ``workers=1`` and no ``executor``: in this process. For a robot of
+      revolute and prismatic joints (every arm of :mod:`redik.zoo`) the solves
+      share out over the compiled kernels' threads (one per core, or what
+      :func:`redik.resolve._kernel.set_threads` allows) without the GIL; other
+      robots call Pinocchio through Python, one target after another.
+    * ``workers=N`` (``0``: one per core): the targets are split into N work
+      units, solved in N processes of this machine (started on first use and
+      kept), or by ``executor`` if one is given.
+    * ``executor``: any ``concurrent.futures.Executor``, such as a Dask
+      ``client.get_executor()`` or a :class:`~redik.solvers.executors.RayExecutor`;
+      each work unit is one submitted call, which receives the robot without
+      its meshes. It is not shut down.
+
+    Args:
+        robot: the robot (from :func:`redik.load`).
+        frame: the frame to place, by name or index.
+        targets: n poses (a sequence of ``pinocchio.SE3``, or homogeneous
+            transforms (n, 4, 4)) or n points (n, 3), in the world frame.
+        q0: each target's first seed (n, nq), one seed for all (nq,), or None
+            for the middle of every joint range; brought within the limits as
+            :func:`redik.ik` does.
+        tol: the target is met when the position error (m) and the rotation
+            angle error (rad) are both at most ``tol``.
+        max_iter: trial steps per attempt.
+        restarts: random restarts allowed per target.
+        rng: a seed, a numpy Generator, or None (fresh entropy): see above.
+        workers: work units to split the targets into (see above).
+        executor: where the work units run (see above).
+
+    Raises:
+        FrameNotFound: ``frame`` is not a frame of the robot.
+        ChainError: no joint of the robot moves ``frame``.
+        InvalidInput: malformed targets, seeds or parameters.
+        RedikError: a worker process died.
+    """
+    _check_robot(robot)
+    reach = cached_reach(robot, frame, tol)
+    values, pose = _targets(targets)
+    count = values.shape[0]
+    starts = _starts(robot, q0, count)
+    max_iter, restarts = counts(max_iter, restarts)
+    seeds = _seeds(rng, count)
+    workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
+    problem = _Problem(reach.frame_id, reach.tol, max_iter, restarts)
+    if executor is None and workers == 1:
+        solved = reach.solve_batch(starts, values, max_iter, restarts, seeds)
+    else:
+        solved = _in_units(robot, problem, values, starts, seeds, workers, executor)
+    return IKBatchResult(
+        q=solved.q,
+        success=solved.converged,
+        iterations=solved.iterations,
+        restarts=solved.restarts,
+        position_error=solved.position_error,
+        rotation_error=solved.rotation_error if pose else None,
+    )
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """What every target of a batch shares: the frame, the tolerance and the budgets."""
+
+    frame_id: int
+    tol: float
+    max_iter: int
+    restarts: int
+
+
+def solve_unit(
+    robot: Robot, problem: _Problem, values: np.ndarray, starts: np.ndarray, seeds: np.ndarray
+) -> Solutions:
+    """One work unit of :func:`ik_batch`, where an executor runs it: its rows, on one thread."""
+    reach = cached_reach(robot, problem.frame_id, problem.tol)
+    return reach.solve_batch(starts, values, problem.max_iter, problem.restarts, seeds, threads=1)
+
+
+def _in_units(
+    robot: Robot,
+    problem: _Problem,
+    values: np.ndarray,
+    starts: np.ndarray,
+    seeds: np.ndarray,
+    workers: int,
+    executor: Executor | None,
+) -> Solutions:
+    from concurrent.futures.process import BrokenProcessPool
+
+    from .executors import discard_pool, process_pool
+
+    pool = process_pool(workers) if executor is None else executor
+    # Workers need the kinematics, not the meshes that would make a robot hundreds of megabytes.
+    light = robot.without_geometry()
+    units = [unit for unit in np.array_split(np.arange(values.shape[0]), workers) if unit.size]
+    try:
+        futures = [pool.submit(solve_unit, light, problem, values[u], starts[u], seeds[u]) for u in units]
+        parts = [future.result() for future in futures]
+    except BrokenProcessPool as exc:
+        if executor is None:
+            discard_pool(workers)
+        raise RedikError(f"a worker process of ik_batch died ({exc})") from exc
+    return Solutions(*(np.concatenate(rows) for rows in zip(*parts, strict=True)))
+
+
+def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
+    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 16) or (n, 3), and whether poses."""
+    if isinstance(targets, pin.SE3):
+        raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
+    items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else None
+    if items is not None and items and all(isinstance(item, pin.SE3) for item in items):
+        homogeneous = np.array([item.homogeneous for item in items])
+    else:
+        array = _as_array(targets)
+        if array.ndim == 2 and array.shape[1] == 3 and array.shape[0] >= 1:
+            _checks.finite(array, "targets")
+            return np.ascontiguousarray(array), False
+        if not (array.ndim == 3 and array.shape[1:] == (4, 4) and array.shape[0] >= 1):
+            raise InvalidInput(
+                "targets must be n >= 1 poses (pinocchio.SE3 objects, or homogeneous transforms of shape "
+                f"(n, 4, 4)) or points of shape (n, 3), got shape {array.shape}"
+            )
+        homogeneous = array
+    values = np.empty((homogeneous.shape[0], 16))
+    for index, placement in enumerate(homogeneous):
+        if not rigid_inverse(placement, values[index].reshape(4, 4)):
+            raise InvalidInput(f"targets[{index}] must be a finite SE3 with a proper rotation matrix")
+    return values, True
+
+
+def _as_array(targets: object) -> np.ndarray:
+    try:
+        return np.array(targets, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(
+            f"targets must be pinocchio.SE3 poses, homogeneous transforms (n, 4, 4) or points (n, 3) ({exc})"
+        ) from exc
+
+
+def _starts(robot: Robot, q0: ArrayLike | None, count: int) -> np.ndarray:
+    """Each target's first seed (n, nq), checked as :func:`redik.ik` checks its own."""
+    if q0 is None:
+        return np.tile(_middle(robot), (count, 1))
+    shape = np.shape(q0)
+    if shape == (robot.nq,):
+        return np.tile(robot.configuration(q0, "q0"), (count, 1))
+    if shape != (count, robot.nq):
+        raise InvalidInput(
+            f"q0 must be one seed of shape ({robot.nq},) or one per target, ({count}, {robot.nq}); "
+            f"got {shape}"
+        )
+    return np.array([robot.configuration(seed, f"q0[{index}]") for index, seed in enumerate(np.asarray(q0))])
+
+
+def _seeds(rng: np.random.Generator | int | None, count: int) -> np.ndarray:
+    """One restart seed per target (n,): what ``count`` calls of :func:`redik.ik` would draw from ``rng``."""
+    if isinstance(rng, np.random.Generator):
+        return rng.integers(0, _SEEDS, size=count, dtype=np.uint64)
+    if rng is None:
+        return np.array([restart_seed(None) for _ in range(count)], dtype=np.uint64)
+    _checks.seed(rng)
+    return np.random.default_rng(rng).integers(0, _SEEDS, size=count, dtype=np.uint64)
