@@ -240,3 +240,17 @@ def test_residual_rates_match_finite_differences_in_time(
         assert np.abs(numeric).max() > 1e-3  # the target's motion does move the residual
         checked.add(type(task).__name__)
     assert {"PoseTask", "ComTask", "RelativePoseTask"} <= checked
+
+
+def test_the_paper_arm_torque_jacobian_is_singular_wherever_a_link_is_horizontal(planar: redik.Robot) -> None:
+    """det J_S = prod_k d_k sin(theta_k), theta_k the absolute link angles (f = (0, 1))."""
+    torque = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
+    lengths = np.array([1.0, 0.9, 0.8, 0.7])
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, 4)
+        expected = np.prod(lengths * np.sin(np.cumsum(q)))
+        assert np.linalg.det(torque.jacobian(q)) == pytest.approx(expected, rel=1e-10, abs=1e-14)
+    # Link 2 horizontal, the last link not: singular all the same.
+    q = np.array([0.3, -0.3, 0.8, 0.5])
+    assert abs(np.linalg.det(torque.jacobian(q))) < 1e-14

@@ -144,6 +144,26 @@ def test_best_projection_does_not_depend_on_the_weighting(case: Case) -> None:
         )
 
 
+def test_with_a_primary_motion_the_best_increments_depend_on_the_weighting() -> None:
+    """What eq. (26) does not make independent of A: dq_N once kp > 0, and dq when J_S Z is not injective."""
+    rng = np.random.default_rng(11)
+    basis = rng.standard_normal((5, 5))
+    case = Case(
+        primary=rng.standard_normal((2, 5)),
+        secondary=rng.standard_normal((1, 5)),  # l = 1 < D = 3: J_S Z is not injective
+        dp=rng.standard_normal(2),
+        ds=rng.standard_normal(1),
+        weighting=basis @ basis.T + 0.1 * np.eye(5),
+    )
+    weighted, plain = _resolve(case, "best", weighted=True), _resolve(case, "best", weighted=False)
+    # Changes of a few per cent, twelve orders of magnitude above rounding.
+    assert np.linalg.norm(weighted[1] - plain[1]) > 0.01 * np.linalg.norm(plain[1])
+    assert np.linalg.norm(weighted.sum(axis=0) - plain.sum(axis=0)) > 0.01 * np.linalg.norm(plain.sum(axis=0))
+    # ... while what the secondary attains stays: here U U^T = I (l = 1), so J_S dq = ds exactly.
+    for increments in (weighted, plain):
+        np.testing.assert_allclose(case.secondary @ increments.sum(axis=0), case.ds, atol=1e-10)
+
+
 @settings(max_examples=100, deadline=None)
 @given(cases())
 def test_task_priority_coincides_with_best_projection_without_weighting(case: Case) -> None:

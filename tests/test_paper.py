@@ -96,6 +96,14 @@ def test_ks_one_is_the_best_step_of_a_at_q0(study: paper.PaperStudy) -> None:
         assert best.decrease > 0.1 * best.start
 
 
+def test_ks_one_is_best_only_for_the_linearised_step(study: paper.PaperStudy) -> None:
+    """After the true step, the best ks of (a) at q0 is elsewhere: 4.89 off p0, 1.45 kept on it."""
+    ks, torque_norm = study.true_best_steps["q0"]
+    assert ks == pytest.approx(4.89, abs=0.01) and torque_norm == pytest.approx(0.6727, abs=1e-4)
+    ks, torque_norm = study.true_best_steps["q0 on p0"]
+    assert ks == pytest.approx(1.45, abs=0.01) and torque_norm == pytest.approx(1.2337, abs=1e-4)
+
+
 def test_best_step_of_b_lies_elsewhere_and_moves_with_q(study: paper.PaperStudy) -> None:
     at_q0 = study.best_steps["q0"]["gradient"].ks
     assert at_q0 is not None and abs(at_q0 - 1.0) > 0.1

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 
 import redik
@@ -37,6 +38,8 @@ MAX_ITER = 200_000
 STEP_SIZES = np.linspace(0.0, 2.0, 401)
 #: kp of the linear increments of Fig. 6: the secondary step alone (see :func:`torque_increments`).
 FIG6_KP = 0.0
+#: The step sizes at which the true, not the linearised, |tau| after a step is searched.
+TRUE_STEP_SIZES = np.linspace(0.0, 8.0, 1601)
 
 
 @dataclass(frozen=True)
@@ -255,6 +258,41 @@ def best_step(q: ArrayLike, method: Method, kp: float = FIG6_KP) -> BestStep:
     return BestStep(ks, value, start)
 
 
+def true_best_step(q: ArrayLike, method: Method = "best", *, on_target: bool = False) -> tuple[float, float]:
+    """The ks in :data:`TRUE_STEP_SIZES` minimising the true |tau| after the secondary step, and that |tau|.
+
+    Fig. 6 (and :func:`best_step`) measures the linear increment d tau = J_S dq,
+    for which ks = 1 is exactly the best step of (a). The true configuration
+    after the step is another matter: at q (kp = 0, the step of ks = 1 scaled
+    by ks) this returns the ks minimising |tau(q (+) ks dq)|, the hand moving
+    off its target. With ``on_target``, q is first brought onto p0, and each
+    trial is corrected back onto it by Gauss-Newton steps of the primary alone,
+    as a line search does (:mod:`redik.solvers.runs`).
+    """
+    hand, torque = paper_tasks()
+    model = hand.robot.model
+    q = np.asarray(q, dtype=float)
+    corrector = redik.Stack([hand], kp=1.0)
+
+    def corrected(point: np.ndarray) -> np.ndarray:
+        for _ in range(50):
+            increments, summary = corrector.iterate(point)
+            if summary[0, 0] <= 1e-12:
+                break
+            point = pin.integrate(model, point, increments[0])
+        return point
+
+    if on_target:
+        q = corrected(q)
+    dq = redik.step(hand, torque, q, method=method, kp=0.0, ks=1.0).dq
+    norms = []
+    for ks in TRUE_STEP_SIZES:
+        trial = pin.integrate(model, q, ks * dq)
+        norms.append(np.linalg.norm(torque.residual(corrected(trial) if on_target else trial)))
+    best = int(np.argmin(norms))
+    return float(TRUE_STEP_SIZES[best]), float(norms[best])
+
+
 @dataclass(frozen=True)
 class PrintedCheck:
     """A printed configuration checked against the primary task and its printed |tau|."""
@@ -339,6 +377,9 @@ class PaperStudy:
     """Best ks of each method at those iterates."""
     q0_best_ks_by_kp: dict[float, float | None]
     """Best ks of (b) at q0 for kp = FIG6_KP and the kp of each (a) and (b) run."""
+    true_best_steps: dict[str, tuple[float, float]]
+    """(a)'s best ks for the true |tau| after the step and that |tau| (:func:`true_best_step`),
+    at q0 (``"q0"``) and from q0 brought onto p0 with every trial corrected (``"q0 on p0"``)."""
 
     def gap(self, method: Method) -> float:
         """:func:`shape_difference` of the method's two gain pairs (FIG3's, or FIG4's for (b))."""
@@ -381,6 +422,7 @@ def paper_study(along_every: int = 5) -> PaperStudy:
     along = {m: [best_step(history[r], m).ks for r in along_iterations] for m in methods}
     kps = sorted({FIG6_KP, *(g.kp for g in FIG3 + FIG4)})
     q0_best_ks_by_kp = {kp: best_step(Q0, "gradient", kp=kp).ks for kp in kps}
+    true_best_steps = {"q0": true_best_step(Q0), "q0 on p0": true_best_step(Q0, on_target=True)}
     return PaperStudy(
         minimum,
         maximum,
@@ -394,4 +436,5 @@ def paper_study(along_every: int = 5) -> PaperStudy:
         along_iterations,
         along,
         q0_best_ks_by_kp,
+        true_best_steps,
     )

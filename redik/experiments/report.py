@@ -108,6 +108,9 @@ def paper_summary(study: PaperStudy) -> dict[str, Any]:
                 for name, steps in study.best_steps.items()
             },
             "q0_gradient_best_ks_by_kp": {f"{kp:g}": ks for kp, ks in study.q0_best_ks_by_kp.items()},
+            "true_step_best_ks_of_a": {
+                name: {"ks": ks, "torque_norm": norm} for name, (ks, norm) in study.true_best_steps.items()
+            },
             "along_run": {
                 "run": FIG4[0].label,
                 "iterations": study.along_iterations.tolist(),

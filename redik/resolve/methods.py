@@ -20,11 +20,17 @@ Three ways to do that are implemented side by side:
 
     Its image is ``J_S dq_N = U U^T (ds - ds_P)`` because ``(J_S Z)(J_S Z)^+``
     is the orthogonal projector onto the range of ``J_S Z``, which is the span
-    of ``u_A1 .. u_AD``. It is the shortest such increment, it never depends
-    on the weighting ``A`` (eq. (26)), and it reduces to the paper's formula
-    when ``J_S`` is invertible. The projector needs *a* basis of that range,
-    not its eigenvectors, so the eigenvector computation the paper calls its
-    "major criticism" is replaced by one small QR.
+    of ``u_A1 .. u_AD``. It is the shortest such increment, and it reduces
+    to the paper's formula when ``J_S`` is invertible. What eq. (26) makes
+    independent of the weighting ``A``, exactly: the projector ``U U^T``;
+    the secondary increment at kp = 0, ``Z (J_S Z)^+ ds``; and, for any kp,
+    what the secondary attains along the ellipsoid's axes,
+    ``U U^T J_S dq = U U^T ds``. With kp > 0, ``dq_N`` itself changes with
+    ``A``, because ``ds_P = J_S dq_P`` does; and where ``J_S Z`` is not
+    injective the total ``dq`` changes too (tests/test_methods.py). The
+    projector needs *a* basis of that range, not its eigenvectors, so the
+    eigenvector computation the paper calls its "major criticism" is replaced
+    by one small QR.
 ``"gradient"`` -- standard gradient projection, eq. (28).
     ``dq_N = N_PA J_S^+ ds``: the wanted increment is mapped to joint space
     first and projected afterwards, which may distort it.
