@@ -22,7 +22,7 @@ from .errors import (
     ViewerError,
 )
 from .limits import Limit, PositionLimit, VelocityLimit
-from .model import Kinematics, Robot, load, zoo
+from .model import Kinematics, Robot, load, load_string, zoo
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -95,6 +95,7 @@ __all__ = [
     "__version__",
     "ik",
     "load",
+    "load_string",
     "secondary_ellipsoid",
     "solve",
     "solve_batch",

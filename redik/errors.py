@@ -54,13 +54,13 @@ def closest(name: str, candidates: Iterable[str], count: int = 5) -> list[str]:
 class RobotNotFound(RedikError, LookupError):
     """Neither a URDF file nor an example-robot-data robot has this name."""
 
-    def __init__(self, name: str, valid: Iterable[str]) -> None:
+    def __init__(self, name: str, valid: Iterable[str], note: str = "") -> None:
         self.name = name
         self.valid = sorted(valid)
         suggestions = ", ".join(closest(name, self.valid))
         super().__init__(
             f"no robot named {name!r}: it is not an existing URDF file nor an "
-            f"example-robot-data robot. Closest names: {suggestions}. "
+            f"example-robot-data robot{note}. Closest names: {suggestions}. "
             f"All valid names: {', '.join(self.valid)}"
         )
 

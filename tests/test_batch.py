@@ -62,7 +62,7 @@ def test_worker_processes_give_the_same_results(panda_problem) -> None:
     in_workers = redik.solve_batch(primary, secondary, seeds, workers=2, **options)
     for field in ("q", "converged", "iterations", "primary", "cost"):
         np.testing.assert_array_equal(getattr(in_workers, field), getattr(in_process, field))
-    assert robot.visual_model is not None  # the workers got a copy without meshes; this one keeps them
+    assert robot.visual_model is not None
 
 
 def test_many_targets_from_one_seed(planar: redik.Robot) -> None:

@@ -48,12 +48,8 @@ def test_fk_of_every_robot_file_matches_yourdfpy(path: Path) -> None:
 def test_fk_of_example_robots_matches_yourdfpy(name: str) -> None:
     robot = redik.load(name)
     rng = np.random.default_rng(1)
+    # yourdfpy drives the Panda's mimic finger itself, as Pinocchio's mimic joint does.
     configurations = [robot.random_configuration(rng) for _ in range(10)]
-    # yourdfpy drives mimic joints itself: keep the grippers closed on both sides.
-    for q in configurations:
-        for joint, joint_name in zip(robot.model.joints[1:], robot.joint_names, strict=True):
-            if "finger" in joint_name:
-                q[joint.idx_q] = 0.0
     assert _compare_with_yourdfpy(robot, robot.urdf_path, configurations) < 1e-10
 
 

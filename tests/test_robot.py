@@ -23,7 +23,9 @@ def test_tip_cuts_the_panda_to_its_arm(panda: redik.Robot) -> None:
     assert panda.tip == "panda_hand_tcp"
     assert panda.visual_model is not None and panda.visual_model.ngeoms > 0
     full = redik.load("panda")
-    assert full.nq == 9
+    # Seven arm joints and one finger joint: the other finger mimics it.
+    assert full.nq == 8
+    assert full.mimic_joints == ("panda_finger_joint2",)
 
 
 def test_base_and_tip_select_a_sub_chain() -> None:
@@ -35,7 +37,7 @@ def test_locked_joints_keep_the_reference_posture() -> None:
     full = redik.load("panda")
     arm = redik.load("panda", tip="panda_link7")
     q = arm.random_configuration(0)
-    q_full = np.concatenate([q, np.zeros(2)])
+    q_full = np.concatenate([q, np.zeros(1)])
     expected = full.frame_placement(q_full, "panda_link7")
     assert np.allclose(arm.frame_placement(q, "panda_link7").homogeneous, expected.homogeneous)
 

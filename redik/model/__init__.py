@@ -2,6 +2,7 @@
 
 from . import zoo
 from .kinematics import Kinematics
-from .robot import Robot, load
+from .loading import load, load_string
+from .robot import Robot
 
-__all__ = ["Kinematics", "Robot", "load", "zoo"]
+__all__ = ["Kinematics", "Robot", "load", "load_string", "zoo"]

@@ -9,6 +9,7 @@ tasks on one configuration cost one kinematics pass.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -23,16 +24,31 @@ if TYPE_CHECKING:
 LOCAL = pin.ReferenceFrame.LOCAL
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
+# Every pass into a workspace gets a new number, so that a Kinematics knows whether its data is still there.
+_STAMPS = itertools.count(1)
+
 
 class Kinematics:
     """The kinematic state of one robot at one configuration ``q``.
 
-    The robot's Pinocchio ``data`` holds one configuration at a time. If
-    another configuration was computed in between, the first access here
-    recomputes this one, so a stale object can be slow but never wrong.
+    The passes run in the calling thread's Pinocchio data
+    (:class:`~redik.model.robot.Workspace`), which holds one configuration
+    at a time. Each pass stamps that data with a number of its own; if
+    another configuration was computed in between, or the object is read
+    from another thread, the stamps differ and the first access recomputes
+    this one, so a stale object can be slow but never wrong.
     """
 
-    __slots__ = ("_derivatives", "_dynamics", "_hessians", "_jacobians", "_placements", "q", "robot")
+    __slots__ = (
+        "_derivatives",
+        "_dynamics",
+        "_hessians",
+        "_jacobians",
+        "_placements",
+        "_stamp",
+        "q",
+        "robot",
+    )
 
     def __init__(self, robot: Robot, q: np.ndarray) -> None:
         self.robot = robot
@@ -44,16 +60,19 @@ class Kinematics:
         self._dynamics: dict[str, np.ndarray] = {}
         self._compute()
 
-    def _compute(self) -> None:
-        robot = self.robot
-        pin.computeJointJacobians(robot.model, robot.data, self.q)
+    def _compute(self) -> pin.Data:
+        workspace = self.robot.workspace
+        data = workspace.data
+        pin.computeJointJacobians(self.robot.model, data, self.q)
         self._hessians = False
-        robot.current = self
+        self._stamp = workspace.stamp = next(_STAMPS)
+        return data
 
     def _data(self) -> pin.Data:
-        if self.robot.current is not self:
-            self._compute()
-        return self.robot.data
+        workspace = self.robot.workspace
+        if workspace.stamp != self._stamp:
+            return self._compute()
+        return workspace.data
 
     def placement(self, frame_id: int) -> pin.SE3:
         """World placement ``oMf`` of a frame."""
@@ -100,7 +119,7 @@ class Kinematics:
         gravity = self._dynamics.get("gravity")
         if gravity is None:
             robot = self.robot
-            gravity = pin.computeGeneralizedGravity(robot.model, robot.dynamics_data, self.q)
+            gravity = pin.computeGeneralizedGravity(robot.model, robot.workspace.dynamics, self.q)
             self._dynamics["gravity"] = gravity
         return gravity
 
@@ -109,7 +128,7 @@ class Kinematics:
         jacobian = self._dynamics.get("gravity_jacobian")
         if jacobian is None:
             robot = self.robot
-            jacobian = pin.computeGeneralizedGravityDerivatives(robot.model, robot.dynamics_data, self.q)
+            jacobian = pin.computeGeneralizedGravityDerivatives(robot.model, robot.workspace.dynamics, self.q)
             self._dynamics["gravity_jacobian"] = jacobian
         return jacobian
 
@@ -118,7 +137,7 @@ class Kinematics:
         mass = self._dynamics.get("mass")
         if mass is None:
             robot = self.robot
-            upper = np.triu(pin.crba(robot.model, robot.dynamics_data, self.q))
+            upper = np.triu(pin.crba(robot.model, robot.workspace.dynamics, self.q))
             mass = upper + np.triu(upper, 1).T
             self._dynamics["mass"] = mass
         return mass

@@ -1,26 +1,26 @@
 """Robots: a Pinocchio model cut to the serial chain between a base and a tip.
 
-:func:`load` accepts a URDF file or the name of an example-robot-data robot.
-URDF files are checked with yourdfpy before Pinocchio builds them, so a
-malformed file is reported by name with what is wrong in it.
+:func:`redik.load` (:mod:`redik.model.loading`) builds them. A :class:`Robot`
+may be used from many threads at once: each thread computes in Pinocchio data
+of its own (:class:`Workspace`). It pickles as where it came from
+(:class:`Source`), and is loaded again on unpickling.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
-import os
-from collections import OrderedDict
+import threading
+import uuid
+import weakref
 from collections.abc import Sequence
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
-from ..errors import ChainError, FrameNotFound, InvalidInput, RobotNotFound, URDFError
+from ..errors import FrameNotFound, InvalidInput
 
 if TYPE_CHECKING:
     from .kinematics import Kinematics
@@ -29,24 +29,72 @@ if TYPE_CHECKING:
 _UNBOUNDED = 1e300
 
 
+@dataclass(frozen=True)
+class Source:
+    """Where a robot came from: enough to load it again, which is what a :class:`Robot` pickles as."""
+
+    kind: Literal["file", "text", "example"]
+    """A URDF file, URDF text, or an example-robot-data robot."""
+    value: str
+    """The file's absolute path, the URDF text, or the example-robot-data name."""
+    tip: str | None = None
+    base: str | None = None
+    package_dirs: tuple[str, ...] = ()
+
+
+class Workspace(threading.local):
+    """One thread's Pinocchio data for a model: scratch space that no other thread touches.
+
+    Being a ``threading.local``, each thread that reads an attribute gets its
+    own, built on its first access.
+
+    Attributes:
+        data: what :class:`~redik.model.kinematics.Kinematics` fills.
+        stamp: which Kinematics ``data`` holds (see there).
+    """
+
+    def __init__(self, model: pin.Model) -> None:
+        self._model = model
+        self.data = model.createData()
+        self.stamp = 0
+        self._dynamics: pin.Data | None = None
+
+    @property
+    def dynamics(self) -> pin.Data:
+        """Data for gravity and inertia, so that they never overwrite the Jacobians in ``data``.
+
+        Built on first use: a Data of nv joints holds 64 nv^3 bytes.
+        """
+        if self._dynamics is None:
+            self._dynamics = self._model.createData()
+        return self._dynamics
+
+
+# Every Robot of this process by token, so that unpickling a robot that is alive here returns it.
+_LIVE: weakref.WeakValueDictionary[str, Robot] = weakref.WeakValueDictionary()
+
+
 class Robot:
-    """A kinematic chain with its Pinocchio model, data and geometry.
+    """A kinematic chain with its Pinocchio model and geometry.
 
     Attributes:
         model: the Pinocchio model; joints outside the chain are locked.
-        data: the Pinocchio data that :class:`~redik.kinematics.Kinematics`
-            fills; one per robot, shared by every task of that robot.
+        workspace: the Pinocchio data that :class:`~redik.model.kinematics.Kinematics`
+            fills, one per thread (:class:`Workspace`).
         visual_model, collision_model: Pinocchio geometry, or ``None``.
-        name: the example-robot-data name or the URDF file stem.
+        name: the example-robot-data name, the URDF file stem or the ``<robot name>``.
         tip, base: the frames that bound the chain (``None`` if not cut).
-        urdf_path: the URDF the model was built from.
+        urdf_path: the URDF file the model was built from (``None`` for URDF text).
         package_dirs: directories that resolve ``package://`` mesh paths.
+        source: where the robot came from, to load it again (``None`` for a
+            Robot built from a model: it then pickles its model and geometry).
         lower, upper: joint position limits (nq,); ``-inf``/``inf`` where a
             coordinate is unbounded (continuous joints, free-flyer rotations).
         limit_index: (nv,) for each tangent coordinate, the q coordinate whose
             limits bound it, ``-1`` where it is unbounded (see :mod:`redik.limits`).
         periodic: (nq,) which coordinates are revolute joints whose range spans
             a full turn, so that turning them by 2 pi changes no frame.
+        mimic_joints: names of the joints that follow another (URDF ``<mimic>``).
     """
 
     def __init__(
@@ -60,15 +108,14 @@ class Robot:
         base: str | None = None,
         urdf_path: str | None = None,
         package_dirs: Sequence[str] = (),
+        source: Source | None = None,
+        token: str | None = None,
     ) -> None:
         self.model = model
         # Plain ints: reading them through the binding costs more than a step's arithmetic.
         self._nq = int(model.nq)
         self._nv = int(model.nv)
-        self.data = model.createData()
-        # Dynamics (gravity, inertia) run on their own data so that they never
-        # overwrite the Jacobians the kinematics pass left in ``data``.
-        self.dynamics_data = model.createData()
+        self.workspace = Workspace(model)
         self.visual_model = visual_model
         self.collision_model = collision_model
         self.name = name
@@ -76,38 +123,71 @@ class Robot:
         self.base = base
         self.urdf_path = urdf_path
         self.package_dirs = tuple(package_dirs)
+        self.source = source
         self.lower, self.upper = _position_limits(model)
         self.limit_index = _limit_index(model, self.lower, self.upper)
         self.periodic = _periodic_mask(model, self.lower, self.upper)
+        self.mimic_joints = tuple(model.names[int(j)] for j in model.mimicking_joints)
         self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
-        # The Kinematics object whose configuration ``data`` currently holds.
-        self.current: Kinematics | None = None
-        self.solver_cache: OrderedDict[tuple[object, ...], Any] = OrderedDict()
-        """Solver state built for this robot (the stacks of :func:`redik.step`), which goes with it."""
+        # Solver state per thread; keyed weakly, so that it goes when its thread does.
+        self._caches: weakref.WeakKeyDictionary[threading.Thread, dict[object, Any]] = (
+            weakref.WeakKeyDictionary()
+        )
+        self._token = token or uuid.uuid4().hex
+        _LIVE[self._token] = self
 
-    def __getstate__(self) -> dict[str, object]:
-        # Pinocchio data is scratch space: rebuilt on unpickling rather than shipped.
-        state = self.__dict__.copy()
-        for scratch in ("data", "dynamics_data", "current", "solver_cache"):
-            state.pop(scratch)
-        return state
+    def local_cache(self) -> dict[object, Any]:
+        """A dict private to the calling thread, where solvers keep what they build for this robot.
 
-    def __setstate__(self, state: dict[str, object]) -> None:
-        self.__dict__.update(state)
-        self.data = self.model.createData()
-        self.dynamics_data = self.model.createData()
-        self.current = None
-        self.solver_cache = OrderedDict()
-
-    def without_geometry(self) -> Robot:
-        """A copy sharing this robot's model but no visual or collision geometry.
-
-        What worker processes need: the kinematics, without the meshes that
-        would make it hundreds of megabytes to pickle.
+        It lives as long as both the robot and the thread, and holds the robot
+        in a cycle only, so deleting the robot frees it (the stacks of
+        :func:`redik.step` live here).
         """
-        clone = Robot.__new__(Robot)
-        clone.__setstate__({**self.__getstate__(), "visual_model": None, "collision_model": None})
-        return clone
+        thread = threading.current_thread()
+        cache = self._caches.get(thread)
+        if cache is None:
+            cache = self._caches[thread] = {}
+        return cache
+
+    def __reduce__(self) -> tuple[Any, tuple[object, ...]]:
+        # A few hundred bytes: where the robot came from, loaded again on the other side.
+        # The token makes every pickle of this robot come back as one Robot there.
+        if self.source is not None:
+            from .loading import restore  # loading builds Robots: it sits above this module
+
+            return restore, (self._token, self.source)
+        state = {
+            "model": self.model,
+            "name": self.name,
+            "visual_model": self.visual_model,
+            "collision_model": self.collision_model,
+            "tip": self.tip,
+            "base": self.base,
+            "urdf_path": self.urdf_path,
+            "package_dirs": self.package_dirs,
+        }
+        return _from_state, (self._token, state)
+
+    def __deepcopy__(self, memo: dict[int, object]) -> Robot:
+        """An independent robot: its own model and geometry, a token of its own."""
+        copy = Robot(
+            self.model.copy(),
+            name=self.name,
+            visual_model=None if self.visual_model is None else self.visual_model.copy(),
+            collision_model=None if self.collision_model is None else self.collision_model.copy(),
+            tip=self.tip,
+            base=self.base,
+            urdf_path=self.urdf_path,
+            package_dirs=self.package_dirs,
+            source=self.source,
+        )
+        memo[id(self)] = copy
+        return copy
+
+    @property
+    def data(self) -> pin.Data:
+        """The calling thread's Pinocchio data, filled by :class:`~redik.model.kinematics.Kinematics`."""
+        return self.workspace.data
 
     @property
     def nq(self) -> int:
@@ -126,7 +206,7 @@ class Robot:
 
     @property
     def joint_names(self) -> list[str]:
-        """Names of the moving joints of the chain, base to tip."""
+        """Names of the joints of the chain, base to tip (mimic joints included)."""
         return list(self.model.names)[1:]
 
     def __repr__(self) -> str:
@@ -142,7 +222,7 @@ class Robot:
             raise FrameNotFound(frame, self.frame_names)
         if not isinstance(frame, str):
             raise FrameNotFound(frame, self.frame_names)
-        return _find_frame(self.model, frame)
+        return find_frame(self.model, frame)
 
     def configuration(self, q: ArrayLike, name: str = "q", *, copy: bool = True) -> np.ndarray:
         """Validate a configuration: shape (nq,), finite, unit norms where required.
@@ -205,6 +285,16 @@ class Robot:
         return self.kinematics(q).placement(self.frame_id(frame)).copy()
 
 
+def live(token: str) -> Robot | None:
+    """The robot of this process that carries ``token``, if it is still alive."""
+    return _LIVE.get(token)
+
+
+def _from_state(token: str, state: dict[str, Any]) -> Robot:
+    """Unpickle a robot that has no :class:`Source`: from its model and geometry."""
+    return live(token) or Robot(token=token, **state)
+
+
 def _position_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     lower = np.array(model.lowerPositionLimit, dtype=float)
     upper = np.array(model.upperPositionLimit, dtype=float)
@@ -247,176 +337,16 @@ def _periodic_mask(model: pin.Model, lower: np.ndarray, upper: np.ndarray) -> np
     Such a joint reaches every angle, and the forward kinematics does not
     change when it turns by 2 pi: its limits constrain the representation of
     the angle, not the arm's motion. :func:`redik.limits.position.wrap` exploits this.
+    A joint that another mimics is not periodic: the mimic turns by 2 pi times
+    its multiplier, which moves it unless the multiplier is a whole number.
     """
     mask = np.zeros(model.nq, dtype=np.bool_)
+    directing = {int(j) for j in model.mimicked_joints}
     for joint in model.joints[1:]:
-        if joint.shortname() in _REVOLUTE:
+        if joint.shortname() in _REVOLUTE and joint.id not in directing:
             i = joint.idx_q
             mask[i] = bool(upper[i] - lower[i] >= 2.0 * np.pi)
     return mask
-
-
-def bundled_robots() -> dict[str, Path]:
-    """URDF files shipped with redik (the ``robots/`` folder), by name."""
-    from importlib.resources import files
-
-    folder = files("redik").joinpath("robots")
-    return {
-        entry.name[: -len(".urdf")]: Path(str(entry))
-        for entry in folder.iterdir()
-        if entry.name.endswith(".urdf")
-    }
-
-
-def _example_robot_names() -> list[str]:
-    from example_robot_data.robots_loader import ROBOTS
-
-    return sorted(ROBOTS)
-
-
-def load(
-    source: str | os.PathLike[str],
-    tip: str | None = None,
-    base: str | None = None,
-    *,
-    package_dirs: Sequence[str | os.PathLike[str]] = (),
-) -> Robot:
-    """Load a robot from a URDF file or by example-robot-data name.
-
-    Args:
-        source: path to a ``.urdf`` file, the name of a robot shipped with
-            redik (``"planar_4r"``), or an example-robot-data name (``"panda"``).
-        tip: frame at the end of the chain. With ``tip`` (and ``base``) the
-            model is cut to the serial chain between them; every other joint
-            is locked at the robot's reference configuration.
-        base: frame at the start of the chain (default: the model's root).
-            Joints above it are locked, so it stays fixed in the world.
-        package_dirs: extra directories to resolve ``package://`` meshes.
-
-    Raises:
-        RobotNotFound: ``source`` is neither a file nor a known robot name.
-        URDFError: the file is missing or malformed.
-        FrameNotFound: ``tip`` or ``base`` is not a frame of the robot.
-        ChainError: ``base`` and ``tip`` do not bound a serial chain.
-    """
-    if not isinstance(source, (str, os.PathLike)):
-        raise InvalidInput(f"source must be a URDF path or a robot name, got {source!r}")
-    for role, frame in (("tip", tip), ("base", base)):
-        if frame is not None and not isinstance(frame, str):
-            raise InvalidInput(f"{role} must be a frame name (a string), got {frame!r}")
-    text = os.fspath(source)
-    path = Path(text)
-    dirs = [os.fspath(d) for d in package_dirs]
-    bundled = bundled_robots()
-    if text in bundled and not path.exists():
-        path = bundled[text]
-    if path.suffix.lower() in {".urdf", ".xml"} or path.exists():
-        model, visual, collision, reference, urdf_path = _from_urdf(path, dirs)
-        name = path.stem
-    elif text in _example_robot_names():
-        model, visual, collision, reference, urdf_path, dirs = _from_example_robot_data(text)
-        name = text
-    else:
-        raise RobotNotFound(text, [*bundled, *_example_robot_names()])
-    if tip is not None or base is not None:
-        model, visual, collision = _cut_chain(model, visual, collision, reference, tip, base)
-    return Robot(
-        model,
-        name=name,
-        visual_model=visual,
-        collision_model=collision,
-        tip=tip,
-        base=base,
-        urdf_path=urdf_path,
-        package_dirs=dirs,
-    )
-
-
-def _from_urdf(
-    path: Path, package_dirs: list[str]
-) -> tuple[pin.Model, pin.GeometryModel | None, pin.GeometryModel | None, np.ndarray, str]:
-    where = os.fspath(path)
-    _validate_urdf(path)
-    try:
-        with contextlib.redirect_stderr(io.StringIO()):
-            model = pin.buildModelFromUrdf(where)
-    except Exception as exc:  # Boost.Python raises plain RuntimeError/ValueError.
-        raise URDFError(where, f"Pinocchio cannot build a model from it ({exc})") from exc
-    dirs = [*package_dirs, os.fspath(path.parent)]
-    visual = _geometry(model, where, pin.GeometryType.VISUAL, dirs)
-    collision = _geometry(model, where, pin.GeometryType.COLLISION, dirs)
-    return model, visual, collision, np.array(pin.neutral(model)), where
-
-
-def _validate_urdf(path: Path) -> None:
-    """Check a URDF before Pinocchio sees it: XML, then yourdfpy, then the link tree."""
-    import xml.etree.ElementTree as ElementTree
-
-    import yourdfpy
-
-    where = os.fspath(path)
-    if not path.is_file():
-        raise URDFError(where, "is a directory, not a URDF file" if path.is_dir() else "no such file")
-    try:
-        root = ElementTree.parse(where).getroot()
-    except ElementTree.ParseError as exc:
-        raise URDFError(where, f"not well-formed XML ({exc})") from exc
-    if root.tag != "robot":
-        raise URDFError(where, f"the root element is <{root.tag}>, a URDF needs <robot>")
-    try:
-        urdf = yourdfpy.URDF.load(where, build_scene_graph=False, load_meshes=False)
-    except Exception as exc:  # yourdfpy raises lxml, KeyError, ValueError...: report any.
-        raise URDFError(where, f"not a valid URDF ({type(exc).__name__}: {exc})") from exc
-    if not urdf.validate():
-        problems = "; ".join(str(error) for error in urdf.errors) or "yourdfpy rejected it"
-        raise URDFError(where, f"invalid URDF: {problems}")
-    links = [link.name for link in urdf.robot.links]
-    if not links:
-        raise URDFError(where, "it defines no link")
-    if len(set(links)) != len(links):
-        raise URDFError(where, "two links share a name")
-    parent_of: dict[str, str] = {}
-    for joint in urdf.robot.joints:
-        for role, link in (("parent", joint.parent), ("child", joint.child)):
-            if link not in links:
-                raise URDFError(where, f"joint {joint.name!r} has {role} link {link!r}, which is not defined")
-        if joint.child in parent_of:
-            raise URDFError(
-                where, f"link {joint.child!r} is the child of two joints: the links do not form a tree"
-            )
-        parent_of[joint.child] = joint.name
-    roots = [link for link in links if link not in parent_of]
-    if len(roots) != 1:
-        raise URDFError(where, f"the links must form one tree with one root, found roots {roots}")
-
-
-def _geometry(
-    model: pin.Model, path: str, kind: pin.GeometryType, dirs: list[str]
-) -> pin.GeometryModel | None:
-    # Geometry only matters to the viewer: a missing mesh must not stop the kinematics.
-    try:
-        return pin.buildGeomFromUrdf(model, path, kind, package_dirs=dirs)
-    except Exception:  # Boost.Python: missing mesh files, unknown shapes.
-        return None
-
-
-def _from_example_robot_data(
-    name: str,
-) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, np.ndarray, str, list[str]]:
-    from example_robot_data.robots_loader import ROBOTS
-
-    loader = ROBOTS[name]()
-    wrapper = loader.robot
-    reference = np.array(getattr(wrapper, "q0", pin.neutral(wrapper.model)))
-    package_dirs = [os.fspath(Path(loader.model_path).resolve())]
-    return (
-        wrapper.model,
-        wrapper.visual_model,
-        wrapper.collision_model,
-        reference,
-        os.fspath(Path(loader.df_path).resolve()),
-        package_dirs,
-    )
 
 
 # When a link and a joint share a name (common in URDFs), the name means the link.
@@ -429,7 +359,7 @@ _FRAME_PREFERENCE = (
 )
 
 
-def _find_frame(model: pin.Model, name: str) -> int:
+def find_frame(model: pin.Model, name: str) -> int:
     """Index of the frame called ``name``, the link's if several frames share the name."""
     for kind in _FRAME_PREFERENCE:
         if model.existFrame(name, kind):
@@ -437,73 +367,11 @@ def _find_frame(model: pin.Model, name: str) -> int:
     raise FrameNotFound(name, [f.name for f in model.frames])
 
 
-def _unique_joint_names(model: pin.Model) -> pin.Model:
-    """A copy of the model whose joints no longer share a name with a link.
+def __getattr__(name: str) -> Any:
+    # redik.cli, redik.viewer and redik.benchmarks import load from here, where it
+    # lived before redik.model.loading; they are being rewritten on other branches.
+    if name == "load":
+        from .loading import load
 
-    Pinocchio 4.1's ``buildReducedModel`` looks frames up by name alone, and
-    a locked joint becomes a frame named after the joint, so it fails when a
-    joint and a link are both called, say, ``"gripper"`` (as in so100). Such a
-    joint, and its joint frame, become ``"gripper_joint"``; the link keeps its name.
-    """
-    links = {frame.name for frame in model.frames if frame.type != pin.FrameType.JOINT}
-    clashes = [j for j in range(1, model.njoints) if model.names[j] in links]
-    if not clashes:
-        return model
-    model = model.copy()
-    for joint in clashes:
-        name = model.names[joint]
-        for index, frame in enumerate(model.frames):
-            if frame.name == name and frame.type == pin.FrameType.JOINT:
-                renamed = frame.copy()
-                renamed.name = f"{name}_joint"
-                model.frames[index] = renamed
-        model.names[joint] = f"{name}_joint"
-    return model
-
-
-def _frame_joint(model: pin.Model, frame: str) -> int:
-    return int(model.frames[_find_frame(model, frame)].parentJoint)
-
-
-def _cut_chain(
-    model: pin.Model,
-    visual: pin.GeometryModel | None,
-    collision: pin.GeometryModel | None,
-    reference: np.ndarray,
-    tip: str | None,
-    base: str | None,
-) -> tuple[pin.Model, pin.GeometryModel | None, pin.GeometryModel | None]:
-    if tip is None:
-        raise ChainError(f"base={base!r} needs a tip: the chain runs from base to tip")
-    tip_joint = _frame_joint(model, tip)
-    path = []
-    joint = tip_joint
-    while joint != 0:
-        path.append(joint)
-        joint = int(model.parents[joint])
-    if base is not None:
-        base_joint = _frame_joint(model, base)
-        if base_joint != 0 and base_joint not in path:
-            raise ChainError(
-                f"base {base!r} is not between the root and tip {tip!r}: the path "
-                "from one to the other is not a serial chain"
-            )
-        path = path[: path.index(base_joint)] if base_joint != 0 else path
-    if not path:
-        raise ChainError(f"no moving joint lies between base {base!r} and tip {tip!r}")
-    keep = set(path)
-    locked = [j for j in range(1, model.njoints) if j not in keep]
-    if not locked:
-        return model, visual, collision
-    model = _unique_joint_names(model)
-    geometries = [g for g in (visual, collision) if g is not None]
-    try:
-        if not geometries:
-            return pin.buildReducedModel(model, locked, reference), None, None
-        reduced, reduced_geometries = pin.buildReducedModel(model, geometries, locked, reference)
-    except Exception as exc:  # Boost.Python raises plain ValueError/RuntimeError.
-        raise ChainError(f"Pinocchio cannot lock the joints outside the chain to {tip!r}: {exc}") from exc
-    reduced_geometries = list(reduced_geometries)
-    reduced_visual = reduced_geometries.pop(0) if visual is not None else None
-    reduced_collision = reduced_geometries.pop(0) if collision is not None else None
-    return reduced, reduced_visual, reduced_collision
+        return load
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -57,7 +57,7 @@ def _check_masses(robot: Robot) -> None:
     """Refuse inertia weighting when M(q) is singular: links without mass, say."""
     import pinocchio as pin
 
-    mass = np.triu(pin.crba(robot.model, robot.model.createData(), robot.neutral()))
+    mass = np.triu(pin.crba(robot.model, robot.workspace.dynamics, robot.neutral()))
     mass = mass + np.triu(mass, 1).T
     try:
         np.linalg.cholesky(mass)

@@ -18,7 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import InvalidInput, closest
-from .robot import Robot, load
+from .loading import load
+from .robot import Robot
 
 
 @dataclass(frozen=True)

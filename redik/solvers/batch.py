@@ -17,11 +17,8 @@ and are kept for later batches.
 from __future__ import annotations
 
 import atexit
-import copyreg
-import io
 import multiprocessing
 import os
-import pickle
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -216,9 +213,10 @@ def _in_processes(
     workers: int,
 ) -> BatchResult:
     chunks = np.array_split(np.arange(seeds.shape[0]), workers)
+    # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
     payloads = [
-        _dumps((tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
-                options, max_iter, tol))
+        (tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
+         options, max_iter, tol)
         for chunk in chunks
     ]  # fmt: skip
     pool = _pool(workers)
@@ -239,28 +237,16 @@ def _in_processes(
     )
 
 
-def _dumps(payload: object) -> bytes:
-    """Pickle for a worker: robots travel without their meshes."""
-    buffer = io.BytesIO()
-    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
-    pickler.dispatch_table = {**copyreg.dispatch_table, Robot: _reduce_robot}  # type: ignore[dict-item]
-    pickler.dump(payload)
-    return buffer.getvalue()
+_Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float]
+
+# The tasks of the last chunk a worker solved: they hold its robot, so that the
+# next batch of the same robot finds it alive instead of loading it again.
+_last_tasks: list[Task] = []
 
 
-def _reduce_robot(robot: Robot) -> tuple[object, tuple[object, ...]]:
-    stripped = robot.without_geometry()
-    return _rebuild_robot, (stripped.__getstate__(),)
-
-
-def _rebuild_robot(state: dict[str, object]) -> Robot:
-    robot = Robot.__new__(Robot)
-    robot.__setstate__(state)
-    return robot
-
-
-def _solve_chunk(payload: bytes) -> BatchResult:
-    tasks, seeds, targets, options, max_iter, tol = pickle.loads(payload)
+def _solve_chunk(payload: _Payload) -> BatchResult:
+    tasks, seeds, targets, options, max_iter, tol = payload
+    _last_tasks[:] = tasks
     return solve_batch(tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol)
 
 

@@ -253,27 +253,36 @@ def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: Optio
 
     :func:`step` is often called in a loop with the same tasks; building the
     Stack (validation and buffers) costs more than the step itself. Stacks
-    are kept by the robot of the tasks (so they go with it), keyed by the
-    identity of the tasks and of ``options`` and by the keyword arguments
-    with their types (so that ``kp=True`` never finds the Stack of ``kp=1``).
-    They never go stale: tasks are read at every step (targets included) and
-    their weights are read-only. Unhashable options (a weighting array, say)
-    get a new Stack. The 32 most recently built stacks of a robot are kept.
+    are kept per robot and per thread (:meth:`Robot.local_cache
+    <redik.model.robot.Robot.local_cache>`: two threads never share the
+    buffers of one, and they go with the robot), keyed by the identity of the
+    tasks and of ``options`` and by the keyword arguments with the types of
+    their values, down into lists (so that ``kp=True`` or ``ks=[True]`` never
+    finds the Stack of ``kp=1`` or ``ks=[1]``, and is refused). They never go
+    stale: tasks are read at every step (targets included) and their weights
+    are read-only. Options that cannot be keyed (a weighting array, say) get
+    a new Stack. The 32 most recently built stacks of a robot and thread are kept.
     """
-    key = (*tasks, options, *((name, type(value), value) for name, value in keywords.items()))
-    cache: OrderedDict[tuple[object, ...], Stack] = tasks[0].robot.solver_cache
     try:
+        key = (*tasks, options, *((name, *_typed(value)) for name, value in keywords.items()))
+        cache: OrderedDict[tuple[object, ...], Stack] = (
+            tasks[0].robot.local_cache().setdefault(cached_stack, OrderedDict())
+        )
         stack = cache.get(key)
-        hashable = True
-    except TypeError:
-        stack, hashable = None, False
+    except TypeError:  # an unhashable option: a weighting array, say
+        return Stack(tasks, options, **keywords)
     if stack is None:
-        stack = Stack(tasks, options, **keywords)
-        if hashable:
-            cache[key] = stack
-            if len(cache) > _CACHE_SIZE:
-                cache.popitem(last=False)
+        stack = cache[key] = Stack(tasks, options, **keywords)
+        if len(cache) > _CACHE_SIZE:
+            cache.popitem(last=False)
     return stack
+
+
+def _typed(value: object) -> tuple[object, object]:
+    """``value`` with its type, and the types of its items for a list or tuple: a cache key."""
+    if isinstance(value, (list, tuple)):
+        return type(value), tuple(_typed(item) for item in value)
+    return type(value), value
 
 
 @overload
