@@ -18,12 +18,29 @@ from .errors import InvalidInput
 _FLOAT = np.dtype(np.float64)
 
 
-def _as_float_array(value: object, name: str, expected: str) -> np.ndarray:
-    try:
-        array = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"{name} must be {expected}, got {value!r}") from exc
-    return array
+def real_array(value: object, name: str, expected: str) -> np.ndarray:
+    """``value`` as a new float64 array, refusing what converts only by accident.
+
+    numpy turns ``True`` into 1.0, ``"1.5"`` into 1.5 and drops the imaginary
+    part of a complex number; each of these is an error here. ``expected``
+    says what ``name`` should be, for the message.
+    """
+    if isinstance(value, (list, tuple)) or not hasattr(value, "__array__"):
+        try:
+            items = np.array(value, dtype=object)
+        except ValueError as exc:  # ragged nesting numpy cannot even hold
+            raise InvalidInput(f"{name} must be {expected}, got {value!r}") from exc
+        for item in items.flat:
+            if isinstance(item, (bool, np.bool_)) or not isinstance(item, numbers.Real):
+                raise InvalidInput(
+                    f"{name} must be {expected}; {value!r} holds {item!r}, "
+                    f"a {type(item).__name__}, not a real number"
+                )
+        return items.astype(np.float64)
+    array = np.asarray(value)
+    if array.dtype.kind not in "iuf":
+        raise InvalidInput(f"{name} must be {expected}; it is an array of {array.dtype}, not of real numbers")
+    return array.astype(np.float64)
 
 
 def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.ndarray:
@@ -37,7 +54,7 @@ def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.n
             screened = False
         if screened:
             return value.copy() if copy else value
-    array = _as_float_array(value, name, f"a finite vector of shape ({size},)")
+    array = real_array(value, name, f"a finite vector of shape ({size},)")
     if array.shape != (size,):
         raise InvalidInput(f"{name} must be a finite vector of shape ({size},), got shape {array.shape}")
     finite(array, name)
@@ -47,7 +64,7 @@ def vector(value: ArrayLike, size: int, name: str, *, copy: bool = True) -> np.n
 def matrix(value: ArrayLike, shape: tuple[int, int], name: str) -> np.ndarray:
     """A finite float matrix of the given shape."""
     expected = f"a finite array of shape {shape}"
-    array = _as_float_array(value, name, expected)
+    array = real_array(value, name, expected)
     if array.shape != shape:
         raise InvalidInput(f"{name} must be {expected}, got shape {array.shape}")
     finite(array, name)
@@ -109,7 +126,7 @@ def weights(value: ArrayLike | None, dim: int, name: str = "weight") -> np.ndarr
     """Positive diagonal task weights: ``None`` (all ones), a scalar, or ``(dim,)``."""
     if value is None:
         return np.ones(dim)
-    array = _as_float_array(value, name, f"a positive scalar or a vector of shape ({dim},)")
+    array = real_array(value, name, f"a positive scalar or a vector of shape ({dim},)")
     if array.ndim == 0:
         array = np.full(dim, float(array))
     if array.shape != (dim,):

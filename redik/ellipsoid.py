@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import InvalidInput
 from .model.weighting import WeightingLike
 from .resolve import methods
 from .solvers.stack import Stack, stack_arguments
@@ -44,14 +46,22 @@ class Ellipsoid:
 
 
 def secondary_ellipsoid(
-    primary: Task,
-    secondary: Task,
-    q: ArrayLike,
+    primary: Task | Sequence[Task],
+    secondary: Task | ArrayLike | None = None,
+    q: ArrayLike | None = None,
     weighting: WeightingLike = None,
     rtol: float = methods.RTOL,
 ) -> Ellipsoid:
-    """The secondary manipulability ellipsoid of ``secondary`` under ``primary`` at q."""
+    """The secondary manipulability ellipsoid of ``secondary`` under ``primary`` at q.
+
+    ``secondary_ellipsoid(P, S, q)`` or ``secondary_ellipsoid([P, S], q)``, the
+    two forms of :func:`~redik.step`.
+    """
     tasks, q = stack_arguments(primary, secondary, q)
+    if len(tasks) != 2:
+        raise InvalidInput(
+            f"the secondary ellipsoid needs a primary and one secondary task, got {len(tasks)} task(s)"
+        )
     # A Stack checks what a step would: the tasks' robot, the weighting, rtol.
     stack = Stack(tasks, weighting=weighting, rtol=rtol)
     kinematics = stack.robot.kinematics(q)

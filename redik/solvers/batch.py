@@ -17,8 +17,10 @@ and are kept for later batches.
 from __future__ import annotations
 
 import atexit
+import copy
 import multiprocessing
 import os
+import threading
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -81,13 +83,16 @@ def solve_batch(
 
     ``q0`` is (B, nq), one seed per problem, or (nq,) for one seed shared by
     every target. ``targets`` (B items, optional) are assigned in turn to the
-    primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
-    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`); the primary task ends
-    with its original target. ``workers`` > 1 splits the batch over that many
-    processes (``0``: one per core). Every other argument is that of
+    ``target`` of a copy of the primary task (a point for a
+    :class:`~redik.PositionTask`, a ``pinocchio.SE3`` for a
+    :class:`~redik.PoseTask`); the task itself never changes. ``workers`` > 1
+    splits the batch over that many processes (``0``: one per core). Every other argument is that of
     :func:`~redik.solve`, and the results equal those of B separate calls.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
+    if targets is not None:
+        # The targets go to a copy: the caller's task, which other threads may be reading, never changes.
+        tasks[0] = copy.copy(tasks[0])
     stack = Stack(tasks, options, **keywords)
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
@@ -124,43 +129,38 @@ def solve_batch(
     active = np.ones(count, dtype=np.bool_)
     converged = np.zeros(count, dtype=np.bool_)
     iterations = np.zeros(count, dtype=np.int64)
-    original_target = getattr(tasks[0], "target", None)
     model = robot.model
-    try:
-        indices = list(range(count))
-        while indices:
-            for b in indices:
-                q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
-                if target_list is not None:
-                    tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-                kinematics = Kinematics(robot, q_b)
-                for task, residual, jacobian in views:
-                    task.write(kinematics, residual, jacobian)
-                if weighted:
-                    matrix_b[:] = stack.weighting.at(kinematics)[0]
-                if limited:
-                    lower_b[:], upper_b[:] = stack.bounds(kinematics)
-            _kernel.iteration_batch(
-                jacobians, residuals, stack.weights, stack.dims, stack.gains, method_code(stack.method),
-                matrices, weighted, stack.damping, stack.rtol, limited, step_lower, step_upper,
-                increments, summary, active, step_norms,
-            )  # fmt: skip
-            if not np.isfinite(step_norms[active]).all():
-                bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
-                raise stack.not_finite(q[bad])
-            # The stopping rule of solve(), for the whole batch at once.
-            done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
-            converged |= done
-            active &= ~done & (iterations < max_iter)
-            indices = np.flatnonzero(active).tolist()
-            for b in indices:
-                q_b, dq_b = problems[b][0], problems[b][1]
-                q_b[:] = pin.integrate(model, q_b, dq_b)
-                stack.project(q_b)
-            iterations[active] += 1
-    finally:
-        if target_list is not None:
-            tasks[0].target = original_target  # type: ignore[attr-defined]
+    indices = list(range(count))
+    while indices:
+        for b in indices:
+            q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
+            if target_list is not None:
+                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+            kinematics = Kinematics(robot, q_b)
+            for task, residual, jacobian in views:
+                task.write(kinematics, residual, jacobian)
+            if weighted:
+                matrix_b[:] = stack.weighting.at(kinematics)[0]
+            if limited:
+                lower_b[:], upper_b[:] = stack.bounds(kinematics)
+        _kernel.iteration_batch(
+            jacobians, residuals, stack.weights, stack.dims, stack.gains, method_code(stack.method),
+            matrices, weighted, stack.damping, stack.rtol, limited, step_lower, step_upper,
+            increments, summary, active, step_norms,
+        )  # fmt: skip
+        if not np.isfinite(step_norms[active]).all():
+            bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
+            raise stack.not_finite(q[bad])
+        # The stopping rule of solve(), for the whole batch at once.
+        done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
+        converged |= done
+        active &= ~done & (iterations < max_iter)
+        indices = np.flatnonzero(active).tolist()
+        for b in indices:
+            q_b, dq_b = problems[b][0], problems[b][1]
+            q_b[:] = pin.integrate(model, q_b, dq_b)
+            stack.project(q_b)
+        iterations[active] += 1
     costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
     return BatchResult(
         q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
@@ -171,10 +171,7 @@ def _problems(
     robot: Robot, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
 ) -> tuple[np.ndarray, list[object] | None]:
     nq = robot.nq
-    try:
-        seeds = np.asarray(q0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"q0 must be an array of shape (B, {nq}) of seeds, got {q0!r}") from exc
+    seeds = _checks.real_array(q0, "q0", f"an array of shape (B, {nq}) of seeds")
     if targets is not None:
         if not hasattr(primary, "target"):
             raise InvalidInput(f"targets were given, but the primary task {primary!r} has no target")
@@ -251,6 +248,7 @@ def _solve_chunk(payload: _Payload) -> BatchResult:
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
 
 
 @atexit.register
@@ -261,13 +259,14 @@ def _shut_down_pools() -> None:
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
-    """A pool of worker processes, started once and reused by later batches."""
-    pool = _pools.get(workers)
-    if pool is None:
-        # spawn, not fork: numba's OpenMP threads in this process do not survive a fork.
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
-        _pools[workers] = pool
+    """A pool of worker processes, started once and reused by later batches (from any thread)."""
+    with _POOLS_LOCK:
+        pool = _pools.get(workers)
+        if pool is None:
+            # spawn, not fork: numba's OpenMP threads in this process do not survive a fork.
+            context = multiprocessing.get_context("spawn")
+            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
+            _pools[workers] = pool
     return pool
 
 

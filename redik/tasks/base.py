@@ -6,6 +6,7 @@ from abc import ABC, abstractmethod
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
@@ -92,3 +93,18 @@ class Task(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(dim={self.dim})"
+
+
+def refuse_mimics(robot: Robot, task: str, needs: str) -> None:
+    """Refuse a robot with mimic joints for a task built on ``needs``, which Pinocchio lacks for them.
+
+    Pinocchio 4.1 computes neither kinematic Hessians nor gravity derivatives
+    for a model with mimic joints; a task built on them would fail on its
+    first evaluation, so it is refused when it is made.
+    """
+    if robot.mimic_joints:
+        raise InvalidInput(
+            f"{task} needs {needs}, which Pinocchio {pin.__version__} does not compute for mimic "
+            f"joints, and {robot.name!r} has mimic joints {list(robot.mimic_joints)}: cut the chain "
+            "(load with tip=) so that they are locked, or use another task"
+        )

@@ -15,8 +15,9 @@ class JointLimitTask(Task):
     r"""``s_i(q) = (q_i - a_i) / (q_i^max - q_i^min)``: each bounded joint's offset from mid-range.
 
     One coordinate per joint with two finite limits (continuous joints have
-    none and are left out), ``a_i`` the middle of its range, so that ``s_i`` is
-    0 there and ``+-1/2`` at the limits. As a secondary task its cost is
+    none and are left out, and so is a joint whose limits are equal, which
+    has no range to divide by), ``a_i`` the middle of its range, so that
+    ``s_i`` is 0 there and ``+-1/2`` at the limits. As a secondary task its cost is
 
     .. math:: c = \tfrac12 s^T W s = \tfrac12 \sum_i w_i
               \Big(\frac{q_i - a_i}{q_i^{max} - q_i^{min}}\Big)^2,
@@ -30,12 +31,11 @@ class JointLimitTask(Task):
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
         index = robot.limit_index
-        tangent = np.flatnonzero(
-            (index >= 0) & np.isfinite(robot.lower[index]) & np.isfinite(robot.upper[index])
-        )
+        lower, upper = robot.lower[index], robot.upper[index]
+        tangent = np.flatnonzero((index >= 0) & np.isfinite(lower) & np.isfinite(upper) & (upper > lower))
         if tangent.size == 0:
             raise InvalidInput(
-                f"{robot.name!r} has no joint with two finite position limits to stay away from"
+                f"{robot.name!r} has no joint with two finite, distinct position limits to stay away from"
             )
         super().__init__(robot, int(tangent.size), weight)
         self._coordinates = index[tangent]

@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .base import Task, refuse_mimics
 
 _ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
 
@@ -55,6 +55,7 @@ class ManipulabilityTask(Task):
     def __init__(
         self, robot: Robot, frame: str | int, rows: str = "full", weight: ArrayLike | None = None
     ) -> None:
+        refuse_mimics(robot, "ManipulabilityTask", "the kinematic Hessian")
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         if not isinstance(rows, str) or rows not in _ROWS:

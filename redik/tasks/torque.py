@@ -10,7 +10,7 @@ from .. import _checks
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .base import Task, refuse_mimics
 
 
 class StaticTorqueTask(Task):
@@ -29,6 +29,7 @@ class StaticTorqueTask(Task):
     def __init__(
         self, robot: Robot, frame: str | int, force: ArrayLike, weight: ArrayLike | None = None
     ) -> None:
+        refuse_mimics(robot, "StaticTorqueTask", "the kinematic Hessian (eq. (32))")
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         super().__init__(robot, robot.nv, weight)
@@ -68,6 +69,7 @@ class GravityTorqueTask(Task):
     """``s(q) = g(q)``: the joint torques that hold the robot against gravity."""
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
+        refuse_mimics(robot, "GravityTorqueTask", "the derivatives of gravity")
         super().__init__(robot, robot.nv, weight)
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
