@@ -92,7 +92,8 @@ class Kinematics:
         jacobian = self._jacobians.get(key)
         if jacobian is None:
             data = self._data()
-            jacobian = pin.getFrameJacobian(self.robot.model, data, frame_id, reference)
+            # Reshaped: for a single joint the binding hands the (6, 1) matrix over as a (6,) vector.
+            jacobian = pin.getFrameJacobian(self.robot.model, data, frame_id, reference).reshape(6, -1)
             self._jacobians[key] = jacobian
         return jacobian
 

@@ -207,10 +207,10 @@ def build(source: Source, token: str | None = None) -> Robot:
 
 def _read(path: Path) -> str:
     where = os.fspath(path)
-    if path.is_dir():
-        raise URDFError(where, "is a directory, not a URDF file")
     try:
         return path.read_bytes().decode("utf-8")
+    except IsADirectoryError as exc:
+        raise URDFError(where, "is a directory, not a URDF file") from exc
     except FileNotFoundError as exc:
         raise URDFError(where, "no such file") from exc
     except UnicodeDecodeError as exc:

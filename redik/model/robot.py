@@ -43,7 +43,7 @@ class Source:
 
 
 class Workspace(threading.local):
-    """One thread's Pinocchio data for a model: scratch space that no other thread touches.
+    """One thread's scratch space for a robot: Pinocchio data and solver state no other thread touches.
 
     Being a ``threading.local``, each thread that reads an attribute gets its
     own, built on its first access.
@@ -51,12 +51,14 @@ class Workspace(threading.local):
     Attributes:
         data: what :class:`~redik.model.kinematics.Kinematics` fills.
         stamp: which Kinematics ``data`` holds (see there).
+        cache: what solvers build for this robot and keep (the stacks of :func:`redik.step`).
     """
 
     def __init__(self, model: pin.Model) -> None:
         self._model = model
         self.data = model.createData()
         self.stamp = 0
+        self.cache: dict[object, Any] = {}
         self._dynamics: pin.Data | None = None
 
     @property
@@ -129,25 +131,8 @@ class Robot:
         self.periodic = _periodic_mask(model, self.lower, self.upper)
         self.mimic_joints = tuple(model.names[int(j)] for j in model.mimicking_joints)
         self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
-        # Solver state per thread; keyed weakly, so that it goes when its thread does.
-        self._caches: weakref.WeakKeyDictionary[threading.Thread, dict[object, Any]] = (
-            weakref.WeakKeyDictionary()
-        )
         self._token = token or uuid.uuid4().hex
         _LIVE[self._token] = self
-
-    def local_cache(self) -> dict[object, Any]:
-        """A dict private to the calling thread, where solvers keep what they build for this robot.
-
-        It lives as long as both the robot and the thread, and holds the robot
-        in a cycle only, so deleting the robot frees it (the stacks of
-        :func:`redik.step` live here).
-        """
-        thread = threading.current_thread()
-        cache = self._caches.get(thread)
-        if cache is None:
-            cache = self._caches[thread] = {}
-        return cache
 
     def __reduce__(self) -> tuple[Any, tuple[object, ...]]:
         # A few hundred bytes: where the robot came from, loaded again on the other side.

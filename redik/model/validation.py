@@ -27,9 +27,18 @@ from ..errors import URDFError
 #: after minutes. redik builds one Data per thread that uses the robot.
 MAX_DOF = 200
 
-#: Largest URDF text redik parses, in characters. Real robots take well under
-#: 2 MB; a larger file is almost surely not a URDF (or not meant for IK).
+#: Largest URDF text redik parses, in characters. The largest robot of
+#: example-robot-data (tiago_dual) takes 0.2 MB.
 MAX_CHARACTERS = 20_000_000
+
+#: Most links redik loads. Pinocchio's parser takes time quadratic in the
+#: number of frames: 0.3 s for 2000 links, 30 s for 16 000.
+MAX_LINKS = 2000
+
+#: Most ``<visual>`` (and, apart, ``<collision>``) elements redik loads.
+#: Pinocchio builds geometry in time that grows faster than quadratically
+#: with their number: 1.6 s for 1000, 2.5 min for 4000.
+MAX_GEOMETRIES = 500
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _DOF = {"revolute": 1, "continuous": 1, "prismatic": 1, "fixed": 0, "floating": 6, "planar": 3}
@@ -102,8 +111,10 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
         raise URDFError(
             where,
             f"{len(text):,} characters, more than the {MAX_CHARACTERS:,} redik parses "
-            "(real robots take well under 2 MB)",
+            "(the largest robot of example-robot-data takes 0.2 MB)",
         )
+    # Text from a YAML block or a launch file often starts with a line break, before the <?xml ...?>.
+    text = text.lstrip()
     try:
         root = ElementTree.fromstring(text)
     except ElementTree.ParseError as exc:
@@ -139,6 +150,7 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
             f"{dof} degrees of freedom, more than the {MAX_DOF} redik loads: Pinocchio's Data "
             f"holds (nv, nv, nv) tensors, 64 nv^3 bytes ({64 * dof**3 / 1e9:.3g} GB here)",
         )
+    _check_counts(links, where)
     if changed:
         text = ElementTree.tostring(root, encoding="unicode")
     return Description(text, root.get("name", ""), dof, mimics)
@@ -155,6 +167,24 @@ def _named(root: ElementTree.Element, tag: str, where: str) -> dict[str, Element
             raise URDFError(where, f"two {tag}s are called {name!r}")
         elements[name] = element
     return elements
+
+
+def _check_counts(links: dict[str, ElementTree.Element], where: str) -> None:
+    """Refuse a model too large for Pinocchio to build in seconds."""
+    if len(links) > MAX_LINKS:
+        raise URDFError(
+            where,
+            f"{len(links)} links, more than the {MAX_LINKS} redik loads: Pinocchio's parser "
+            "takes time quadratic in the number of links (30 s for 16 000)",
+        )
+    for kind in ("visual", "collision"):
+        count = sum(len(link.findall(kind)) for link in links.values())
+        if count > MAX_GEOMETRIES:
+            raise URDFError(
+                where,
+                f"{count} <{kind}> elements, more than the {MAX_GEOMETRIES} redik loads: Pinocchio "
+                "builds geometry in time that grows faster than quadratically (2.5 min for 4000)",
+            )
 
 
 def _owners(

@@ -253,8 +253,8 @@ def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: Optio
 
     :func:`step` is often called in a loop with the same tasks; building the
     Stack (validation and buffers) costs more than the step itself. Stacks
-    are kept per robot and per thread (:meth:`Robot.local_cache
-    <redik.model.robot.Robot.local_cache>`: two threads never share the
+    are kept per robot and per thread (in the robot's
+    :class:`~redik.model.robot.Workspace`: two threads never share the
     buffers of one, and they go with the robot), keyed by the identity of the
     tasks and of ``options`` and by the keyword arguments with the types of
     their values, down into lists (so that ``kp=True`` or ``ks=[True]`` never
@@ -265,8 +265,8 @@ def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: Optio
     """
     try:
         key = (*tasks, options, *((name, *_typed(value)) for name, value in keywords.items()))
-        cache: OrderedDict[tuple[object, ...], Stack] = (
-            tasks[0].robot.local_cache().setdefault(cached_stack, OrderedDict())
+        cache: OrderedDict[tuple[object, ...], Stack] = tasks[0].robot.workspace.cache.setdefault(
+            cached_stack, OrderedDict()
         )
         stack = cache.get(key)
     except TypeError:  # an unhashable option: a weighting array, say

@@ -42,13 +42,13 @@ class StaticTorqueTask(Task):
 
     @force.setter
     def force(self, value: ArrayLike) -> None:
-        size = len(value) if np.ndim(value) == 1 else 0  # type: ignore[arg-type]
-        if size not in (3, 6):
-            raise InvalidInput(
-                f"force must be a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz), got {value!r}"
-            )
+        expected = "a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz)"
+        array = _checks.real_array(value, "force", expected)
+        if array.shape not in ((3,), (6,)):
+            raise InvalidInput(f"force must be {expected}, got {value!r}")
+        _checks.finite(array, "force")
         wrench = np.zeros(6)
-        wrench[:size] = _checks.vector(value, size, "force")
+        wrench[: array.size] = array
         self._wrench = wrench
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:

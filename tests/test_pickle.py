@@ -1,0 +1,112 @@
+"""Robots travel to worker processes as where they came from, and come back as one Robot there."""
+
+from __future__ import annotations
+
+import copy
+import json
+import pickle
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from conftest import PLANAR_4R
+
+import redik
+
+FRAME = "panda_hand_tcp"
+
+
+def _in_a_fresh_process(script: str, *pickles: bytes, folder: Path) -> dict[str, object]:
+    """Run ``script`` in a new interpreter with ``loads(k)`` returning the k-th pickle; it prints JSON."""
+    paths = []
+    for index, payload in enumerate(pickles):
+        path = folder / f"{index}.pickle"
+        path.write_bytes(payload)
+        paths.append(str(path))
+    prelude = "import json, pickle, sys\nimport numpy as np\nimport redik\n"
+    prelude += (
+        "def loads(k):\n    with open(sys.argv[1 + k], 'rb') as file:\n        return pickle.load(file)\n"
+    )
+    finished = subprocess.run(
+        [sys.executable, "-c", prelude + script, *paths],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    assert finished.returncode == 0, finished.stderr[-3000:]
+    return json.loads(finished.stdout.strip().splitlines()[-1])
+
+
+def test_a_robot_pickles_as_its_source_in_a_few_hundred_bytes(panda: redik.Robot) -> None:
+    payload = pickle.dumps(panda)
+    assert len(payload) < 1000  # the meshes made it 255 MB
+    assert b"panda_hand_tcp" in payload and b"panda" in payload
+    assert pickle.loads(payload) is panda  # alive in this process: the same robot
+
+
+def test_a_fresh_process_loads_the_robot_again_geometry_included(panda: redik.Robot, tmp_path: Path) -> None:
+    q = panda.random_configuration(4)
+    script = (
+        "robot, q = loads(0)\n"
+        f"placement = robot.frame_placement(q, {FRAME!r}).homogeneous\n"
+        "print(json.dumps({'placement': placement.tolist(), 'visuals': robot.visual_model.ngeoms,"
+        " 'collisions': robot.collision_model.ngeoms, 'nq': robot.nq, 'tip': robot.tip}))\n"
+    )
+    there = _in_a_fresh_process(script, pickle.dumps((panda, q)), folder=tmp_path)
+    assert np.array_equal(np.array(there["placement"]), panda.frame_placement(q, FRAME).homogeneous)
+    assert panda.visual_model is not None and panda.collision_model is not None
+    assert (there["visuals"], there["collisions"]) == (
+        panda.visual_model.ngeoms,
+        panda.collision_model.ngeoms,
+    )
+    assert (there["nq"], there["tip"]) == (7, FRAME)
+
+
+def test_tasks_pickled_apart_come_back_on_one_robot(panda: redik.Robot, tmp_path: Path) -> None:
+    target = panda.frame_placement(panda.random_configuration(1), FRAME)
+    hand = redik.PoseTask(panda, FRAME, target)
+    torque = redik.StaticTorqueTask(panda, FRAME, [0.0, 0.0, -5.0])
+    q = panda.random_configuration(2)
+    script = (
+        "hand, torque, q = loads(0), loads(1), loads(2)\n"
+        "dq = redik.step(hand, torque, q).dq\n"
+        "print(json.dumps({'shared': hand.robot is torque.robot, 'dq': dq.tolist()}))\n"
+    )
+    there = _in_a_fresh_process(
+        script, pickle.dumps(hand), pickle.dumps(torque), pickle.dumps(q), folder=tmp_path
+    )
+    assert there["shared"] is True
+    assert np.array_equal(np.array(there["dq"]), redik.step(hand, torque, q).dq)
+
+
+def test_robots_from_text_and_from_a_model_pickle_too(tmp_path: Path) -> None:
+    from_text = redik.load_string(PLANAR_4R.read_text(), tip="ee")
+    model = pin.buildModelFromUrdf(str(PLANAR_4R))
+    from_model = redik.Robot(model, name="bare")
+    assert from_model.source is None
+    q = np.array([0.3, -0.4, 0.5, 0.6])
+    script = (
+        "text, bare, q = loads(0)\n"
+        "print(json.dumps({'text': text.frame_placement(q, 'ee').homogeneous.tolist(),"
+        " 'bare': bare.frame_placement(q, 'ee').homogeneous.tolist(), 'name': bare.name,"
+        " 'urdf_path': text.urdf_path}))\n"
+    )
+    there = _in_a_fresh_process(script, pickle.dumps((from_text, from_model, q)), folder=tmp_path)
+    expected = from_text.frame_placement(q, "ee").homogeneous
+    assert np.array_equal(np.array(there["text"]), expected)
+    assert np.array_equal(np.array(there["bare"]), expected)
+    assert (there["name"], there["urdf_path"]) == ("bare", None)
+
+
+def test_a_deep_copy_is_another_robot(planar: redik.Robot) -> None:
+    task = redik.PositionTask(planar, "ee", [1.0, 1.0], axes="xy")
+    copied = copy.deepcopy(task)
+    assert copied.robot is not planar and copied.robot.model is not planar.model
+    assert pickle.loads(pickle.dumps(copied.robot)) is copied.robot
+    q = np.array([0.1, 0.2, 0.3, 0.4])
+    np.testing.assert_array_equal(copied.jacobian(q), task.jacobian(q))
+    copied.robot.model.upperPositionLimit = np.zeros(4)
+    assert planar.model.upperPositionLimit[0] > 0  # the original is untouched
