@@ -40,6 +40,7 @@ class Kinematics:
     """
 
     __slots__ = (
+        "_data_of_stamp",
         "_derivatives",
         "_dynamics",
         "_hessians",
@@ -66,13 +67,14 @@ class Kinematics:
         pin.computeJointJacobians(self.robot.model, data, self.q)
         self._hessians = False
         self._stamp = workspace.stamp = next(_STAMPS)
+        # Stamps are unique across threads: while this thread's stamp is ours, so is this data.
+        self._data_of_stamp = data
         return data
 
     def _data(self) -> pin.Data:
-        workspace = self.robot.workspace
-        if workspace.stamp != self._stamp:
+        if self.robot.workspace.stamp != self._stamp:
             return self._compute()
-        return workspace.data
+        return self._data_of_stamp
 
     def placement(self, frame_id: int) -> pin.SE3:
         """World placement ``oMf`` of a frame."""
