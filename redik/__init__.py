@@ -6,12 +6,21 @@ pseudoinverse, and a secondary task executed in its null space by the best
 projection, beside the gradient-projection and task-priority baselines.
 """
 
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
+
+try:
+    from . import _native  # noqa: F401  (checked first, for the error below)
+except ImportError as _missing:
+    raise ImportError(
+        f"redik's compiled kernels (redik._native) are missing from {__path__[0]}: this is the redik/ "
+        "folder of a source tree that was not built. Install it with `pip install -e .` from the clone, "
+        "or run from another folder after `pip install .`"
+    ) from _missing
 
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
+    CollisionError,
     FrameNotFound,
     InvalidInput,
     NumericalError,
@@ -21,8 +30,9 @@ from .errors import (
     URDFError,
     ViewerError,
 )
-from .limits import Limit, PositionLimit, VelocityLimit
+from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, load_string, zoo
+from .model.collision import Obstacle
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
@@ -38,6 +48,7 @@ from .solvers import (
     step,
 )
 from .tasks import (
+    ClearanceTask,
     GravityTorqueTask,
     JointLimitTask,
     ManipulabilityTask,
@@ -52,15 +63,13 @@ from .tasks import (
 if TYPE_CHECKING:
     from .viewer.viewer import Viewer
 
-try:
-    __version__ = version("redik")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
-
 __all__ = [
     "METHODS",
     "BatchResult",
     "ChainError",
+    "ClearanceTask",
+    "CollisionError",
+    "Collisions",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -73,6 +82,7 @@ __all__ = [
     "ManipulabilityTask",
     "Method",
     "NumericalError",
+    "Obstacle",
     "Options",
     "PoseTask",
     "PositionLimit",
@@ -110,4 +120,12 @@ def __getattr__(name: str) -> Any:
         from .viewer.viewer import Viewer
 
         return Viewer
+    # importlib.metadata costs a tenth of the import of redik: read the version only when asked.
+    if name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            return version("redik")
+        except PackageNotFoundError:  # running from a source tree that is not installed
+            return "0+unknown"
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

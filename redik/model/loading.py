@@ -4,12 +4,14 @@
 URDF text only (ROS's ``robot_description``). Every URDF passes
 :func:`redik.model.validation.validate` before Pinocchio parses it, and what
 Pinocchio's C++ parser prints goes into the error when it fails. ``<mimic>``
-joints become Pinocchio mimic joints. :func:`restore` loads a pickled robot again.
+joints become Pinocchio mimic joints. Robots pickle as their :class:`Source`
+(registered with :mod:`copyreg` here), and :func:`restore` loads them again.
 """
 
 from __future__ import annotations
 
 import contextlib
+import copyreg
 import functools
 import os
 import sys
@@ -17,7 +19,7 @@ import tempfile
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -152,6 +154,35 @@ def restore(token: str, source: Source) -> Robot:
     """Unpickle a robot: the live one with this token, or a new one loaded from ``source``."""
     with _RESTORE:
         return live(token) or build(source, token)
+
+
+def _from_state(token: str, state: dict[str, Any]) -> Robot:
+    """Unpickle a robot without a :class:`Source`: the live one, or one built from its model and geometry."""
+    return live(token) or Robot(token=token, **state)
+
+
+def _reduce(robot: Robot) -> tuple[Callable[..., Robot], tuple[object, ...]]:
+    """How a Robot pickles: as its source (a few hundred bytes), with the token that makes it one robot.
+
+    A Robot built from a Pinocchio model has no source: it pickles its model and geometry.
+    """
+    if robot.source is not None:
+        return restore, (robot.token, robot.source)
+    state = {
+        "model": robot.model,
+        "name": robot.name,
+        "visual_model": robot.visual_model,
+        "collision_model": robot.collision_model,
+        "tip": robot.tip,
+        "base": robot.base,
+        "urdf_path": robot.urdf_path,
+        "package_dirs": robot.package_dirs,
+    }
+    return _from_state, (robot.token, state)
+
+
+# Registered here, where robots are built, so that redik.model.robot need not know how.
+copyreg.pickle(Robot, _reduce)
 
 
 def build(source: Source, token: str | None = None) -> Robot:

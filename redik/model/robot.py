@@ -2,8 +2,8 @@
 
 :func:`redik.load` (:mod:`redik.model.loading`) builds them. A :class:`Robot`
 may be used from many threads at once: each thread computes in Pinocchio data
-of its own (:class:`Workspace`). It pickles as where it came from
-(:class:`Source`), and is loaded again on unpickling.
+of its own (:class:`Workspace`). It pickles as where it came from (:class:`Source`),
+and is loaded again on unpickling (see :mod:`redik.model.loading`).
 """
 
 from __future__ import annotations
@@ -134,24 +134,20 @@ class Robot:
         self._token = token or uuid.uuid4().hex
         _LIVE[self._token] = self
 
-    def __reduce__(self) -> tuple[Any, tuple[object, ...]]:
-        # A few hundred bytes: where the robot came from, loaded again on the other side.
-        # The token makes every pickle of this robot come back as one Robot there.
-        if self.source is not None:
-            from .loading import restore  # loading builds Robots: it sits above this module
+    def without_geometry(self) -> Robot:
+        """A robot sharing this one's model but no visual or collision geometry.
 
-            return restore, (self._token, self.source)
-        state = {
-            "model": self.model,
-            "name": self.name,
-            "visual_model": self.visual_model,
-            "collision_model": self.collision_model,
-            "tip": self.tip,
-            "base": self.base,
-            "urdf_path": self.urdf_path,
-            "package_dirs": self.package_dirs,
-        }
-        return _from_state, (self._token, state)
+        It has no :class:`Source` (loading that again would bring the meshes
+        back), so it pickles its model: 23 kB for the Panda rather than 200 bytes.
+        """
+        return Robot(
+            self.model,
+            name=self.name,
+            tip=self.tip,
+            base=self.base,
+            urdf_path=self.urdf_path,
+            package_dirs=self.package_dirs,
+        )
 
     def __deepcopy__(self, memo: dict[int, object]) -> Robot:
         """An independent robot: its own model and geometry, a token of its own."""
@@ -168,6 +164,11 @@ class Robot:
         )
         memo[id(self)] = copy
         return copy
+
+    @property
+    def token(self) -> str:
+        """What identifies this robot in its pickles: unpickled where it lives, they return it."""
+        return self._token
 
     @property
     def data(self) -> pin.Data:
@@ -275,11 +276,6 @@ def live(token: str) -> Robot | None:
     return _LIVE.get(token)
 
 
-def _from_state(token: str, state: dict[str, Any]) -> Robot:
-    """Unpickle a robot that has no :class:`Source`: from its model and geometry."""
-    return live(token) or Robot(token=token, **state)
-
-
 def _position_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
     lower = np.array(model.lowerPositionLimit, dtype=float)
     upper = np.array(model.upperPositionLimit, dtype=float)
@@ -350,13 +346,3 @@ def find_frame(model: pin.Model, name: str) -> int:
         if model.existFrame(name, kind):
             return int(model.getFrameId(name, kind))
     raise FrameNotFound(name, [f.name for f in model.frames])
-
-
-def __getattr__(name: str) -> Any:
-    # redik.cli, redik.viewer and redik.benchmarks import load from here, where it
-    # lived before redik.model.loading; they are being rewritten on other branches.
-    if name == "load":
-        from .loading import load
-
-        return load
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
