@@ -174,8 +174,8 @@ inline void log6_and_jacobian(const M& placement, double* twist, double jacobian
 }
 
 // Residual log6(T^{-1} M) and Jacobian Jlog6(T^{-1} M) J_local, from the world-aligned J (6, n).
-inline void pose_error(const View& target_inverse, const View& placement, const View& jacobian_world, Index n,
-                       Strided<double> residual, const MutableView& jacobian) {
+// log6 and Jlog6 of T^{-1} M, from T^{-1} and M (4, 4).
+inline void relative_log(const View& target_inverse, const View& placement, double* twist, double jlog[6][6]) {
     double relative[4][4] = {};
     for (int i = 0; i < 4; ++i)
         for (int p = 0; p < 4; ++p) {
@@ -183,9 +183,14 @@ inline void pose_error(const View& target_inverse, const View& placement, const 
             if (aip != 0.0)
                 for (int j = 0; j < 4; ++j) relative[i][j] += aip * placement(p, j);
         }
+    log6_and_jacobian([&relative](Index i, Index j) { return relative[i][j]; }, twist, jlog);
+}
+
+inline void pose_error(const View& target_inverse, const View& placement, const View& jacobian_world, Index n,
+                       Strided<double> residual, const MutableView& jacobian) {
     double twist[6];
     double jlog[6][6];
-    log6_and_jacobian([&relative](Index i, Index j) { return relative[i][j]; }, twist, jlog);
+    relative_log(target_inverse, placement, twist, jlog);
     for (int i = 0; i < 6; ++i) residual[i] = twist[i];
     // (Jlog6 diag(R^T, R^T)) J_world, with Jlog6 block upper triangular.
     double rotated[6][6] = {};
@@ -202,6 +207,68 @@ inline void pose_error(const View& target_inverse, const View& placement, const 
             for (int k = i >= 3 ? 3 : 0; k < 6; ++k) acc += rotated[i][k] * jacobian_world(k, j);
             jacobian(i, j) = acc;
         }
+}
+
+// d/dt log6(T^{-1} M) when the target T moves at velocity (dp_T/dt, w_T) and M stays:
+// -Jlog6(T^{-1} M) (R_M^T (dp_T/dt + w_T x (p_M - p_T)), R_M^T w_T).
+inline void pose_residual_rate(const View& target_inverse, const View& placement, Strided<const double> velocity,
+                               Strided<double> rate) {
+    double twist[6];
+    double jlog[6][6];
+    relative_log(target_inverse, placement, twist, jlog);
+    // p_T = -R_T (R_T^T p_T), from the blocks of T^{-1}.
+    double offset[3];
+    for (int i = 0; i < 3; ++i) {
+        const double target = -(target_inverse(0, i) * target_inverse(0, 3) +
+                                target_inverse(1, i) * target_inverse(1, 3) +
+                                target_inverse(2, i) * target_inverse(2, 3));
+        offset[i] = placement(i, 3) - target;
+    }
+    const double w[3] = {velocity[3], velocity[4], velocity[5]};
+    const double point[3] = {velocity[0] + w[1] * offset[2] - w[2] * offset[1],
+                             velocity[1] + w[2] * offset[0] - w[0] * offset[2],
+                             velocity[2] + w[0] * offset[1] - w[1] * offset[0]};
+    double seen[6];
+    for (int i = 0; i < 3; ++i) {
+        seen[i] = placement(0, i) * point[0] + placement(1, i) * point[1] + placement(2, i) * point[2];
+        seen[3 + i] = placement(0, i) * w[0] + placement(1, i) * w[1] + placement(2, i) * w[2];
+    }
+    for (int i = 0; i < 6; ++i) {
+        double acc = 0.0;
+        for (int k = 0; k < 6; ++k) acc += jlog[i][k] * seen[k];
+        rate[i] = -acc;
+    }
+}
+
+// The inverse of a homogeneous transform (4, 4) into inverse; whether it is a proper rigid one:
+// finite, R^T R = I within numpy.allclose's tolerances (atol 1e-9, rtol 1e-5), det R > 0.
+inline bool rigid_inverse(const View& placement, const MutableView& inverse) {
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            if (!std::isfinite(placement(i, j))) return false;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const double dot = placement(0, i) * placement(0, j) + placement(1, i) * placement(1, j) +
+                               placement(2, i) * placement(2, j);
+            const double expected = i == j ? 1.0 : 0.0;
+            if (std::abs(dot - expected) > 1e-9 + 1e-5 * expected) return false;
+        }
+    const View& r = placement;
+    const double determinant = r(0, 0) * (r(1, 1) * r(2, 2) - r(1, 2) * r(2, 1)) -
+                               r(0, 1) * (r(1, 0) * r(2, 2) - r(1, 2) * r(2, 0)) +
+                               r(0, 2) * (r(1, 0) * r(2, 1) - r(1, 1) * r(2, 0));
+    if (!(determinant > 0.0)) return false;
+    for (int i = 0; i < 3; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            inverse(i, j) = placement(j, i);
+            acc -= placement(j, i) * placement(j, 3);
+        }
+        inverse(i, 3) = acc;
+        inverse(3, i) = 0.0;
+    }
+    inverse(3, 3) = 1.0;
+    return true;
 }
 
 }  // namespace redik

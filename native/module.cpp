@@ -425,6 +425,18 @@ NB_MODULE(_native, m) {
                     size(jacobian, 1) == n, "jacobian_world (6, n), residual (6,) and jacobian (6, n)");
         pose_error(view(target_inverse), view(placement), view(jacobian_world), n, strided(residual), view(jacobian));
     }, "target_inverse"_a, "placement"_a, "jacobian_world"_a, "residual"_a.noconvert(), "jacobian"_a.noconvert());
+    m.def("pose_residual_rate", [](const In<double, 2>& target_inverse, const In<double, 2>& placement,
+                                   const In<double, 1>& velocity, const Out<double, 1>& rate) {
+        require(size(target_inverse, 0) == 4 && size(target_inverse, 1) == 4 && size(placement, 0) == 4 &&
+                    size(placement, 1) == 4, "target_inverse and placement must be (4, 4)");
+        require(size(velocity, 0) == 6 && size(rate, 0) == 6, "velocity and rate must be (6,)");
+        pose_residual_rate(view(target_inverse), view(placement), strided(velocity), strided(rate));
+    }, "target_inverse"_a, "placement"_a, "velocity"_a, "rate"_a.noconvert());
+    m.def("rigid_inverse", [](const In<double, 2>& placement, const Out<double, 2>& inverse) {
+        require(size(placement, 0) == 4 && size(placement, 1) == 4 && size(inverse, 0) == 4 &&
+                    size(inverse, 1) == 4, "placement and inverse must be (4, 4)");
+        return rigid_inverse(view(placement), view(inverse));
+    }, "placement"_a, "inverse"_a.noconvert());
 
     // redik.limits.position and redik.limits.velocity
     m.def("tangent_bounds", [](const In<double, 1>& q, const In<double, 1>& lower, const In<double, 1>& upper,

@@ -17,6 +17,7 @@ except ImportError as _missing:
         "or run from another folder after `pip install .`"
     ) from _missing
 
+from . import trajectory
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
 from .errors import (
     ChainError,
@@ -33,28 +34,35 @@ from .errors import (
 from .limits import Collisions, Limit, PositionLimit, VelocityLimit
 from .model import Kinematics, Robot, load, load_string, zoo
 from .model.collision import Obstacle
+from .plotting import plot_tracking
 from .resolve import METHODS, Method
 from .solvers import (
     BatchResult,
+    Controller,
     History,
     IKResult,
     Options,
     Result,
     Stack,
     Step,
+    TrackResult,
     ik,
     solve,
     solve_batch,
     step,
+    track,
 )
 from .tasks import (
     ClearanceTask,
+    ComTask,
+    ContactTask,
     GravityTorqueTask,
     JointLimitTask,
     ManipulabilityTask,
     PoseTask,
     PositionTask,
     PostureTask,
+    RelativePoseTask,
     StaticTorqueTask,
     Task,
     TaskValue,
@@ -70,6 +78,9 @@ __all__ = [
     "ClearanceTask",
     "CollisionError",
     "Collisions",
+    "ComTask",
+    "ContactTask",
+    "Controller",
     "Ellipsoid",
     "FrameNotFound",
     "GravityTorqueTask",
@@ -90,6 +101,7 @@ __all__ = [
     "PostureTask",
     "RedikError",
     "RedundancyWarning",
+    "RelativePoseTask",
     "Result",
     "Robot",
     "RobotNotFound",
@@ -98,6 +110,7 @@ __all__ = [
     "Step",
     "Task",
     "TaskValue",
+    "TrackResult",
     "URDFError",
     "VelocityLimit",
     "Viewer",
@@ -106,10 +119,13 @@ __all__ = [
     "ik",
     "load",
     "load_string",
+    "plot_tracking",
     "secondary_ellipsoid",
     "solve",
     "solve_batch",
     "step",
+    "track",
+    "trajectory",
     "zoo",
 ]
 

@@ -133,6 +133,10 @@ def pose_error(
     residual: np.ndarray,
     jacobian: np.ndarray,
 ) -> None: ...
+def pose_residual_rate(
+    target_inverse: np.ndarray, placement: np.ndarray, velocity: np.ndarray, rate: np.ndarray
+) -> None: ...
+def rigid_inverse(placement: np.ndarray, inverse: np.ndarray) -> bool: ...
 
 # redik.limits
 def tangent_bounds(

@@ -232,6 +232,24 @@ def test_a_mimic_joint_follows_its_directing_joint() -> None:
 @pytest.mark.parametrize(
     "make",
     [
+        lambda r: redik.PoseTask(r, "tip", r.frame_placement(np.array([0.5, -0.2]), "tip")),
+        lambda r: redik.PostureTask(r, np.array([0.3, 0.1])),
+        lambda r: redik.ComTask(r, np.zeros(3)),
+        lambda r: redik.RelativePoseTask(r, "tip", "l1", pin.SE3.Identity()),
+        lambda r: redik.JointLimitTask(r),
+    ],
+    ids=["pose", "posture", "com", "relative_pose", "joint_limits"],
+)
+def test_tasks_on_a_robot_with_mimic_joints_have_the_jacobians_of_finite_differences(make) -> None:
+    robot, _ = _load_case("mimic")
+    task = make(robot)
+    q = np.array([0.2, 0.3])
+    np.testing.assert_allclose(task.jacobian(q), finite_difference(task.residual, robot, q), atol=1e-8)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
         lambda r: redik.StaticTorqueTask(r, "tip", [0.0, 0.0, 1.0]),
         lambda r: redik.GravityTorqueTask(r),
         lambda r: redik.ManipulabilityTask(r, "tip"),

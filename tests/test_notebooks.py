@@ -16,7 +16,10 @@ from nbclient import NotebookClient
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 OUTPUT_BUDGET = 2_000_000
 """Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB)."""
-PAGES = {"02_panda_null_space.ipynb": ["panda_self_motion.html"]}
+PAGES = {
+    "02_panda_null_space.ipynb": ["panda_self_motion.html"],
+    "05_whole_body.ipynb": ["talos_whole_body.html"],
+}
 """The viewer pages each notebook writes next to itself and links."""
 
 

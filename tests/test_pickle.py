@@ -82,23 +82,28 @@ def test_tasks_pickled_apart_come_back_on_one_robot(panda: redik.Robot, tmp_path
     assert np.array_equal(np.array(there["dq"]), redik.step(hand, torque, q).dq)
 
 
-def test_robots_from_text_and_from_a_model_pickle_too(tmp_path: Path) -> None:
+def test_robots_from_text_on_a_floating_base_and_from_a_model_pickle_too(tmp_path: Path) -> None:
     from_text = redik.load_string(PLANAR_4R.read_text(), tip="ee")
+    floating = redik.load(PLANAR_4R, floating_base=True)
     model = pin.buildModelFromUrdf(str(PLANAR_4R))
     from_model = redik.Robot(model, name="bare")
     assert from_model.source is None
     q = np.array([0.3, -0.4, 0.5, 0.6])
+    lifted = np.concatenate([[0.1, 0.2, 0.3], [0.0, 0.0, 0.6, 0.8], q])
     script = (
-        "text, bare, q = loads(0)\n"
+        "text, floating, bare, q, lifted = loads(0)\n"
         "print(json.dumps({'text': text.frame_placement(q, 'ee').homogeneous.tolist(),"
+        " 'floating': floating.frame_placement(lifted, 'ee').homogeneous.tolist(),"
         " 'bare': bare.frame_placement(q, 'ee').homogeneous.tolist(), 'name': bare.name,"
-        " 'urdf_path': text.urdf_path}))\n"
+        " 'urdf_path': text.urdf_path, 'nq': floating.nq}))\n"
     )
-    there = _in_a_fresh_process(script, pickle.dumps((from_text, from_model, q)), folder=tmp_path)
+    payload = pickle.dumps((from_text, floating, from_model, q, lifted))
+    there = _in_a_fresh_process(script, payload, folder=tmp_path)
     expected = from_text.frame_placement(q, "ee").homogeneous
     assert np.array_equal(np.array(there["text"]), expected)
     assert np.array_equal(np.array(there["bare"]), expected)
-    assert (there["name"], there["urdf_path"]) == ("bare", None)
+    assert np.array_equal(np.array(there["floating"]), floating.frame_placement(lifted, "ee").homogeneous)
+    assert (there["name"], there["urdf_path"], there["nq"]) == ("bare", None, 11)
 
 
 def test_a_deep_copy_is_another_robot(planar: redik.Robot) -> None:

@@ -28,8 +28,10 @@ vanishes. The arithmetic is in C++ (``native/lie.hpp``).
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .. import _native
+from ..errors import InvalidInput
 
 
 def log3(rotation: np.ndarray) -> np.ndarray:
@@ -60,3 +62,42 @@ def pose_error(
     task and a torque task on one frame share a single Jacobian.
     """
     _native.pose_error(target_inverse, placement, jacobian_world, residual, jacobian)
+
+
+def pose_residual_rate(
+    target_inverse: np.ndarray, placement: np.ndarray, velocity: np.ndarray, rate: np.ndarray
+) -> None:
+    r"""How fast ``log6(T^{-1} M)`` changes (6,) when the target T moves and M stays, into ``rate``.
+
+    ``velocity`` (6,) is the target's ``(dp_T/dt, w_T)``, both in the axes of
+    the frame that T and M are expressed in. With ``E = T^{-1} M``, ``dE/dt =
+    E [xi]`` where ``xi`` is minus the target's motion seen from M, so
+
+    .. math:: \dot r = -J_{log6}(E) \begin{bmatrix} R_M^T (\dot p_T + w_T \times (p_M - p_T)) \\
+              R_M^T w_T \end{bmatrix}.
+    """
+    _native.pose_residual_rate(target_inverse, placement, velocity, rate)
+
+
+def rigid_inverse(placement: np.ndarray, inverse: np.ndarray) -> bool:
+    """Write the inverse of a homogeneous transform (4, 4) into ``inverse``; whether it is a proper one.
+
+    Proper means finite, with a rotation block R such that ``R^T R = I``
+    (``np.allclose``'s default tolerances, atol 1e-9) and ``det R > 0``.
+    """
+    return bool(_native.rigid_inverse(placement, inverse))
+
+
+def checked_placement(value: object, name: str = "target") -> tuple[pin.SE3, np.ndarray]:
+    """A copy of a placement and its inverse (4, 4), checked to be a finite proper SE3.
+
+    Raises:
+        InvalidInput: ``value`` is not a ``pinocchio.SE3``, or not a finite one
+            with a rotation matrix.
+    """
+    if not isinstance(value, pin.SE3):
+        raise InvalidInput(f"{name} must be a pinocchio.SE3 placement, got {type(value).__name__}")
+    inverse = np.empty((4, 4))
+    if not rigid_inverse(value.homogeneous, inverse):
+        raise InvalidInput(f"{name} must be a finite SE3 with a proper rotation matrix")
+    return value.copy(), inverse

@@ -58,6 +58,7 @@ def load(
     base: str | None = None,
     *,
     package_dirs: Sequence[str | os.PathLike[str]] = (),
+    floating_base: bool = False,
 ) -> Robot:
     """Load a robot from a URDF file, URDF text, or by name.
 
@@ -75,9 +76,14 @@ def load(
         base: frame at the start of the chain (default: the model's root).
             Joints above it are locked, so it stays fixed in the world.
         package_dirs: a list of extra directories to resolve ``package://`` meshes.
+        floating_base: put a free-flyer joint (``root_joint``, 7 coordinates,
+            6 degrees of freedom) under the URDF's root link, for a legged or
+            mobile robot. Robots of example-robot-data that have one (Talos,
+            the quadrupeds) keep it without asking.
 
     Raises:
-        InvalidInput: ``source`` is empty or not a string or path.
+        InvalidInput: ``source`` is empty or not a string or path, or
+            ``floating_base=True`` on a robot that already has one.
         RobotNotFound: ``source`` is neither a file nor a known robot name.
         URDFError: the file is missing, malformed, or fails validation
             (:mod:`redik.model.validation`).
@@ -85,7 +91,7 @@ def load(
         ChainError: ``base`` and ``tip`` do not bound a serial chain.
     """
     if isinstance(source, str) and source.lstrip().startswith("<"):
-        return load_string(source, tip, base, package_dirs=package_dirs)
+        return load_string(source, tip, base, package_dirs=package_dirs, floating_base=floating_base)
     if not isinstance(source, (str, os.PathLike)):
         raise InvalidInput(f"source must be a URDF path, URDF text or a robot name, got {source!r}")
     text = os.fspath(source)
@@ -93,7 +99,7 @@ def load(
         raise InvalidInput(f"source must be a URDF path, URDF text or a robot name, got {source!r}")
     if not text.strip():
         raise InvalidInput("source is empty: give a URDF path, URDF text or a robot name such as 'panda'")
-    cut = _cut_arguments(tip, base, package_dirs)
+    cut = _source_arguments(tip, base, package_dirs, floating_base)
     path = Path(text)
     bundled = bundled_robots()
     if path.suffix.lower() == ".urdf" or path.is_file():
@@ -114,6 +120,7 @@ def load_string(
     base: str | None = None,
     *,
     package_dirs: Sequence[str | os.PathLike[str]] = (),
+    floating_base: bool = False,
 ) -> Robot:
     """Load a robot from URDF text, such as ROS's ``robot_description`` parameter.
 
@@ -122,13 +129,13 @@ def load_string(
     """
     if not isinstance(text, str):
         raise InvalidInput(f"text must be URDF text (a string), got {type(text).__name__}")
-    return build(Source("text", text, *_cut_arguments(tip, base, package_dirs)))
+    return build(Source("text", text, *_source_arguments(tip, base, package_dirs, floating_base)))
 
 
-def _cut_arguments(
-    tip: object, base: object, package_dirs: object
-) -> tuple[str | None, str | None, tuple[str, ...]]:
-    """The ``tip``, ``base`` and ``package_dirs`` of a :class:`Source`, checked."""
+def _source_arguments(
+    tip: object, base: object, package_dirs: object, floating_base: object
+) -> tuple[str | None, str | None, tuple[str, ...], bool]:
+    """The ``tip``, ``base``, ``package_dirs`` and ``floating_base`` of a :class:`Source`, checked."""
     if not (tip is None or isinstance(tip, str)):
         raise InvalidInput(f"tip must be a frame name (a string), got {tip!r}")
     if not (base is None or isinstance(base, str)):
@@ -141,7 +148,9 @@ def _cut_arguments(
         if not isinstance(path, str):
             raise InvalidInput(f"package_dirs[{position}] must be a directory path, got {folder!r}")
         folders.append(path)
-    return tip, base, tuple(folders)
+    if not isinstance(floating_base, bool):
+        raise InvalidInput(f"floating_base must be True or False, got {floating_base!r}")
+    return tip, base, tuple(folders), floating_base
 
 
 # Only one thread may point file descriptor 2 elsewhere at a time, and unpickling
@@ -191,24 +200,28 @@ def build(source: Source, token: str | None = None) -> Robot:
     urdf_path: str | None
     if source.kind == "example":
         model, visual, collision, reference, urdf_path, dirs, description = _from_example_robot_data(
-            source.value
+            source.value, source.floating_base
         )
         name = source.value
     else:
         urdf_path = source.value if source.kind == "file" else None
         text = _read(Path(source.value)) if source.kind == "file" else source.value
-        description = validate(text, urdf_path or TEXT)
+        description = validate(text, urdf_path or TEXT, 6 if source.floating_base else 0)
+        root = (pin.JointModelFreeFlyer(),) if source.floating_base else ()
         model = _pinocchio(
-            functools.partial(pin.buildModelFromXML, description.text),
+            functools.partial(pin.buildModelFromXML, description.text, *root),
             urdf_path or TEXT,
             "build a model from it",
         )
+        name = Path(urdf_path).stem if urdf_path is not None else description.name or "robot"
+        if source.floating_base:
+            # A URDF whose root joint is "floating" would now stand on two free-flyers.
+            _refuse_second_free_flyer(model, name)
         if urdf_path is not None:
             dirs.append(os.fspath(Path(urdf_path).parent))
         visual = _geometry(model, description.text, pin.GeometryType.VISUAL, dirs)
         collision = _geometry(model, description.text, pin.GeometryType.COLLISION, dirs)
         reference = np.array(pin.neutral(model))
-        name = Path(urdf_path).stem if urdf_path is not None else description.name or "robot"
     # Some loaders of example-robot-data lock joints of their own (talos_legs): their mimics are gone.
     mimics = tuple(
         mimic
@@ -318,12 +331,30 @@ def _geometry(
         return None
 
 
+def _refuse_second_free_flyer(model: pin.Model, name: str) -> None:
+    """Raise if a joint under the free-flyer just added (joint 1) is a free-flyer from the URDF."""
+    for joint in range(2, model.njoints):
+        if model.parents[joint] == 1 and model.joints[joint].shortname() == "JointModelFreeFlyer":
+            raise InvalidInput(
+                f"{name!r} already stands on a free-flyer ({model.names[joint]!r}): "
+                "load it without floating_base=True"
+            )
+
+
 def _from_example_robot_data(
-    name: str,
+    name: str, floating_base: bool
 ) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, np.ndarray, str, list[str], Description | None]:
     from example_robot_data.robots_loader import ROBOTS
 
-    loader = _pinocchio(ROBOTS[name], name, "load this example-robot-data robot")
+    kind = ROBOTS[name]
+    if floating_base and kind.free_flyer:
+        raise InvalidInput(
+            f"{name!r} already stands on a free-flyer (root_joint): load it without floating_base=True"
+        )
+    # The loaders build their robots on a free-flyer when their class says so.
+    if floating_base:
+        kind = type(kind.__name__, (kind,), {"free_flyer": True})
+    loader = _pinocchio(kind, name, "load this example-robot-data robot")
     wrapper = loader.robot
     reference = np.array(getattr(wrapper, "q0", pin.neutral(wrapper.model)))
     urdf_path = os.fspath(Path(loader.df_path).resolve())

@@ -40,6 +40,8 @@ class Source:
     tip: str | None = None
     base: str | None = None
     package_dirs: tuple[str, ...] = ()
+    floating_base: bool = False
+    """A free-flyer was put under the URDF's root link."""
 
 
 class Workspace(threading.local):

@@ -16,7 +16,7 @@ from ..limits import Limit, PositionLimit
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from ..model.weighting import Weighting
-from ..resolve._kernel import NULLITY, RANK, STATIONARITY, Workspace
+from ..resolve._kernel import COST, NULLITY, RANK, RESIDUAL_NORM, STATIONARITY, Workspace
 from ..resolve.methods import method_code
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
@@ -71,6 +71,16 @@ class Step:
     def ranks(self) -> tuple[int, ...]:
         """Numerical rank of each level's Jacobian in the null space of the levels above."""
         return tuple(int(rank) for rank in self._summary[RANK])
+
+    @property
+    def residual_norms(self) -> np.ndarray:
+        """(k,) each level's residual norm ``|r|`` at the step's configuration."""
+        return self._summary[RESIDUAL_NORM]
+
+    @property
+    def costs(self) -> np.ndarray:
+        """(k,) each level's cost ``1/2 r^T W r`` at the step's configuration."""
+        return self._summary[COST]
 
     @property
     def stationarity(self) -> np.ndarray:
