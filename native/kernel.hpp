@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "methods.hpp"
+#include "active_set.hpp"
 
 namespace redik {
 
@@ -36,6 +36,14 @@ struct Outputs {
     double* summary;
     std::uint8_t* saturated;
     Index* bad_row;
+    std::uint8_t* active = nullptr;
+};
+
+// Inequality rows G dq >= h on the step: matrix (count, nv) and bounds (count,); none by default.
+struct Rows {
+    const double* matrix = nullptr;
+    const double* bounds = nullptr;
+    Index count = 0;
 };
 
 // The first row of the stacked residuals (L,) and Jacobians (L, nv) holding NaN or inf, or -1.
@@ -47,7 +55,8 @@ inline Index first_non_finite_row(const double* jacobians, const double* residua
 
 // One iteration of the solver (see _kernel.py); returns the norm of the total increment, NaN if not finite.
 inline double iteration(const Settings& s, const double* jacobians, const double* residuals,
-                        const double* weighting, const double* lower, const double* upper, const Outputs& out) {
+                        const double* weighting, const double* lower, const double* upper, const Outputs& out,
+                        const Rows& rows = Rows()) {
     const Index levels = s.levels(), nv = s.nv;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (Index i = 0; i < nv; ++i) out.saturated[i] = 0;
@@ -82,11 +91,21 @@ inline double iteration(const Settings& s, const double* jacobians, const double
         weighting_matrix = Matrix(nv, nv);
         std::copy(weighting, weighting + nv * nv, weighting_matrix.data.begin());
     }
-    Resolved resolved =
-        s.limited ? saturate(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                             s.rtol, lower, upper, out.saturated, weighted_residuals.data())
-                  : resolve(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
-                            s.rtol, weighted_residuals.data());
+    Resolved resolved;
+    if (rows.count > 0) {
+        Matrix row_matrix(rows.count, nv);
+        std::copy(rows.matrix, rows.matrix + rows.count * nv, row_matrix.data.begin());
+        const Vector bounds(rows.bounds, rows.bounds + rows.count);
+        resolved = constrain(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                             s.rtol, s.limited, lower, upper, out.saturated, row_matrix, bounds, out.active,
+                             weighted_residuals.data());
+    } else if (s.limited) {
+        resolved = saturate(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                            s.rtol, lower, upper, out.saturated, weighted_residuals.data());
+    } else {
+        resolved = resolve(jacobian_matrix, wanted, s.dims, s.method, weighting_matrix, s.weighted, s.damping,
+                           s.rtol, weighted_residuals.data());
+    }
     double* total = out.increments;
     for (Index i = 0; i < nv; ++i) total[i] = 0.0;
     for (Index level = 0; level < levels; ++level) {
