@@ -13,7 +13,7 @@ from . import __version__
 
 
 def _info(arguments: argparse.Namespace) -> int:
-    from .model.robot import load
+    from .model.loading import load
 
     robot = load(arguments.robot, tip=arguments.tip, base=arguments.base)
     print(robot)

@@ -35,7 +35,8 @@ import pinocchio as pin
 
 from ..limits import Collisions
 from ..model.collision import CollisionPairs, Obstacle
-from ..model.robot import Robot, load
+from ..model.loading import load
+from ..model.robot import Robot
 from ..solvers.stack import Stack
 from ..tasks import PoseTask, PostureTask
 from .timing import Timing, measure

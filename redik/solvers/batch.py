@@ -19,10 +19,9 @@ and are kept for later batches.
 from __future__ import annotations
 
 import atexit
-import copyreg
-import io
+import copy
 import os
-import pickle
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -86,12 +85,15 @@ def solve_batch(
     ``q0`` is (B, nq), one seed per problem, or (nq,) for one seed shared by
     every target. ``targets`` (B items, optional) are assigned in turn to the
     primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
-    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`); the primary task ends
-    with its original target. ``workers`` > 1 splits the batch over that many
-    processes (``0``: one per core). Every other argument is that of
-    :func:`~redik.solve`, and the results equal those of B separate calls.
+    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`) of a copy of the
+    primary task; the task itself never changes. ``workers`` > 1 splits the
+    batch over that many processes (``0``: one per core). Every other argument
+    is that of :func:`~redik.solve`, and the results equal those of B separate calls.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
+    if targets is not None:
+        # The targets go to a copy: the caller's task, which other threads may be reading, never changes.
+        tasks[0] = copy.copy(tasks[0])
     stack = Stack(tasks, options, **keywords)
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
@@ -129,39 +131,34 @@ def solve_batch(
     active = np.ones(count, dtype=np.bool_)
     converged = np.zeros(count, dtype=np.bool_)
     iterations = np.zeros(count, dtype=np.int64)
-    original_target = getattr(tasks[0], "target", None)
     model = robot.model
-    try:
-        indices = list(range(count))
-        while indices:
-            for b in indices:
-                q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
-                if target_list is not None:
-                    tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-                kinematics = Kinematics(robot, q_b)
-                for task, residual, jacobian in views:
-                    task.write(kinematics, residual, jacobian)
-                if weighted:
-                    matrix_b[:] = stack.weighting.at(kinematics)[0]
-                if limited:
-                    lower_b[:], upper_b[:] = stack.bounds(kinematics)
-            workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
-            if not np.isfinite(step_norms[active]).all():
-                bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
-                raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
-            # The stopping rule of solve(), for the whole batch at once.
-            done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
-            converged |= done
-            active &= ~done & (iterations < max_iter)
-            indices = np.flatnonzero(active).tolist()
-            for b in indices:
-                q_b, dq_b = problems[b][0], problems[b][1]
-                q_b[:] = pin.integrate(model, q_b, dq_b)
-                stack.project(q_b)
-            iterations[active] += 1
-    finally:
-        if target_list is not None:
-            tasks[0].target = original_target  # type: ignore[attr-defined]
+    indices = list(range(count))
+    while indices:
+        for b in indices:
+            q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
+            if target_list is not None:
+                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+            kinematics = Kinematics(robot, q_b)
+            for task, residual, jacobian in views:
+                task.write(kinematics, residual, jacobian)
+            if weighted:
+                matrix_b[:] = stack.weighting.at(kinematics)[0]
+            if limited:
+                lower_b[:], upper_b[:] = stack.bounds(kinematics)
+        workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
+        if not np.isfinite(step_norms[active]).all():
+            bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
+            raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
+        # The stopping rule of solve(), for the whole batch at once.
+        done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
+        converged |= done
+        active &= ~done & (iterations < max_iter)
+        indices = np.flatnonzero(active).tolist()
+        for b in indices:
+            q_b, dq_b = problems[b][0], problems[b][1]
+            q_b[:] = pin.integrate(model, q_b, dq_b)
+            stack.project(q_b)
+        iterations[active] += 1
     costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
     return BatchResult(
         q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
@@ -178,15 +175,10 @@ def _one_by_one(
 ) -> BatchResult:
     """:func:`~redik.solve` for each problem in turn: their rows differ in number from problem to problem."""
     results = []
-    original_target = getattr(tasks[0], "target", None)
-    try:
-        for b, seed in enumerate(seeds):
-            if target_list is not None:
-                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-            results.append(solve(tasks, seed, options=stack.options, max_iter=max_iter, tol=tol))
-    finally:
-        if target_list is not None:
-            tasks[0].target = original_target  # type: ignore[attr-defined]
+    for b, seed in enumerate(seeds):
+        if target_list is not None:  # tasks[0] is solve_batch's copy of the primary
+            tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+        results.append(solve(tasks, seed, options=stack.options, max_iter=max_iter, tol=tol))
     levels = len(tasks)
     return BatchResult(
         np.array([result.q for result in results]),
@@ -202,10 +194,7 @@ def _problems(
     robot: Robot, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
 ) -> tuple[np.ndarray, list[object] | None]:
     nq = robot.nq
-    try:
-        seeds = np.asarray(q0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"q0 must be an array of shape (B, {nq}) of seeds, got {q0!r}") from exc
+    seeds = _checks.real_array(q0, "q0", f"an array of shape (B, {nq}) of seeds")
     if targets is not None:
         if not hasattr(primary, "target"):
             raise InvalidInput(f"targets were given, but the primary task {primary!r} has no target")
@@ -244,9 +233,10 @@ def _in_processes(
     workers: int,
 ) -> BatchResult:
     chunks = np.array_split(np.arange(seeds.shape[0]), workers)
+    # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
     payloads = [
-        _dumps((tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
-                options, max_iter, tol))
+        (tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
+         options, max_iter, tol)
         for chunk in chunks
     ]  # fmt: skip
     from concurrent.futures.process import BrokenProcessPool
@@ -269,32 +259,21 @@ def _in_processes(
     )
 
 
-def _dumps(payload: object) -> bytes:
-    """Pickle for a worker: robots travel without their meshes."""
-    buffer = io.BytesIO()
-    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
-    pickler.dispatch_table = {**copyreg.dispatch_table, Robot: _reduce_robot}  # type: ignore[dict-item]
-    pickler.dump(payload)
-    return buffer.getvalue()
+_Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float]
+
+# The tasks of the last chunk a worker solved: they hold its robot, so that the
+# next batch of the same robot finds it alive instead of loading it again.
+_last_tasks: list[Task] = []
 
 
-def _reduce_robot(robot: Robot) -> tuple[object, tuple[object, ...]]:
-    stripped = robot.without_geometry()
-    return _rebuild_robot, (stripped.__getstate__(),)
-
-
-def _rebuild_robot(state: dict[str, object]) -> Robot:
-    robot = Robot.__new__(Robot)
-    robot.__setstate__(state)
-    return robot
-
-
-def _solve_chunk(payload: bytes) -> BatchResult:
-    tasks, seeds, targets, options, max_iter, tol = pickle.loads(payload)
+def _solve_chunk(payload: _Payload) -> BatchResult:
+    tasks, seeds, targets, options, max_iter, tol = payload
+    _last_tasks[:] = tasks
     return solve_batch(tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol)
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
 
 
 @atexit.register
@@ -305,17 +284,18 @@ def _shut_down_pools() -> None:
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
-    """A pool of worker processes, started once and reused by later batches."""
-    pool = _pools.get(workers)
-    if pool is None:
-        # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    """A pool of worker processes, started once and reused by later batches (from any thread)."""
+    with _POOLS_LOCK:
+        pool = _pools.get(workers)
+        if pool is None:
+            # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
 
-        # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
-        _pools[workers] = pool
+            # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
+            context = multiprocessing.get_context("spawn")
+            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
+            _pools[workers] = pool
     return pool
 
 
