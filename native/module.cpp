@@ -156,10 +156,17 @@ class Workspace {
     }
 
     double iterate(const Dense<2>& jacobians, const Dense<1>& residuals, const Dense<2>& weighting,
-                   const Dense<1>& lower, const Dense<1>& upper) {
+                   const Dense<1>& lower, const Dense<1>& upper, const Dense<2>& rows, const Dense<1>& bounds,
+                   const Out<bool, 1>& active) {
         check_problem(size(jacobians, 0), size(jacobians, 1), size(residuals, 0), size(weighting, 0),
                       size(weighting, 1), size(lower, 0), size(upper, 0));
-        step_norms_[0] = run(0, jacobians.data(), residuals.data(), weighting.data(), lower.data(), upper.data());
+        const Index count = size(rows, 0);
+        require(size(bounds, 0) == count && size(active, 0) == count && (count == 0 || size(rows, 1) == settings_.nv),
+                "rows (r, nv), bounds (r,) and active (r,)");
+        require(count == 0 || active.stride(0) == 1, "active must be contiguous");
+        const Rows inequalities{rows.data(), bounds.data(), count};
+        step_norms_[0] = run(0, jacobians.data(), residuals.data(), weighting.data(), lower.data(), upper.data(),
+                             inequalities, reinterpret_cast<std::uint8_t*>(active.data()));
         return step_norms_[0];
     }
 
@@ -216,11 +223,11 @@ class Workspace {
     }
 
     double run(Index b, const double* jacobians, const double* residuals, const double* weighting,
-               const double* lower, const double* upper) {
+               const double* lower, const double* upper, const Rows& rows = Rows(), std::uint8_t* active = nullptr) {
         const Index levels = settings_.levels(), nv = settings_.nv;
         const Outputs out{increments_.data() + b * (levels + 1) * nv, summary_.data() + b * SUMMARY_ROWS * levels,
-                          saturated_.data() + b * nv, bad_rows_.data() + b};
-        return iteration(settings_, jacobians, residuals, weighting, lower, upper, out);
+                          saturated_.data() + b * nv, bad_rows_.data() + b, active};
+        return iteration(settings_, jacobians, residuals, weighting, lower, upper, out, rows);
     }
 
     Settings settings_;
@@ -266,6 +273,24 @@ class PythonKinematics final : public FrameKinematics {
     nb::callable frame_, integrate_;
 };
 
+// redik.solvers.ik: the collision margins of ik, checked by Python callbacks.
+class PythonClearance final : public Clearance {
+  public:
+    PythonClearance(nb::callable begin, nb::callable keeps, nb::callable clear, Index nq)
+        : begin_(std::move(begin)), keeps_(std::move(keeps)), clear_(std::move(clear)), nq_(nq) {}
+
+    void begin(const double* q) override { begin_(copy(q)); }
+    bool keeps(const double* q) override { return nb::cast<bool>(keeps_(copy(q))); }
+    bool clear(const double* q) override { return nb::cast<bool>(clear_(copy(q))); }
+    Index nq() const { return nq_; }
+
+  private:
+    NumPy<double> copy(const double* q) const { return numpy(Vector(q, q + nq_), {size_t(nq_)}); }
+
+    nb::callable begin_, keeps_, clear_;
+    Index nq_;
+};
+
 Rigid rigid(const View& m) {
     Rigid out;
     for (int i = 0; i < 3; ++i) {
@@ -281,11 +306,11 @@ Target target(const Dense<1>& values) {
     return {values.data(), size(values, 0) == 16};
 }
 
-// Releases the GIL for its lifetime, unless the kinematics calls Python.
+// Releases the GIL for its lifetime, unless the kinematics or the clearance calls Python.
 class Unlocked {
   public:
-    explicit Unlocked(const Reach& reach) {
-        if (reach.kinematics().threadsafe()) released_.emplace();
+    explicit Unlocked(const Reach& reach, const PythonClearance* clearance = nullptr) {
+        if (reach.kinematics().threadsafe() && !clearance) released_.emplace();
     }
 
   private:
@@ -443,6 +468,27 @@ NB_MODULE(_native, m) {
                                  vector(upper).data(), saturated.data()));
     });
 
+    // redik.resolve.active_set
+    m.def("constrain", [](const In<double, 2>& jacobians, const In<double, 1>& wanted, const In<std::int64_t, 1>& dims,
+                          int method, const In<double, 2>& weighting, bool weighted, double damping, double rtol,
+                          const In<double, 1>& lower, const In<double, 1>& upper, const In<double, 2>& rows,
+                          const In<double, 1>& bounds) {
+        Matrix j = matrix(jacobians), a = matrix(weighting), g = matrix(rows);
+        Vector d = vector(wanted), h = vector(bounds);
+        std::vector<Index> levels = indices(dims);
+        check_stack(j, d, levels);
+        check_weighting(a, weighted, j.cols);
+        require_lapack(std::max(j.rows + g.rows, j.cols));
+        require(size(lower, 0) == j.cols && size(upper, 0) == j.cols, "lower and upper of shape (n,)");
+        require(g.cols == j.cols && static_cast<Index>(h.size()) == g.rows, "rows (r, n) and bounds (r,)");
+        std::vector<std::uint8_t> saturated(static_cast<size_t>(j.cols)), active(static_cast<size_t>(g.rows));
+        Resolved r = constrain(j, d, levels, method, a, weighted, damping, rtol, true, vector(lower).data(),
+                               vector(upper).data(), saturated.data(), g, h, active.data());
+        std::vector<Index> fixed(saturated.begin(), saturated.end()), engaged(active.begin(), active.end());
+        return nb::make_tuple(numpy(std::move(r.increments)), numpy(std::move(r.ranks)), numpy(std::move(r.nullities)),
+                              r.finite, numpy(std::move(fixed)), numpy(std::move(engaged)));
+    });
+
     // redik.resolve.damped
     m.def("damped_step", [](const In<double, 2>& jacobian, const In<double, 1>& residual, double damping,
                             const In<double, 1>& lower, const In<double, 1>& upper, const Out<double, 1>& dq) {
@@ -462,7 +508,8 @@ NB_MODULE(_native, m) {
                       double, bool, Index, Index>(),
              "dims"_a, "weights"_a, "gains"_a, "method"_a, "weighted"_a, "damping"_a, "rtol"_a, "limited"_a, "nv"_a,
              "count"_a = 1)
-        .def("iterate", &Workspace::iterate, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a, "upper"_a)
+        .def("iterate", &Workspace::iterate, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a, "upper"_a,
+             "rows"_a, "bounds"_a, "active"_a.noconvert())
         .def("iterate_batch", &Workspace::iterate_batch, "jacobians"_a, "residuals"_a, "weighting"_a, "lower"_a,
              "upper"_a, "active"_a)
         .def_prop_ro("increments", &Workspace::increments, nb::rv_policy::reference_internal)
@@ -639,6 +686,8 @@ NB_MODULE(_native, m) {
         kinematics.integrate(vector(q).data(), vector(dq).data(), out.data());
         return numpy(std::move(out));
     });
+    nb::class_<PythonClearance>(m, "PythonClearance")
+        .def(nb::init<nb::callable, nb::callable, nb::callable, Index>(), "begin"_a, "keeps"_a, "clear"_a, "nq"_a);
     nb::class_<Reach>(m, "Reach")
         .def("__init__", [](Reach* self, std::shared_ptr<FrameKinematics> kinematics, const In<double, 1>& lower,
                             const In<double, 1>& upper, const In<std::int64_t, 1>& index, const In<bool, 1>& periodic,
@@ -653,36 +702,37 @@ NB_MODULE(_native, m) {
             new (self) Reach(std::move(kinematics), vector(lower), vector(upper), std::move(bounds), std::move(wrapped),
                              tol);
         }, "kinematics"_a, "lower"_a, "upper"_a, "index"_a, "periodic"_a, "tol"_a)
-        .def("descend", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal, Index max_iter) {
+        .def("descend", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal, Index max_iter,
+                           PythonClearance* clearance) {
             const Index nq = reach.kinematics().nq;
-            require(size(q, 0) == nq, "q must be (nq,)");
+            require(size(q, 0) == nq && (!clearance || clearance->nq() == nq), "q must be (nq,)");
             const Target t = target(goal);
             Vector start = vector(q);
             Iterates iterates;
             Attempt outcome;
             {
-                const Unlocked unlocked(reach);
-                outcome = reach.descend(std::move(start), t, max_iter, &iterates);
+                const Unlocked unlocked(reach, clearance);
+                outcome = reach.descend(std::move(start), t, max_iter, &iterates, clearance);
             }
             return attempt(std::move(outcome), std::move(iterates), nq);
-        }, "q"_a, "target"_a, "max_iter"_a)
+        }, "q"_a, "target"_a, "max_iter"_a, "clearance"_a.none() = nb::none())
         .def("solve", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal, Index max_iter,
-                         Index restarts, std::uint64_t seed) {
+                         Index restarts, std::uint64_t seed, PythonClearance* clearance) {
             const Index nq = reach.kinematics().nq;
-            require(size(q, 0) == nq, "q must be (nq,)");
+            require(size(q, 0) == nq && (!clearance || clearance->nq() == nq), "q must be (nq,)");
             const Target t = target(goal);
             Vector start = vector(q);
             Solved solved;
             {
-                const Unlocked unlocked(reach);
-                solved = reach.solve(std::move(start), t, max_iter, restarts, seed, true);
+                const Unlocked unlocked(reach, clearance);
+                solved = reach.solve(std::move(start), t, max_iter, restarts, seed, true, clearance);
             }
             Attempt& a = solved.attempt;
             const size_t rows = solved.iterates.norms.size();
             return nb::make_tuple(numpy(std::move(a.q)), a.converged, numpy(std::move(solved.iterates.q), {rows, size_t(nq)}),
                                   numpy(std::move(solved.iterates.norms)), solved.iterations, solved.restarts,
                                   solved.position_error, solved.rotation_error);
-        }, "q"_a, "target"_a, "max_iter"_a, "restarts"_a, "seed"_a)
+        }, "q"_a, "target"_a, "max_iter"_a, "restarts"_a, "seed"_a, "clearance"_a.none() = nb::none())
         .def("errors", [](const Reach& reach, const In<double, 1>& q, const Dense<1>& goal) {
             require(size(q, 0) == reach.kinematics().nq, "q must be (nq,)");
             const Target t = target(goal);

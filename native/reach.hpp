@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -28,6 +29,21 @@ constexpr Index STALL_WINDOW = 5;
 constexpr Index NEAR_WINDOW = 10;
 constexpr double NEAR_ENERGY = 1e-4;
 constexpr double STALL_RATIO = 0.5;
+
+// Random draws allowed to find one restart configuration that the clearance accepts.
+constexpr Index RESTART_DRAWS = 100;
+
+// What keeps the iterates clear of obstacles when the IK has collision limits (redik.solvers.ik._Clearance).
+class Clearance {
+  public:
+    virtual ~Clearance() = default;
+    // An attempt starts at q: the floors of its pairs are taken there.
+    virtual void begin(const double* q) = 0;
+    // Whether an accepted trial at q keeps every pair at its floor (the floors then move to q).
+    virtual bool keeps(const double* q) = 0;
+    // Whether q keeps every pair at the margin, so that a restart may start there.
+    virtual bool clear(const double* q) = 0;
+};
 
 // SplitMix64 (Steele, Lea and Flood, OOPSLA 2014): the restarts' configurations from one 64-bit seed,
 // the same on every platform.
@@ -105,7 +121,9 @@ class Reach {
     FrameKinematics& kinematics() const { return *kinematics_; }
 
     // One attempt from q (within the limits): until converged, stuck, or max_iter trial steps.
-    Attempt descend(Vector q, const Target& target, Index max_iter, Iterates* record) const {
+    // With a clearance, a trial that lowers E but takes a pair below its floor is rejected all the same.
+    Attempt descend(Vector q, const Target& target, Index max_iter, Iterates* record,
+                    Clearance* clearance = nullptr) const {
         const Index nq = kinematics_->nq, nv = kinematics_->nv, dim = target.dim();
         Evaluation current(dim, nv), trial(dim, nv);
         Scratch scratch(nv);
@@ -113,6 +131,7 @@ class Reach {
         double energy = 0.5 * squared(current.residual.data(), dim);
         if (record) record->add(q, std::sqrt(2.0 * energy));
         bool converged = within(current.residual);
+        if (clearance) clearance->begin(q.data());
         double scale = LAMBDA_START;
         std::vector<double> energies{energy};
         Index steps = 0;
@@ -132,7 +151,7 @@ class Reach {
             evaluate(candidate.data(), target, trial, scratch);
             const double trial_energy = 0.5 * squared(trial.residual.data(), dim);
             ++steps;
-            if (trial_energy < energy) {
+            if (trial_energy < energy && (!clearance || clearance->keeps(candidate.data()))) {
                 std::swap(current, trial);
                 std::swap(q, candidate);
                 energy = trial_energy;
@@ -151,16 +170,22 @@ class Reach {
     }
 
     // Bring start within the limits (wrapped, or clipped), descend from it, then from configurations drawn
-    // uniformly within the limits until one converges; with the exact errors where it ends.
+    // uniformly within the limits (and clear, with a clearance) until one converges; with the exact errors
+    // where it ends. Without a clear configuration in RESTART_DRAWS draws, the restarts end there.
     Solved solve(Vector start, const Target& target, Index max_iter, Index restarts, std::uint64_t seed,
-                 bool keep_iterates) const {
+                 bool keep_iterates, Clearance* clearance = nullptr) const {
         wrap(out(start), in(lower_), in(upper_), {reinterpret_cast<const bool*>(periodic_.data()), kinematics_->nq, 1});
         Random random(seed);
         Solved best;
         for (Index attempt = 0;; ++attempt) {
+            std::optional<Vector> from = attempt == 0 ? std::move(start) : restart(random, clearance);
+            if (!from) {
+                best.restarts = attempt - 1;
+                break;
+            }
             Iterates iterates;
-            Attempt outcome = descend(attempt == 0 ? std::move(start) : random_configuration(random), target,
-                                      max_iter, keep_iterates ? &iterates : nullptr);
+            Attempt outcome = descend(std::move(*from), target, max_iter, keep_iterates ? &iterates : nullptr,
+                                      clearance);
             best.iterations += outcome.steps;
             if (attempt == 0 || outcome.converged || outcome.energy < best.attempt.energy) {
                 best.attempt = std::move(outcome);
@@ -168,10 +193,11 @@ class Reach {
             }
             if (best.attempt.converged || attempt == restarts) {
                 best.restarts = attempt;
-                std::tie(best.position_error, best.rotation_error) = errors(best.attempt.q.data(), target);
-                return best;
+                break;
             }
         }
+        std::tie(best.position_error, best.rotation_error) = errors(best.attempt.q.data(), target);
+        return best;
     }
 
     // The exact position error (m) and rotation angle error (rad, 0 for a point) at q.
@@ -210,6 +236,15 @@ class Reach {
     }
 
   private:
+    // A restart's configuration: the first draw the clearance accepts, if one of RESTART_DRAWS is.
+    std::optional<Vector> restart(Random& random, Clearance* clearance) const {
+        for (Index draw = 0; draw < RESTART_DRAWS; ++draw) {
+            Vector q = random_configuration(random);
+            if (!clearance || clearance->clear(q.data())) return q;
+        }
+        return std::nullopt;
+    }
+
     // The frame's placement and world-aligned Jacobian, as FrameKinematics::frame writes them.
     struct Scratch {
         double placement[16];

@@ -32,7 +32,7 @@ from .errors import (
     ViewerError,
 )
 from .limits import Collisions, Limit, PositionLimit, VelocityLimit
-from .model import Kinematics, Robot, load, zoo
+from .model import Kinematics, Robot, load, load_string, zoo
 from .model.collision import Obstacle
 from .plotting import plot_tracking
 from .resolve import METHODS, Method
@@ -122,6 +122,7 @@ __all__ = [
     "ik",
     "ik_batch",
     "load",
+    "load_string",
     "plot_tracking",
     "secondary_ellipsoid",
     "solve",

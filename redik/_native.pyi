@@ -77,6 +77,22 @@ def damped_step(
     dq: np.ndarray,
 ) -> None: ...
 
+# redik.resolve.active_set
+def constrain(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray,
+    weighted: bool,
+    damping: float,
+    rtol: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    rows: np.ndarray,
+    bounds: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]: ...
+
 # redik.resolve._kernel
 class Workspace:
     def __init__(
@@ -99,6 +115,9 @@ class Workspace:
         weighting: np.ndarray,
         lower: np.ndarray,
         upper: np.ndarray,
+        rows: np.ndarray,
+        bounds: np.ndarray,
+        active: np.ndarray,
     ) -> float: ...
     def iterate_batch(
         self,
@@ -206,6 +225,15 @@ class PythonKinematics(FrameKinematics):
 def frame_kinematics(kinematics: FrameKinematics, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 def integrate(kinematics: FrameKinematics, q: np.ndarray, dq: np.ndarray) -> np.ndarray: ...
 
+class PythonClearance:
+    def __init__(
+        self,
+        begin: Callable[[np.ndarray], None],
+        keeps: Callable[[np.ndarray], bool],
+        clear: Callable[[np.ndarray], bool],
+        nq: int,
+    ) -> None: ...
+
 _Attempt = tuple[np.ndarray, float, int, bool, np.ndarray, np.ndarray]
 
 class Reach:
@@ -218,9 +246,17 @@ class Reach:
         periodic: np.ndarray,
         tol: float,
     ) -> None: ...
-    def descend(self, q: np.ndarray, target: np.ndarray, max_iter: int) -> _Attempt: ...
+    def descend(
+        self, q: np.ndarray, target: np.ndarray, max_iter: int, clearance: PythonClearance | None = None
+    ) -> _Attempt: ...
     def solve(
-        self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int
+        self,
+        q: np.ndarray,
+        target: np.ndarray,
+        max_iter: int,
+        restarts: int,
+        seed: int,
+        clearance: PythonClearance | None = None,
     ) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray, int, int, float, float]: ...
     def errors(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]: ...
     def solve_batch(

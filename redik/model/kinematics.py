@@ -9,6 +9,7 @@ tasks on one configuration cost one kinematics pass.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -23,16 +24,32 @@ if TYPE_CHECKING:
 LOCAL = pin.ReferenceFrame.LOCAL
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
+# Every pass into a workspace gets a new number, so that a Kinematics knows whether its data is still there.
+_STAMPS = itertools.count(1)
+
 
 class Kinematics:
     """The kinematic state of one robot at one configuration ``q``.
 
-    The robot's Pinocchio ``data`` holds one configuration at a time. If
-    another configuration was computed in between, the first access here
-    recomputes this one, so a stale object can be slow but never wrong.
+    The passes run in the calling thread's Pinocchio data
+    (:class:`~redik.model.robot.Workspace`), which holds one configuration
+    at a time. Each pass stamps that data with a number of its own; if
+    another configuration was computed in between, or the object is read
+    from another thread, the stamps differ and the first access recomputes
+    this one, so a stale object can be slow but never wrong.
     """
 
-    __slots__ = ("_derivatives", "_dynamics", "_hessians", "_jacobians", "_placements", "q", "robot")
+    __slots__ = (
+        "_data_of_stamp",
+        "_derivatives",
+        "_dynamics",
+        "_hessians",
+        "_jacobians",
+        "_placements",
+        "_stamp",
+        "q",
+        "robot",
+    )
 
     def __init__(self, robot: Robot, q: np.ndarray) -> None:
         self.robot = robot
@@ -44,16 +61,20 @@ class Kinematics:
         self._dynamics: dict[str, np.ndarray] = {}
         self._compute()
 
-    def _compute(self) -> None:
-        robot = self.robot
-        pin.computeJointJacobians(robot.model, robot.data, self.q)
+    def _compute(self) -> pin.Data:
+        workspace = self.robot.workspace
+        data = workspace.data
+        pin.computeJointJacobians(self.robot.model, data, self.q)
         self._hessians = False
-        robot.current = self
+        self._stamp = workspace.stamp = next(_STAMPS)
+        # Stamps are unique across threads: while this thread's stamp is ours, so is this data.
+        self._data_of_stamp = data
+        return data
 
     def _data(self) -> pin.Data:
-        if self.robot.current is not self:
-            self._compute()
-        return self.robot.data
+        if self.robot.workspace.stamp != self._stamp:
+            return self._compute()
+        return self._data_of_stamp
 
     def placement(self, frame_id: int) -> pin.SE3:
         """World placement ``oMf`` of a frame."""
@@ -73,7 +94,8 @@ class Kinematics:
         jacobian = self._jacobians.get(key)
         if jacobian is None:
             data = self._data()
-            jacobian = pin.getFrameJacobian(self.robot.model, data, frame_id, reference)
+            # Reshaped: for a single joint the binding hands the (6, 1) matrix over as a (6,) vector.
+            jacobian = pin.getFrameJacobian(self.robot.model, data, frame_id, reference).reshape(6, -1)
             self._jacobians[key] = jacobian
         return jacobian
 
@@ -115,7 +137,7 @@ class Kinematics:
         gravity = self._dynamics.get("gravity")
         if gravity is None:
             robot = self.robot
-            gravity = pin.computeGeneralizedGravity(robot.model, robot.dynamics_data, self.q)
+            gravity = pin.computeGeneralizedGravity(robot.model, robot.workspace.dynamics, self.q)
             self._dynamics["gravity"] = gravity
         return gravity
 
@@ -124,7 +146,7 @@ class Kinematics:
         jacobian = self._dynamics.get("gravity_jacobian")
         if jacobian is None:
             robot = self.robot
-            jacobian = pin.computeGeneralizedGravityDerivatives(robot.model, robot.dynamics_data, self.q)
+            jacobian = pin.computeGeneralizedGravityDerivatives(robot.model, robot.workspace.dynamics, self.q)
             self._dynamics["gravity_jacobian"] = jacobian
         return jacobian
 
@@ -148,7 +170,7 @@ class Kinematics:
         # One Pinocchio pass gives both; it runs on the dynamics data, like gravity,
         # so that it never touches the joint Jacobians the tasks read from ``data``.
         robot = self.robot
-        data = robot.dynamics_data
+        data = robot.workspace.dynamics
         self._dynamics["com_jacobian"] = pin.jacobianCenterOfMass(robot.model, data, self.q, False)
         self._dynamics["com"] = np.array(data.com[0])
 
@@ -157,7 +179,7 @@ class Kinematics:
         mass = self._dynamics.get("mass")
         if mass is None:
             robot = self.robot
-            upper = np.triu(pin.crba(robot.model, robot.dynamics_data, self.q))
+            upper = np.triu(pin.crba(robot.model, robot.workspace.dynamics, self.q))
             mass = upper + np.triu(upper, 1).T
             self._dynamics["mass"] = mass
         return mass

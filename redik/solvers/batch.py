@@ -6,7 +6,9 @@ Each iteration evaluates the tasks of every active problem into stacked
 buffers (B, L, n), then resolves them all with one compiled call whose loop
 runs on every core. Each problem goes through the very same compiled
 iteration as :func:`~redik.solve`, so its result is bit for bit the one the
-single path returns.
+single path returns. With limits that give rows (:class:`~redik.Collisions`),
+whose number differs from problem to problem, each problem is solved by
+:func:`~redik.solve` in turn.
 
 The task evaluations are Python calls into Pinocchio, which holds the GIL;
 ``workers=N`` splits the batch over N processes so that they run on N cores
@@ -17,10 +19,9 @@ and are kept for later batches.
 from __future__ import annotations
 
 import atexit
-import copyreg
-import io
+import copy
 import os
-import pickle
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -37,6 +38,7 @@ from ..resolve._kernel import COST, RESIDUAL_NORM, set_threads
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
+from .solve import solve
 from .stack import Stack, stack_arguments, task_views
 
 if TYPE_CHECKING:
@@ -83,12 +85,15 @@ def solve_batch(
     ``q0`` is (B, nq), one seed per problem, or (nq,) for one seed shared by
     every target. ``targets`` (B items, optional) are assigned in turn to the
     primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
-    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`); the primary task ends
-    with its original target. ``workers`` > 1 splits the batch over that many
-    processes (``0``: one per core). Every other argument is that of
-    :func:`~redik.solve`, and the results equal those of B separate calls.
+    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`) of a copy of the
+    primary task; the task itself never changes. ``workers`` > 1 splits the
+    batch over that many processes (``0``: one per core). Every other argument
+    is that of :func:`~redik.solve`, and the results equal those of B separate calls.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
+    if targets is not None:
+        # The targets go to a copy: the caller's task, which other threads may be reading, never changes.
+        tasks[0] = copy.copy(tasks[0])
     stack = Stack(tasks, options, **keywords)
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
@@ -97,6 +102,8 @@ def solve_batch(
     seeds, target_list = _problems(robot, q0, targets, tasks[0])
     if workers > 1 and seeds.shape[0] >= 2 * workers:
         return _in_processes(tasks, seeds, target_list, stack.options, max_iter, tol, workers)
+    if stack.stepwise:
+        return _one_by_one(tasks, seeds, target_list, stack, max_iter, tol)
     count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
     rows = int(stack.dims.sum())
     workspace = stack.workspace(count)
@@ -124,42 +131,62 @@ def solve_batch(
     active = np.ones(count, dtype=np.bool_)
     converged = np.zeros(count, dtype=np.bool_)
     iterations = np.zeros(count, dtype=np.int64)
-    original_target = getattr(tasks[0], "target", None)
     model = robot.model
-    try:
-        indices = list(range(count))
-        while indices:
-            for b in indices:
-                q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
-                if target_list is not None:
-                    tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-                kinematics = Kinematics(robot, q_b)
-                for task, residual, jacobian in views:
-                    task.write(kinematics, residual, jacobian)
-                if weighted:
-                    matrix_b[:] = stack.weighting.at(kinematics)[0]
-                if limited:
-                    lower_b[:], upper_b[:] = stack.bounds(kinematics)
-            workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
-            if not np.isfinite(step_norms[active]).all():
-                bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
-                raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
-            # The stopping rule of solve(), for the whole batch at once.
-            done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
-            converged |= done
-            active &= ~done & (iterations < max_iter)
-            indices = np.flatnonzero(active).tolist()
-            for b in indices:
-                q_b, dq_b = problems[b][0], problems[b][1]
-                q_b[:] = pin.integrate(model, q_b, dq_b)
-                stack.project(q_b)
-            iterations[active] += 1
-    finally:
-        if target_list is not None:
-            tasks[0].target = original_target  # type: ignore[attr-defined]
+    indices = list(range(count))
+    while indices:
+        for b in indices:
+            q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
+            if target_list is not None:
+                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+            kinematics = Kinematics(robot, q_b)
+            for task, residual, jacobian in views:
+                task.write(kinematics, residual, jacobian)
+            if weighted:
+                matrix_b[:] = stack.weighting.at(kinematics)[0]
+            if limited:
+                lower_b[:], upper_b[:] = stack.bounds(kinematics)
+        workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
+        if not np.isfinite(step_norms[active]).all():
+            bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
+            raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
+        # The stopping rule of solve(), for the whole batch at once.
+        done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
+        converged |= done
+        active &= ~done & (iterations < max_iter)
+        indices = np.flatnonzero(active).tolist()
+        for b in indices:
+            q_b, dq_b = problems[b][0], problems[b][1]
+            q_b[:] = pin.integrate(model, q_b, dq_b)
+            stack.project(q_b)
+        iterations[active] += 1
     costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
     return BatchResult(
         q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
+    )
+
+
+def _one_by_one(
+    tasks: list[Task],
+    seeds: np.ndarray,
+    target_list: list[object] | None,
+    stack: Stack,
+    max_iter: int,
+    tol: float,
+) -> BatchResult:
+    """:func:`~redik.solve` for each problem in turn: their rows differ in number from problem to problem."""
+    results = []
+    for b, seed in enumerate(seeds):
+        if target_list is not None:  # tasks[0] is solve_batch's copy of the primary
+            tasks[0].target = target_list[b]  # type: ignore[attr-defined]
+        results.append(solve(tasks, seed, options=stack.options, max_iter=max_iter, tol=tol))
+    levels = len(tasks)
+    return BatchResult(
+        np.array([result.q for result in results]),
+        np.array([result.converged for result in results]),
+        np.array([result.iterations for result in results], dtype=np.int64),
+        np.array([result.history.primary[-1] for result in results]),
+        np.array([result.history.cost[-1] if levels > 1 else 0.0 for result in results]),
+        stack.method,
     )
 
 
@@ -167,10 +194,7 @@ def _problems(
     robot: Robot, q0: ArrayLike, targets: Sequence[object] | None, primary: Task
 ) -> tuple[np.ndarray, list[object] | None]:
     nq = robot.nq
-    try:
-        seeds = np.asarray(q0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(f"q0 must be an array of shape (B, {nq}) of seeds, got {q0!r}") from exc
+    seeds = _checks.real_array(q0, "q0", f"an array of shape (B, {nq}) of seeds")
     if targets is not None:
         if not hasattr(primary, "target"):
             raise InvalidInput(f"targets were given, but the primary task {primary!r} has no target")
@@ -209,9 +233,10 @@ def _in_processes(
     workers: int,
 ) -> BatchResult:
     chunks = np.array_split(np.arange(seeds.shape[0]), workers)
+    # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
     payloads = [
-        _dumps((tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
-                options, max_iter, tol))
+        (tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
+         options, max_iter, tol)
         for chunk in chunks
     ]  # fmt: skip
     from concurrent.futures.process import BrokenProcessPool
@@ -234,32 +259,21 @@ def _in_processes(
     )
 
 
-def _dumps(payload: object) -> bytes:
-    """Pickle for a worker: robots travel without their meshes."""
-    buffer = io.BytesIO()
-    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
-    pickler.dispatch_table = {**copyreg.dispatch_table, Robot: _reduce_robot}  # type: ignore[dict-item]
-    pickler.dump(payload)
-    return buffer.getvalue()
+_Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float]
+
+# The tasks of the last chunk a worker solved: they hold its robot, so that the
+# next batch of the same robot finds it alive instead of loading it again.
+_last_tasks: list[Task] = []
 
 
-def _reduce_robot(robot: Robot) -> tuple[object, tuple[object, ...]]:
-    stripped = robot.without_geometry()
-    return _rebuild_robot, (stripped.__getstate__(),)
-
-
-def _rebuild_robot(state: dict[str, object]) -> Robot:
-    robot = Robot.__new__(Robot)
-    robot.__setstate__(state)
-    return robot
-
-
-def _solve_chunk(payload: bytes) -> BatchResult:
-    tasks, seeds, targets, options, max_iter, tol = pickle.loads(payload)
+def _solve_chunk(payload: _Payload) -> BatchResult:
+    tasks, seeds, targets, options, max_iter, tol = payload
+    _last_tasks[:] = tasks
     return solve_batch(tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol)
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
 
 
 @atexit.register
@@ -270,17 +284,18 @@ def _shut_down_pools() -> None:
 
 
 def _pool(workers: int) -> ProcessPoolExecutor:
-    """A pool of worker processes, started once and reused by later batches."""
-    pool = _pools.get(workers)
-    if pool is None:
-        # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    """A pool of worker processes, started once and reused by later batches (from any thread)."""
+    with _POOLS_LOCK:
+        pool = _pools.get(workers)
+        if pool is None:
+            # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
 
-        # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
-        _pools[workers] = pool
+            # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
+            context = multiprocessing.get_context("spawn")
+            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
+            _pools[workers] = pool
     return pool
 
 

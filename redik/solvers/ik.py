@@ -15,8 +15,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput, RedundancyWarning
+from ..limits import Collisions, Limit, PositionLimit
 from ..limits.position import clamp
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
@@ -70,6 +71,65 @@ class Goal(NamedTuple):
     """``T^{-1}`` flattened (16,) for a pose, the point (3,) for a point."""
 
 
+class _Clearance:
+    """The margins of the :class:`~redik.Collisions` limits, checked by coal at every iterate of ik.
+
+    A configuration keeps them when each pair is at least at its *floor*:
+    the margin, or its distance at the iterate before if that was already
+    closer (a start allowed in collision must not get deeper). The compiled
+    reach phase calls :meth:`begin` at the start of each attempt, :meth:`keeps`
+    on each trial that lowers the residual, and :meth:`clear` on each restart
+    it draws (:meth:`compiled`).
+    """
+
+    def __init__(self, robot: Robot, limits: Sequence[Limit]) -> None:
+        self.robot = robot
+        self.limits = [limit for limit in limits if isinstance(limit, Collisions)]
+        self._floors: list[np.ndarray] = []
+
+    def __bool__(self) -> bool:
+        return bool(self.limits)
+
+    def begin(self, q: np.ndarray) -> None:
+        """Take the floors at q, the start of an attempt (after its start check)."""
+        kinematics = self.robot.kinematics(q)
+        self._floors = []
+        for limit in self.limits:
+            distance = limit.pairs.signed_distances(kinematics)
+            limit.check_distances(distance)
+            self._floors.append(np.minimum(distance, limit.margin))
+
+    def keeps(self, q: np.ndarray) -> bool:
+        """Whether q keeps every pair at its floor; if it does, the floors move to q."""
+        floors = self._at_least(q, self._floors)
+        if floors is None:
+            return False
+        self._floors = floors
+        return True
+
+    def clear(self, q: np.ndarray) -> bool:
+        """Whether q keeps every pair at the margin."""
+        margins = [np.full(len(limit.pairs), limit.margin) for limit in self.limits]
+        return self._at_least(q, margins) is not None
+
+    def compiled(self) -> _native.PythonClearance | None:
+        """The checks as the compiled reach phase calls them, or None without collision limits."""
+        if not self.limits:
+            return None
+        return _native.PythonClearance(self.begin, self.keeps, self.clear, self.robot.nq)
+
+    def _at_least(self, q: np.ndarray, floors: list[np.ndarray]) -> list[np.ndarray] | None:
+        """The floors at q if every pair of q is at least at ``floors``, else None."""
+        kinematics = self.robot.kinematics(q)
+        new = []
+        for limit, floor in zip(self.limits, floors, strict=True):
+            distance = limit.pairs.signed_distances(kinematics)
+            if not (distance >= floor).all():
+                return None
+            new.append(np.minimum(distance, limit.margin))
+        return new
+
+
 def ik(
     robot: Robot,
     frame: str | int,
@@ -121,6 +181,14 @@ def ik(
     +-pi) are not stopped at a limit but wrapped by whole turns, which moves no
     frame. Every iterate, the first included (q0 is clipped, or wrapped), lies
     within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
+
+    **Obstacles.** With :class:`~redik.Collisions` among the limits, a trial
+    that lowers E is accepted only if it keeps every pair at the margin (or,
+    for a start allowed in collision, no closer than before), measured by coal;
+    restarts draw until a configuration clears every margin (at most 100
+    draws), and a start closer than the margin raises
+    :class:`~redik.CollisionError` unless allowed. These checks call Python, so
+    they cost what coal's distances cost at every trial.
 
     **Secondary** (only once the primary has converged). A predictor-corrector
     walk on the configurations that meet the primary: the predictor is the step
@@ -177,14 +245,17 @@ def ik(
     goal = goal_of(target)
     lower_levels = _secondary_tasks(robot, secondary)
     # Options are built only when asked for: building them costs a tenth of a solve.
-    walk_options = (
-        Options.build(options, keywords).replace(limits=True)
-        if options is not None or keywords
-        else _DEFAULT_OPTIONS
-    )
+    if options is None and not keywords:
+        walk_options = _DEFAULT_OPTIONS
+    else:
+        user_options = Options.build(options, keywords)
+        user_limits = () if isinstance(user_options.limits, bool) else user_options.limits
+        others = (limit for limit in user_limits if not isinstance(limit, PositionLimit))
+        walk_options = user_options.replace(limits=(PositionLimit(robot), *others))
+    clearance = _Clearance(robot, () if isinstance(walk_options.limits, bool) else walk_options.limits)
     max_iter, restarts = counts(max_iter, restarts)
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0", copy=False)
-    solved = reach.solve(start, goal.values, max_iter, restarts, restart_seed(rng))
+    solved = reach.solve(start, goal.values, max_iter, restarts, restart_seed(rng), clearance.compiled())
     q, converged, iterations = solved.q, solved.converged, solved.iterations
     position_error, rotation_error = solved.position_error, solved.rotation_error
     qs, norms = solved.iterates, solved.norms
@@ -204,7 +275,8 @@ def ik(
                     stacklevel=2,
                 )
             else:
-                walk = _serve(reach, goal, Stack([primary, *lower_levels], walk_options), solved.q, max_iter)
+                stack = Stack([primary, *lower_levels], walk_options)
+                walk = _serve(reach, goal, stack, clearance, solved.q, max_iter)
                 iterations += walk.steps
                 q, converged = walk.q, walk.converged
                 position_error, rotation_error = reach.errors(q, goal.values)
@@ -279,7 +351,9 @@ class _Walk:
     rows: list[tuple[np.ndarray, float, np.ndarray]]
 
 
-def _serve(reach: Reach, goal: Goal, stack: Stack, q: np.ndarray, max_iter: int) -> _Walk:
+def _serve(
+    reach: Reach, goal: Goal, stack: Stack, clearance: _Clearance, q: np.ndarray, max_iter: int
+) -> _Walk:
     """The secondary phase: at most ``max_iter`` predictor-corrector steps, the primary within tol."""
     robot = stack.robot
     tol = reach.tol
@@ -295,7 +369,11 @@ def _serve(reach: Reach, goal: Goal, stack: Stack, q: np.ndarray, max_iter: int)
             return _Walk(q, steps, True, rows)
         candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
         clamp(candidate, robot.lower, robot.upper)
-        corrected = reach.descend(candidate, goal.values, _CORRECTOR_ITER)
+        if clearance and not clearance.clear(candidate):
+            steps += 1
+            radius /= 4.0
+            continue
+        corrected = reach.descend(candidate, goal.values, _CORRECTOR_ITER, clearance.compiled())
         steps += 1 + corrected.steps
         if corrected.converged:
             increments, summary = stack.iterate(corrected.q)

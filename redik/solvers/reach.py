@@ -193,17 +193,37 @@ class Reach:
         self.kinematics = frame_kinematics(robot, frame_id)
         self._native = _native.Reach(self.kinematics, robot.lower, robot.upper, index, robot.periodic, tol)
 
-    def descend(self, q: np.ndarray, target: np.ndarray, max_iter: int) -> Attempt:
-        """One attempt from q (within the limits): until converged, stuck or ``max_iter`` trial steps."""
-        return Attempt(*self._native.descend(q, target, max_iter))
+    def descend(
+        self,
+        q: np.ndarray,
+        target: np.ndarray,
+        max_iter: int,
+        clearance: _native.PythonClearance | None = None,
+    ) -> Attempt:
+        """One attempt from q (within the limits): until converged, stuck or ``max_iter`` trial steps.
 
-    def solve(self, q: np.ndarray, target: np.ndarray, max_iter: int, restarts: int, seed: int) -> Solved:
+        With a ``clearance`` (the collision limits of :func:`redik.ik`), a trial
+        is accepted only if it also keeps the obstacles at their margins.
+        """
+        return Attempt(*self._native.descend(q, target, max_iter, clearance))
+
+    def solve(
+        self,
+        q: np.ndarray,
+        target: np.ndarray,
+        max_iter: int,
+        restarts: int,
+        seed: int,
+        clearance: _native.PythonClearance | None = None,
+    ) -> Solved:
         """Bring q within the limits and descend from it, then from random configurations drawn from ``seed``.
 
         Stops at the first attempt that converges, or after ``restarts``
-        restarts with the attempt of lowest E.
+        restarts with the attempt of lowest E. With a ``clearance``, trials are
+        accepted as in :meth:`descend` and restarts start only where it is
+        clear; if none of 100 draws is, the restarts end.
         """
-        return Solved._make(self._native.solve(q, target, max_iter, restarts, seed))
+        return Solved._make(self._native.solve(q, target, max_iter, restarts, seed, clearance))
 
     def errors(self, q: np.ndarray, target: np.ndarray) -> tuple[float, float]:
         """The exact position error (m) and rotation angle error (rad, 0 for a point) at q."""
@@ -241,7 +261,7 @@ def cached_reach(robot: Robot, frame: str | int, tol: float) -> Reach:
         InvalidInput: ``tol`` is not a positive number.
     """
     key = (Reach, frame, type(frame), tol, type(tol))
-    cache = robot.solver_cache
+    cache = robot.workspace.cache
     try:
         found = cache.get(key)
     except TypeError:

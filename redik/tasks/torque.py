@@ -9,7 +9,7 @@ from .. import _checks, _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .base import Task, refuse_mimics
 
 
 class StaticTorqueTask(Task):
@@ -28,6 +28,7 @@ class StaticTorqueTask(Task):
     def __init__(
         self, robot: Robot, frame: str | int, force: ArrayLike, weight: ArrayLike | None = None
     ) -> None:
+        refuse_mimics(robot, "StaticTorqueTask", "the kinematic Hessian (eq. (32))")
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         super().__init__(robot, robot.nv, weight)
@@ -40,13 +41,13 @@ class StaticTorqueTask(Task):
 
     @force.setter
     def force(self, value: ArrayLike) -> None:
-        size = len(value) if np.ndim(value) == 1 else 0  # type: ignore[arg-type]
-        if size not in (3, 6):
-            raise InvalidInput(
-                f"force must be a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz), got {value!r}"
-            )
+        expected = "a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz)"
+        array = _checks.real_array(value, "force", expected)
+        if array.shape not in ((3,), (6,)):
+            raise InvalidInput(f"force must be {expected}, got {value!r}")
+        _checks.finite(array, "force")
         wrench = np.zeros(6)
-        wrench[:size] = _checks.vector(value, size, "force")
+        wrench[: array.size] = array
         self._wrench = wrench
 
     def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
@@ -74,6 +75,7 @@ class GravityTorqueTask(Task):
     """
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
+        refuse_mimics(robot, "GravityTorqueTask", "the derivatives of gravity")
         self._rows = actuated_rows(robot)
         super().__init__(robot, len(self._rows), weight)
 

@@ -122,7 +122,7 @@ def run(arguments: argparse.Namespace) -> int:
                 "--screenshot needs Chromium: install it (apt-get install chromium) or set REDIK_CHROMIUM"
             )
 
-    from ..model.robot import load
+    from ..model.loading import load
     from . import scenes
     from .viewer import Viewer
 
