@@ -74,14 +74,25 @@ def test_ik_stage(report: dict) -> None:
     assert 0.0 <= panda["success_rate"] <= 1.0
 
 
+def test_ik_batch_stage_matches_separate_ik_calls(report: dict) -> None:
+    runs = report["ik_batch"]
+    assert runs[0]["where"] == "threads" and runs[0]["targets"] == 500
+    for run in runs:
+        assert run["identical_to_single_path"] is True
+        assert run["ik_per_second"] > 0 and run["single_path_ik_per_second"] > 0
+        assert run["success_rate"] >= 0.99
+
+
 def test_peer_stages(report: dict) -> None:
     """The peers come with the [bench] extra; CI (REDIK_REQUIRE_PEERS=1) must have them."""
     missing = [name for name, present in peers.available().items() if not present]
     if missing and os.environ.get("REDIK_REQUIRE_PEERS") != "1":
         pytest.skip(f"peers not installed ({', '.join(missing)}): pip install '.[bench]'")
     assert not missing
-    assert report["roboticstoolbox"]["targets"] == 20
-    assert 0.0 <= report["roboticstoolbox"]["success_rate"] <= 1.0
+    rtb = report["roboticstoolbox"]
+    assert rtb["targets"] == 20 and rtb["redik"]["targets"] == 20
+    assert 0.0 <= rtb["success_rate"] <= 1.0 and 0.0 <= rtb["redik"]["success_rate"] <= 1.0
+    assert rtb["ratio_median_peer_over_redik"] > 0
     assert report["pink"]["ratio_pink_over_redik"] > 0
 
 

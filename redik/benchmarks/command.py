@@ -19,7 +19,8 @@ from typing import Any
 DESCRIPTION = """\
 Every performance figure of redik from one run on one machine: the step on
 the Panda, its scaling over planar chains, batched solving, the IK benchmark
-over the zoo and, with the [bench] extra, Pink and Robotics Toolbox beside it.
+over the zoo, batched IK and, with the [bench] extra, Pink and Robotics
+Toolbox beside them.
 
 Prints a Markdown report and writes bench.json, step_times.png and scaling.png
 into --out, which is checked before anything runs. Timings interleave their
@@ -31,7 +32,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Register ``redik bench``."""
     parser = commands.add_parser(
         "bench",
-        help="time the step, the controller, the scaling, batched solving, the IK benchmark and the peers",
+        help="time the step, the controller, the scaling, batched solving, IK, batched IK and the peers",
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -52,7 +53,7 @@ def run(arguments: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .._paths import output_folder
-    from . import cold_start, collision, ik, peers, throughput
+    from . import cold_start, collision, ik, ik_throughput, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
     from .tracking import controller_times
 
@@ -66,7 +67,7 @@ def run(arguments: argparse.Namespace) -> int:
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
     present = [name for name, ok in available.items() if ok]
-    stages = ["cold start", "step", "controller", "scaling", "batch", "ik", "collision", *present]
+    stages = ["cold start", "step", "controller", "scaling", "batch", "ik", "ik batch", "collision", *present]
     report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
@@ -89,6 +90,10 @@ def run(arguments: argparse.Namespace) -> int:
                 if workers > 1:
                     runs.append(throughput.throughput(scene, seeds, workers))
                 report["batch"] = [result.summary() for result in runs]
+            elif stage == "ik batch":
+                count, check = (500, 50) if quick else (20000, 500)
+                ik_runs = ik_throughput.throughput(count, workers, check=check)
+                report["ik_batch"] = [result.summary() for result in ik_runs]
             elif stage == "collision":
                 figures = collision.step_times(collision.panda_scene(), rounds, available.get("pink", False))
                 report["collision"] = collision.summary(figures)
@@ -274,6 +279,19 @@ def markdown(report: dict[str, Any]) -> str:
             f"| {batch['identical_to_single_path']} |"
         )
     lines += ["", "## IK benchmark", "", report["ik_table"]]
+    lines += [
+        "",
+        "## Batched IK on the Panda (ik_batch, the IK benchmark's protocol)",
+        "",
+        "| where | targets | IK/s | ik() alongside (IK/s) | speed-up | identical to ik() | success |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for run in report["ik_batch"]:
+        lines.append(
+            f"| {run['where']} | {run['targets']} | {run['ik_per_second']:.0f} "
+            f"| {run['single_path_ik_per_second']:.0f} | {run['speedup_over_single_path']:.2f} "
+            f"| {run['identical_to_single_path']} | {100 * run['success_rate']:.2f} % |"
+        )
     if "collision" in report:
         lines += ["", "## Collision-aware step", "", collision_markdown(report["collision"])]
     if "pink" in report:
@@ -288,10 +306,14 @@ def markdown(report: dict[str, Any]) -> str:
         ]
     if "roboticstoolbox" in report:
         rtb = report["roboticstoolbox"]
+        mine = rtb["redik"]
         lines += [
             "",
-            f"Robotics Toolbox ik_LM on the Panda targets: {100 * rtb['success_rate']:.1f} % at 1e-6, "
-            f"median {rtb['median_ms']:.3f} ms, p95 {rtb['p95_ms']:.3f} ms",
+            "Robotics Toolbox ik_LM on the Panda targets, timed in turn with redik.ik on each: "
+            f"{100 * rtb['success_rate']:.1f} % at 1e-6, median {rtb['median_ms']:.3f} ms, "
+            f"p95 {rtb['p95_ms']:.3f} ms; redik.ik {100 * mine['success_rate']:.1f} %, "
+            f"median {mine['median_ms']:.3f} ms, p95 {mine['p95_ms']:.3f} ms; "
+            f"ik_LM / redik.ik (medians) {rtb['ratio_median_peer_over_redik']:.2f}",
         ]
     return "\n".join(lines)
 

@@ -8,7 +8,8 @@
 * Robotics Toolbox (``roboticstoolbox-python``): its C++ ``ik_LM`` with
   restarts on the very targets and seeds of redik's IK benchmark of the
   Panda (its Panda model ends at the same ``panda_hand_tcp`` pose), judged
-  by the same independent check. Its tolerance is on ``E = 1/2 e^T e`` of
+  by the same independent check, and ``redik.ik`` timed in turn with it on
+  each target, for a ratio of one run. Its tolerance is on ``E = 1/2 e^T e`` of
   the angle-axis error e, so ``tol`` = ``1/2 (1e-6)^2`` asks for |e| <= 1e-6.
 """
 
@@ -19,8 +20,10 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from ..model.zoo import ARMS
+from ..solvers.ik import ik
 from ..solvers.stack import step
 from .ik import draw, pose_errors
 from .step import Scene
@@ -60,7 +63,7 @@ def pink_step(scene: Scene, rounds: int = 15) -> dict[str, Timing]:
 
 @dataclass(frozen=True)
 class PeerIK:
-    """A peer's IK on the targets of redik's benchmark."""
+    """A solver's IK on the targets of redik's benchmark."""
 
     name: str
     targets: int
@@ -78,22 +81,59 @@ class PeerIK:
         }
 
 
-def rtb_ik(targets: int = 1000, seed: int = 0, tol: float = 1e-6) -> PeerIK:
-    """Robotics Toolbox's ``ik_LM`` on the Panda targets of :mod:`redik.benchmarks.ik`."""
+@dataclass(frozen=True)
+class IKComparison:
+    """Robotics Toolbox's ``ik_LM`` and ``redik.ik``, timed in turn on each target."""
+
+    peer: PeerIK
+    redik: PeerIK
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready figures: the peer's, redik's beside them, and the ratio of the medians."""
+        peer, redik = self.peer.summary(), self.redik.summary()
+        return {
+            **peer,
+            "redik": redik,
+            "ratio_median_peer_over_redik": float(peer["median_ms"]) / float(redik["median_ms"]),
+        }
+
+
+def rtb_ik(targets: int = 1000, seed: int = 0, tol: float = 1e-6) -> IKComparison:
+    """Robotics Toolbox's ``ik_LM`` and ``redik.ik`` on the Panda targets of :mod:`redik.benchmarks.ik`.
+
+    Each target is solved by both from the same seed, one right after the
+    other, the first of the two alternating from target to target, so that
+    both see the same load; both are judged by the same independent check.
+    """
     import roboticstoolbox
 
     arm = ARMS["panda"]
     robot = arm.load()
-    goals, seeds = draw(robot, arm.tip, targets, np.random.default_rng(seed))
+    rng = np.random.default_rng(seed)
+    goals, seeds = draw(robot, arm.tip, targets, rng)
     peer = roboticstoolbox.models.Panda()
-    peer.ik_LM(goals[0].homogeneous, q0=seeds[0], tol=0.5 * tol**2)  # warm-up
-    successes = 0
-    times = np.zeros(targets)
-    for index, (goal, start) in enumerate(zip(goals, seeds, strict=True)):
-        begin = time.perf_counter()
+
+    def rtb_call(goal: pin.SE3, start: np.ndarray) -> tuple[np.ndarray, bool]:
         solution = peer.ik_LM(goal.homogeneous, q0=start, tol=0.5 * tol**2, joint_limits=True)
-        times[index] = time.perf_counter() - begin
-        q = np.asarray(solution.q, dtype=float)
-        position, angle = pose_errors(robot, arm.tip, q, goal)
-        successes += int(bool(solution.success) and robot.within_limits(q) and max(position, angle) <= tol)
-    return PeerIK("roboticstoolbox ik_LM (C++)", targets, successes, times)
+        return np.asarray(solution.q, dtype=float), bool(solution.success)
+
+    def redik_call(goal: pin.SE3, start: np.ndarray) -> tuple[np.ndarray, bool]:
+        result = ik(robot, arm.tip, goal, start, tol=tol, rng=rng)
+        return result.q, result.success
+
+    calls = {"rtb": rtb_call, "redik": redik_call}
+    for call in calls.values():
+        call(goals[0], seeds[0])  # warm-up
+    successes = dict.fromkeys(calls, 0)
+    times = {name: np.zeros(targets) for name in calls}
+    for index, (goal, start) in enumerate(zip(goals, seeds, strict=True)):
+        for name in list(calls)[:: 1 if index % 2 == 0 else -1]:
+            begin = time.perf_counter()
+            q, success = calls[name](goal, start)
+            times[name][index] = time.perf_counter() - begin
+            position, angle = pose_errors(robot, arm.tip, q, goal)
+            successes[name] += int(success and robot.within_limits(q) and max(position, angle) <= tol)
+    return IKComparison(
+        PeerIK("roboticstoolbox ik_LM (C++)", targets, successes["rtb"], times["rtb"]),
+        PeerIK("redik.ik", targets, successes["redik"], times["redik"]),
+    )
