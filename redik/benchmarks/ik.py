@@ -183,8 +183,8 @@ def table(results: Sequence[ArmResult]) -> str:
         rate = f"{100.0 * result.success_rate:.1f} % ({int(result.successes.sum())}/{result.targets})"
         lines.append(
             f"| {result.arm} | {arm.robot} | {chain} | {result.nq} | {result.nv} | {result.redundancy} "
-            f"| {rate} | {result.median_ms:.2f} | {result.p95_ms:.2f} "
-            f"| {np.percentile(result.cpu_times, 95) * 1e3:.2f} |"
+            f"| {rate} | {result.median_ms:.3f} | {result.p95_ms:.3f} "
+            f"| {np.percentile(result.cpu_times, 95) * 1e3:.3f} |"
         )
     return "\n".join(lines)
 
