@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from concurrent.futures import Executor
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -26,6 +26,10 @@ from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from .ik import _check_robot, _middle, counts, restart_seed
 from .reach import Solutions, cached_reach
+
+if TYPE_CHECKING:
+    # concurrent.futures brings logging and threading: imported where a batch uses it.
+    from concurrent.futures import Executor
 
 _SEEDS = 2**64
 
