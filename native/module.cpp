@@ -9,6 +9,11 @@
 
 #include <omp.h>
 
+namespace {
+// The fewest active problems that iterate_batch spreads over threads.
+constexpr long PARALLEL_FROM = 64;
+}  // namespace
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -183,7 +188,9 @@ class Workspace {
         const double *jac = jacobians.data(), *res = residuals.data(), *weights = weighting.data(),
                      *low = lower.data(), *high = upper.data();
         nb::gil_scoped_release release;
-#pragma omp parallel for schedule(dynamic)
+        // Threads only pay off for many problems: a problem's iteration takes microseconds, about
+        // what starting a parallel region costs, and far less than one waiting for a busy core.
+#pragma omp parallel for schedule(dynamic) if (todo >= PARALLEL_FROM)
         for (Index p = 0; p < todo; ++p) {
             const Index b = problems[p];
             step_norms_[b] = run(b, jac + b * rows * nv, res + b * rows, weights + b * matrix, low + b * nv,

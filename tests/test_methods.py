@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from redik.resolve import methods
@@ -108,9 +108,14 @@ def test_secondary_increment_is_in_the_primary_null_space(case: Case, method: st
 @settings(max_examples=150, deadline=None)
 @given(cases())
 def test_best_projection_attains_the_smallest_linearised_secondary_residual(case: Case) -> None:
+    null = _null_basis(case.primary)
+    # A singular value of J_S Z near the rank tolerance is rank 1 to a pivoted QR and rank 2 to an
+    # SVD, or the other way round: the claim is about problems whose rank is not in doubt.
+    values = np.linalg.svd(case.secondary @ null, compute_uv=False)
+    scale = np.linalg.norm(case.secondary)
+    assume(not np.any((values > 1e-3 * methods.RTOL * scale) & (values < 1e3 * methods.RTOL * scale)))
     increments = _resolve(case, "best", weighted=True)
     dq_primary = increments[0]
-    null = _null_basis(case.primary)
     # The best any null-space motion can do, by an independent least squares.
     remaining = case.ds - case.secondary @ dq_primary
     gamma = np.linalg.lstsq(case.secondary @ null, remaining, rcond=None)[0]

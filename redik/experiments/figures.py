@@ -43,6 +43,8 @@ _NORMS = (
 
 
 def _gains(gains: Gains) -> str:
+    if gains.step_control == "line_search":
+        return "line search"
     return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}"
 
 
@@ -261,11 +263,11 @@ def fig6(study: PaperStudy) -> Figure:
 def workspace(study: WorkspaceStudy) -> Figure:
     """The workspace study: where (a) and (b) find the global minimum, and how far off they stop."""
     statistics = study.statistics()
-    labels = [s.gains.label for s in statistics]
+    methods = [s.gains.method for s in statistics]
     figure = Figure(figsize=(14, 11.5), layout="constrained")
     axes = figure.subplots(2, 2)
-    for axis, label in ((axes[0, 0], "best@0.5/0.25"), (axes[0, 1], "gradient@0.05/0.025")):
-        index = labels.index(label)
+    # The maps: the first setting of (a) and of (b) in the study.
+    for axis, index in ((axes[0, 0], methods.index("best")), (axes[0, 1], methods.index("gradient"))):
         share = study.found_global(index).mean(axis=1)
         points = axis.scatter(
             *study.targets.T, c=share, cmap="viridis", vmin=0, vmax=1, s=30, edgecolor="k", lw=0.3
@@ -332,11 +334,12 @@ def workspace(study: WorkspaceStudy) -> Figure:
             ha="center",
             fontsize=8,
         )
-    bars.set_xticks(positions, [f"{s.gains.method}\n{s.gains.kp:g} / {s.gains.ks:g}" for s in statistics])
+    bars.set_xticks(positions, [f"{s.gains.method}\n{_gains(s.gains)}" for s in statistics])
     bars.set_ylim(0.0, 1.18)
     _finish(bars, "per method and gains $k_P$ / $k_S$", "", "share of runs (-)", "center right")
     figure.suptitle(
         f"Workspace study: {study.setting.targets} targets over the reachable disc x "
         f"{study.setting.starts} random starts each, f = (0, 1) N, A = I"
+        + (", every method with the line search" if study.setting.gains[0].step_control != "fixed" else "")
     )
     return figure

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import pinocchio as pin
@@ -44,15 +45,19 @@ TRUE_STEP_SIZES = np.linspace(0.0, 8.0, 1601)
 
 @dataclass(frozen=True)
 class Gains:
-    """A method with its primary and secondary gains."""
+    """A method with its primary and secondary gains, and how its solver steps."""
 
     method: Method
     kp: float
     ks: float
+    step_control: Literal["fixed", "line_search"] = "fixed"
+    """``"fixed"``: the paper's eq. (35) at these gains; ``"line_search"``: the gains start a line search."""
 
     @property
     def label(self) -> str:
-        """Short name such as ``best@0.5/0.25``."""
+        """Short name such as ``best@0.5/0.25``, or ``best+line_search``."""
+        if self.step_control == "line_search":
+            return f"{self.method}+line_search"
         return f"{self.method}@{self.kp:g}/{self.ks:g}"
 
 

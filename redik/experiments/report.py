@@ -24,10 +24,18 @@ from .paper import (
     paper_study,
     with_method,
 )
-from .workspace import FULL, QUICK, WorkspaceStudy, run_study
+from .workspace import FULL, FULL_LINE_SEARCH, QUICK, QUICK_LINE_SEARCH, WorkspaceStudy, run_study
 
 #: The files of ``redik paper --out DIR``.
-OUTPUTS = ("fig3.png", "fig4.png", "fig5.png", "fig6.png", "workspace.png", "summary.json")
+OUTPUTS = (
+    "fig3.png",
+    "fig4.png",
+    "fig5.png",
+    "fig6.png",
+    "workspace.png",
+    "workspace_line_search.png",
+    "summary.json",
+)
 
 
 def _vector(values: np.ndarray) -> list[float]:
@@ -126,14 +134,17 @@ def workspace_summary(study: WorkspaceStudy) -> dict[str, Any]:
     first: dict[str, dict[str, float | str]] = {}
     for stats in statistics:
         first.setdefault(stats.gains.method, stats.as_dict())
-    labels = [s.gains.label for s in statistics]
-    best, priority = labels.index("best@0.5/0.25"), labels.index("priority@0.5/0.25")
+    methods = [s.gains.method for s in statistics]
+    best, priority = methods.index("best"), methods.index("priority")
     return {
         "targets": study.setting.targets,
         "starts_per_target": study.setting.starts,
         "max_iter": study.setting.max_iter,
         **first,
         "all_gains": {stats.gains.label: stats.as_dict() for stats in statistics},
+        "global_rate_by_starts": {
+            stats.gains.label: study.global_rate_by_starts(g) for g, stats in enumerate(statistics)
+        },
         "best_priority_same_end_rate": dict(
             zip(("all", "converged"), study.agreement(best, priority), strict=True)
         ),
@@ -151,7 +162,7 @@ def write_report(
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    stage = _Stages(progress, total=4)
+    stage = _Stages(progress, total=5)
     stage("Section 6: the runs from q0, the printed configurations, the ground truth at p0")
     paper = paper_study()
     stage("Figs. 3-6")
@@ -162,15 +173,24 @@ def write_report(
         ("fig6.png", figures.fig6(paper)),
     ):
         figure.savefig(out / name, dpi=110)
-    setting = QUICK if quick else FULL
-    stage(
-        f"the workspace study: {setting.targets} targets x {setting.starts} starts x "
-        f"{len(setting.gains)} method settings"
-    )
-    workspace = run_study(setting, executor=executor, progress=progress)
-    stage("the workspace map and summary.json")
-    figures.workspace(workspace).savefig(out / "workspace.png", dpi=110)
-    summary = {**paper_summary(paper), "quick": quick, "workspace": workspace_summary(workspace)}
+    studies = {}
+    for name, setting, what in (
+        ("workspace", QUICK if quick else FULL, "the paper's fixed gains"),
+        ("workspace_line_search", QUICK_LINE_SEARCH if quick else FULL_LINE_SEARCH, "a line search"),
+    ):
+        stage(
+            f"the workspace study with {what}: {setting.targets} targets x {setting.starts} starts x "
+            f"{len(setting.gains)} method settings"
+        )
+        studies[name] = run_study(setting, executor=executor, progress=progress)
+    stage("the workspace maps and summary.json")
+    for name, study in studies.items():
+        figures.workspace(study).savefig(out / f"{name}.png", dpi=110)
+    summary = {
+        **paper_summary(paper),
+        "quick": quick,
+        **{name: workspace_summary(study) for name, study in studies.items()},
+    }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     stage.done()
     return summary

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import dataclasses
 import math
 import multiprocessing
 import os
@@ -45,6 +46,11 @@ PAPER_GAINS: tuple[Gains, ...] = (
     Gains("gradient", 0.05, 0.025),
     Gains("priority", 0.5, 0.25),
     Gains("best", 0.05, 0.025),
+)
+#: Each method with the line search of :mod:`redik.solvers.runs`, started at the
+#: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial.
+LINE_SEARCH_GAINS: tuple[Gains, ...] = tuple(
+    Gains(method, 1.0, 1.0, "line_search") for method in ("best", "gradient", "priority")
 )
 #: A run within this share of the global minimum has found it.
 GLOBAL_TOLERANCE = 0.01
@@ -84,6 +90,12 @@ class WorkspaceSetting:
 FULL = WorkspaceSetting()
 #: A small version for tests and ``--quick``.
 QUICK = WorkspaceSetting(targets=8, starts=2, chunk=2)
+#: The full study again, every method with the line search (same targets, starts and ground truth),
+#: at most 1000 accepted steps a run: a step costs several evaluations (trials and corrections),
+#: so the runs of both studies get a budget of the same order of kinematics evaluations.
+FULL_LINE_SEARCH = dataclasses.replace(FULL, gains=LINE_SEARCH_GAINS, max_iter=1000)
+#: Its small version.
+QUICK_LINE_SEARCH = dataclasses.replace(QUICK, gains=LINE_SEARCH_GAINS, max_iter=1000)
 
 
 def spread_targets(count: int, margin: float = 0.02, links: ArrayLike = PAPER_LINKS) -> np.ndarray:
@@ -127,7 +139,9 @@ class TargetRuns:
     """(gains, targets, starts, 4)."""
     spectral_radius: np.ndarray
     """(gains, targets) of the iteration map at the global minimum; NaN where the
-    minimum is not a fixed point of the method."""
+    minimum is not a fixed point of the method (or the method runs a line search)."""
+    evaluations: np.ndarray
+    """Kinematics evaluations of each run (a line search's trials and corrections included)."""
 
 
 #: At a fixed point the secondary step (kp = 0, ks = 1) is at most this share of the
@@ -146,6 +160,8 @@ def fixed_point_radius(
     enough; above 1 no run settles there, whatever its start. The (4, 4)
     Jacobian of the map comes from central differences of the step.
     """
+    if gains.step_control != "fixed":
+        return float("nan")  # a line search is no fixed map of q
     unprojected = np.linalg.lstsq(secondary.jacobian(q), secondary.residual(q), rcond=None)[0]
     secondary_step = redik.step(primary, secondary, q, method=gains.method, kp=0.0, ks=1.0).dq
     if np.linalg.norm(secondary_step) > FIXED_POINT_SHARE * np.linalg.norm(unprojected):
@@ -175,24 +191,33 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
     shape = (len(setting.gains), len(indices), setting.starts)
     torque_norm, primary_error = np.empty(shape), np.empty(shape)
     iterations, converged = np.empty(shape, dtype=np.int64), np.empty(shape, dtype=bool)
+    evaluations = np.empty(shape, dtype=np.int64)
     final_q = np.empty((*shape, 4))
     minimum, minimiser = np.empty(len(indices)), np.empty((len(indices), 4))
     spectral_radius = np.empty((len(setting.gains), len(indices)))
     truths = torque_extrema(targets[list(indices)], FORCE[:2], PAPER_LINKS)
-    for t, (index, truth) in enumerate(zip(indices, truths, strict=True)):
+    for t, truth in enumerate(truths):
         minimum[t], minimiser[t] = truth.torque_norm, truth.q
-        hand.target = targets[index]
+        hand.target = targets[indices[t]]
         for g, gains in enumerate(setting.gains):
             spectral_radius[g, t] = fixed_point_radius(hand, torque, truth.q, gains)
-        for s, q0 in enumerate(initial_guesses(setting, index)):
-            for g, gains in enumerate(setting.gains):
-                result = redik.solve(
-                    hand, torque, q0, method=gains.method, kp=gains.kp, ks=gains.ks, max_iter=setting.max_iter
-                )
-                torque_norm[g, t, s] = np.linalg.norm(torque.residual(result.q))
-                primary_error[g, t, s] = np.linalg.norm(hand.residual(result.q))
-                iterations[g, t, s], converged[g, t, s] = result.iterations, result.converged
-                final_q[g, t, s] = result.q
+    # Every run of the unit, one batch per method: target t's starts are rows t * starts ...
+    seeds = np.concatenate([initial_guesses(setting, index) for index in indices])
+    unit_targets = [targets[index] for index in indices for _ in range(setting.starts)]
+    for g, gains in enumerate(setting.gains):
+        batch = redik.solve_batch(
+            hand, torque, seeds, targets=unit_targets, method=gains.method, kp=gains.kp, ks=gains.ks,
+            max_iter=setting.max_iter, step_control=gains.step_control,
+        )  # fmt: skip
+        for row, q in enumerate(batch.q):
+            t, s = divmod(row, setting.starts)
+            hand.target = unit_targets[row]
+            torque_norm[g, t, s] = np.linalg.norm(torque.residual(q))
+            primary_error[g, t, s] = np.linalg.norm(hand.residual(q))
+        iterations[g] = batch.iterations.reshape(len(indices), setting.starts)
+        evaluations[g] = batch.evaluations.reshape(len(indices), setting.starts)
+        converged[g] = batch.converged.reshape(len(indices), setting.starts)
+        final_q[g] = batch.q.reshape(len(indices), setting.starts, 4)
     return TargetRuns(
         np.asarray(indices),
         minimum,
@@ -203,6 +228,7 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
         converged,
         final_q,
         spectral_radius,
+        evaluations,
     )
 
 
@@ -215,6 +241,8 @@ class MethodStatistics:
     """Share of runs that found the global minimum."""
     median_iterations: float
     """Median iterations of all runs (capped ones count max_iter)."""
+    median_evaluations: float
+    """Median kinematics evaluations of all runs (one per iteration at fixed gains)."""
     median_cost_ratio: float
     """Median of |tau| / min |tau| (+inf for runs that left the manifold)."""
     converged_rate: float
@@ -236,8 +264,10 @@ class MethodStatistics:
             "method": self.gains.method,
             "kp": self.gains.kp,
             "ks": self.gains.ks,
+            "step_control": self.gains.step_control,
             "global_rate": self.global_rate,
             "median_iterations": self.median_iterations,
+            "median_evaluations": self.median_evaluations,
             "median_cost_ratio": self.median_cost_ratio,
             "converged_rate": self.converged_rate,
             "on_manifold_rate": self.on_manifold_rate,
@@ -275,6 +305,7 @@ class WorkspaceStudy:
                 gains,
                 global_rate=float(self.found_global(g).mean()),
                 median_iterations=float(np.median(self.runs.iterations[g])),
+                median_evaluations=float(np.median(self.runs.evaluations[g])),
                 median_cost_ratio=float(np.median(self.cost_ratio(g))),
                 converged_rate=float(self.runs.converged[g].mean()),
                 on_manifold_rate=float((self.runs.primary_error[g] <= PRIMARY_TOLERANCE).mean()),
@@ -284,6 +315,21 @@ class WorkspaceStudy:
                 minimum_stable_rate=float((self.runs.spectral_radius[g] < 1.0).mean()),
             )
             for g, gains in enumerate(self.setting.gains)
+        ]
+
+    def global_rate_by_starts(self, gains: int) -> list[float]:
+        """Share of targets where the best of K starts finds the global minimum, for K = 1 .. starts.
+
+        The expectation over every choice of K of the study's starts: a target
+        where m of its n starts find the minimum is missed by K of them with
+        probability C(n - m, K) / C(n, K). ``solve(..., starts=K)`` keeps the
+        best of K starts this way.
+        """
+        found = self.found_global(gains).sum(axis=1)
+        starts = self.setting.starts
+        return [
+            float(np.mean([1.0 - math.comb(starts - m, k) / math.comb(starts, k) for m in found]))
+            for k in range(1, starts + 1)
         ]
 
     def agreement(self, first: int, second: int, tol: float = 1e-6) -> tuple[float, float]:
@@ -299,7 +345,15 @@ class WorkspaceStudy:
 def _merge(parts: list[TargetRuns]) -> TargetRuns:
     parts = sorted(parts, key=lambda part: int(part.indices[0]))
     by_target = ("indices", "minimum", "minimiser")
-    by_gains = ("torque_norm", "primary_error", "iterations", "converged", "final_q", "spectral_radius")
+    by_gains = (
+        "torque_norm",
+        "primary_error",
+        "iterations",
+        "converged",
+        "final_q",
+        "spectral_radius",
+        "evaluations",
+    )
     return TargetRuns(
         **{name: np.concatenate([getattr(p, name) for p in parts]) for name in by_target},
         **{name: np.concatenate([getattr(p, name) for p in parts], axis=1) for name in by_gains},

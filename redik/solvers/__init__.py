@@ -3,6 +3,7 @@
 from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
 from .options import Options
+from .runs import LineSearch
 from .solve import History, Result, solve
 from .stack import Stack, Step, step
 from .track import Controller, TrackResult, track
@@ -12,6 +13,7 @@ __all__ = [
     "Controller",
     "History",
     "IKResult",
+    "LineSearch",
     "Options",
     "Result",
     "Stack",

@@ -2,13 +2,12 @@
 
 :func:`solve_batch` runs :func:`~redik.solve` for B problems that share their
 tasks and differ by the seed q0 and, optionally, by the primary's target.
-Each iteration evaluates the tasks of every active problem into stacked
-buffers (B, L, n), then resolves them all with one compiled call whose loop
-runs on every core. Each problem goes through the very same compiled
-iteration as :func:`~redik.solve`, so its result is bit for bit the one the
-single path returns. With limits that give rows (:class:`~redik.Collisions`),
-whose number differs from problem to problem, each problem is solved by
-:func:`~redik.solve` in turn.
+Every problem is the same run as in :func:`~redik.solve`
+(:mod:`redik.solvers.runs`); each round evaluates the tasks of every problem
+into stacked buffers (B, L, n), then resolves them all with one compiled call
+whose loop runs on every core, so each result is bit for bit the one the single
+path returns. With limits that give rows (:class:`~redik.Collisions`), whose
+number differs from problem to problem, the problems run one after the other.
 
 The task evaluations are Python calls into Pinocchio, which holds the GIL;
 ``workers=N`` splits the batch over N processes so that they run on N cores
@@ -27,22 +26,21 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedikError
-from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from ..resolve._kernel import COST, RESIDUAL_NORM, set_threads
+from ..resolve._kernel import set_threads
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from .options import OptionKeywords, Options
-from .solve import solve
-from .stack import Stack, stack_arguments, task_views
+from .runs import drive_many
+from .solve import StepControl, control_of, corrector_for, make_run
+from .stack import Stack, stack_arguments
 
 if TYPE_CHECKING:
-    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import Executor, ProcessPoolExecutor
 
     from typing_extensions import Unpack
 
@@ -63,6 +61,8 @@ class BatchResult:
     """(B,) the secondary cost at the last iterate (zeros without one)."""
     method: Method
     """The null-space method used."""
+    evaluations: np.ndarray
+    """(B,) the kinematics evaluations of each problem (see :attr:`redik.Result.evaluations`)."""
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -77,7 +77,9 @@ def solve_batch(
     options: Options | None = None,
     max_iter: int = 1000,
     tol: float = 1e-10,
+    step_control: StepControl = "fixed",
     workers: int = 1,
+    executor: Executor | None = None,
     **keywords: Unpack[OptionKeywords],
 ) -> BatchResult:
     """:func:`~redik.solve` for many seeds, or many targets, at once.
@@ -87,8 +89,11 @@ def solve_batch(
     primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
     ``pinocchio.SE3`` for a :class:`~redik.PoseTask`) of a copy of the
     primary task; the task itself never changes. ``workers`` > 1 splits the
-    batch over that many processes (``0``: one per core). Every other argument
-    is that of :func:`~redik.solve`, and the results equal those of B separate calls.
+    batch over that many processes (``0``: one per core), kept for later
+    batches; ``executor`` (any :class:`concurrent.futures.Executor`, such as a
+    Dask client's ``get_executor()``) runs the same chunks elsewhere. Every
+    other argument is that of :func:`~redik.solve`, and the results equal
+    those of B separate calls, bit for bit.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)
     if targets is not None:
@@ -98,95 +103,33 @@ def solve_batch(
     robot = stack.robot
     max_iter = _checks.count(max_iter, "max_iter")
     tol = _checks.number(tol, "tol", positive=True)
+    control = control_of(step_control)
     workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
-    seeds, target_list = _problems(robot, q0, targets, tasks[0])
-    if workers > 1 and seeds.shape[0] >= 2 * workers:
-        return _in_processes(tasks, seeds, target_list, stack.options, max_iter, tol, workers)
-    if stack.stepwise:
-        return _one_by_one(tasks, seeds, target_list, stack, max_iter, tol)
-    count, nv, levels = seeds.shape[0], robot.nv, len(tasks)
-    rows = int(stack.dims.sum())
-    workspace = stack.workspace(count)
-    jacobians = np.empty((count, rows, nv))
-    residuals = np.empty((count, rows))
-    increments, summary, step_norms = workspace.increments, workspace.summary, workspace.step_norms
-    step_lower = np.full((count, nv), -np.inf)
-    step_upper = np.full((count, nv), np.inf)
-    weighted = stack.weighting.kind != "identity"
-    limited = bool(stack.limits)
-    matrices = np.empty((count, nv, nv) if weighted else (count, 0, 0))
-    q = seeds.copy()
-    # Per-problem views, built once: indexing the stacked arrays costs more than using them.
-    problems = [
-        (
-            q[b],
-            increments[b, 0],
-            step_lower[b],
-            step_upper[b],
-            matrices[b],
-            task_views(tasks, jacobians[b], residuals[b]),
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise InvalidInput(
+            f"executor must be a concurrent.futures.Executor (with submit), got {type(executor).__name__}"
         )
-        for b in range(count)
-    ]
-    active = np.ones(count, dtype=np.bool_)
-    converged = np.zeros(count, dtype=np.bool_)
-    iterations = np.zeros(count, dtype=np.int64)
-    model = robot.model
-    indices = list(range(count))
-    while indices:
-        for b in indices:
-            q_b, _, lower_b, upper_b, matrix_b, views = problems[b]
-            if target_list is not None:
-                tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-            kinematics = Kinematics(robot, q_b)
-            for task, residual, jacobian in views:
-                task.write(kinematics, residual, jacobian)
-            if weighted:
-                matrix_b[:] = stack.weighting.at(kinematics)[0]
-            if limited:
-                lower_b[:], upper_b[:] = stack.bounds(kinematics)
-        workspace.iterate_batch(jacobians, residuals, matrices, step_lower, step_upper, active)
-        if not np.isfinite(step_norms[active]).all():
-            bad = int(np.flatnonzero(active & ~np.isfinite(step_norms))[0])
-            raise stack.not_finite(q[bad], int(workspace.bad_rows[bad]))
-        # The stopping rule of solve(), for the whole batch at once.
-        done = active & (summary[:, RESIDUAL_NORM, 0] <= tol) & (step_norms <= tol)
-        converged |= done
-        active &= ~done & (iterations < max_iter)
-        indices = np.flatnonzero(active).tolist()
-        for b in indices:
-            q_b, dq_b = problems[b][0], problems[b][1]
-            q_b[:] = pin.integrate(model, q_b, dq_b)
-            stack.project(q_b)
-        iterations[active] += 1
-    costs = summary[:, COST, 1] if levels > 1 else np.zeros(count)
-    return BatchResult(
-        q, converged, iterations, summary[:, RESIDUAL_NORM, 0].copy(), costs.copy(), stack.method
+    seeds, target_list = _problems(robot, q0, targets, tasks[0])
+    if executor is not None or (workers > 1 and seeds.shape[0] >= 2 * workers):
+        chunks = workers if executor is None else max(1, min(seeds.shape[0], 2 * (os.cpu_count() or 1)))
+        settings = (stack.options, max_iter, tol, step_control)
+        return _in_chunks(tasks, seeds, target_list, settings, chunks, executor)
+    runs = [make_run(stack, control, seed, max_iter, tol, None) for seed in seeds]
+
+    def prepare(b: int) -> None:
+        tasks[0].target = target_list[b]  # type: ignore[attr-defined, index]
+
+    outcomes = drive_many(
+        stack, corrector_for(stack, control), runs, None if target_list is None else prepare
     )
-
-
-def _one_by_one(
-    tasks: list[Task],
-    seeds: np.ndarray,
-    target_list: list[object] | None,
-    stack: Stack,
-    max_iter: int,
-    tol: float,
-) -> BatchResult:
-    """:func:`~redik.solve` for each problem in turn: their rows differ in number from problem to problem."""
-    results = []
-    for b, seed in enumerate(seeds):
-        if target_list is not None:  # tasks[0] is solve_batch's copy of the primary
-            tasks[0].target = target_list[b]  # type: ignore[attr-defined]
-        results.append(solve(tasks, seed, options=stack.options, max_iter=max_iter, tol=tol))
-    levels = len(tasks)
     return BatchResult(
-        np.array([result.q for result in results]),
-        np.array([result.converged for result in results]),
-        np.array([result.iterations for result in results], dtype=np.int64),
-        np.array([result.history.primary[-1] for result in results]),
-        np.array([result.history.cost[-1] if levels > 1 else 0.0 for result in results]),
+        np.array([outcome.q for outcome in outcomes]),
+        np.array([outcome.converged for outcome in outcomes]),
+        np.array([outcome.iterations for outcome in outcomes], dtype=np.int64),
+        np.array([outcome.primary for outcome in outcomes]),
+        np.array([outcome.cost for outcome in outcomes]),
         stack.method,
+        np.array([outcome.evaluations for outcome in outcomes], dtype=np.int64),
     )
 
 
@@ -223,31 +166,33 @@ def _problems(
     return checked, target_list
 
 
-def _in_processes(
+def _in_chunks(
     tasks: list[Task],
     seeds: np.ndarray,
     target_list: list[object] | None,
-    options: Options,
-    max_iter: int,
-    tol: float,
-    workers: int,
+    settings: tuple[Options, int, float, StepControl],
+    chunks: int,
+    executor: Executor | None,
 ) -> BatchResult:
-    chunks = np.array_split(np.arange(seeds.shape[0]), workers)
+    """Solve the batch in ``chunks`` parts on ``executor`` (default: redik's own pool of processes)."""
+    parts_of = np.array_split(np.arange(seeds.shape[0]), chunks)
     # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
     payloads = [
-        (tasks, seeds[chunk], None if target_list is None else [target_list[i] for i in chunk],
-         options, max_iter, tol)
-        for chunk in chunks
-    ]  # fmt: skip
+        (tasks, seeds[part], None if target_list is None else [target_list[i] for i in part], *settings)
+        for part in parts_of
+        if part.size
+    ]
     from concurrent.futures.process import BrokenProcessPool
 
-    pool = _pool(workers)
+    pool = _pool(chunks) if executor is None else executor
     try:
-        parts = list(pool.map(_solve_chunk, payloads))
+        futures = [pool.submit(_solve_chunk, payload) for payload in payloads]
+        parts = [future.result() for future in futures]
     except BrokenProcessPool as exc:
-        # A dead worker breaks its pool for good: forget it, so the next batch starts afresh.
-        _pools.pop(workers, None)
-        pool.shutdown(wait=False, cancel_futures=True)
+        if executor is None:
+            # A dead worker breaks its pool for good: forget it, so the next batch starts afresh.
+            _pools.pop(chunks, None)
+            pool.shutdown(wait=False, cancel_futures=True)
         raise RedikError(f"a worker process of solve_batch died ({exc}); the pool was discarded") from exc
     return BatchResult(
         np.concatenate([part.q for part in parts]),
@@ -256,10 +201,11 @@ def _in_processes(
         np.concatenate([part.primary for part in parts]),
         np.concatenate([part.cost for part in parts]),
         parts[0].method,
+        np.concatenate([part.evaluations for part in parts]),
     )
 
 
-_Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float]
+_Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float, StepControl]
 
 # The tasks of the last chunk a worker solved: they hold its robot, so that the
 # next batch of the same robot finds it alive instead of loading it again.
@@ -267,9 +213,11 @@ _last_tasks: list[Task] = []
 
 
 def _solve_chunk(payload: _Payload) -> BatchResult:
-    tasks, seeds, targets, options, max_iter, tol = payload
+    tasks, seeds, targets, options, max_iter, tol, step_control = payload
     _last_tasks[:] = tasks
-    return solve_batch(tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol)
+    return solve_batch(
+        tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol, step_control=step_control
+    )
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}

@@ -375,8 +375,12 @@ def ik(
         q=q,
         converged=converged,
         iterations=iterations,
-        history=History(np.array(qs), np.array(norms), costs),
+        # ik records neither its step norms nor the stationarity of its iterates.
+        history=History(
+            np.array(qs), np.array(norms), costs, np.full(len(qs), np.nan), np.full(costs.shape, np.nan)
+        ),
         method=walk_options.method,
+        evaluations=iterations,
         success=outcome.converged,
         restarts=used,
         position_error=errors[0],

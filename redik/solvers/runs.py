@@ -36,16 +36,21 @@ oblique projector) or when alpha falls below ``min_step``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator
+import math
+from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from .. import _checks
 from ..errors import InvalidInput
+from ..model.kinematics import Kinematics
 from ..resolve._kernel import COST, RESIDUAL_NORM, STATIONARITY
+
+if TYPE_CHECKING:
+    from .stack import Stack
 
 
 class Ask(NamedTuple):
@@ -84,9 +89,16 @@ class Outcome:
     """Steps taken (accepted steps, for a line search)."""
     evaluations: int
     """Kinematics evaluations, every trial and corrector step included."""
+    primary: float
+    """The primary residual norm at ``q``."""
+    cost: float
+    """The secondary cost at ``q`` (0 without a secondary)."""
 
 
 Run = Generator[Ask, Reply, Outcome]
+
+# A line search's corrector stops below this share of tol, or when the residual no longer halves.
+_PRECISION = 1e-4
 Record = Callable[[np.ndarray, Reply], None]
 """Called with every iterate and its reply, in order (for the history)."""
 
@@ -101,15 +113,16 @@ class LineSearch:
         min_step: the smallest alpha tried; below it the run stops, stalled.
         corrector_iter: Gauss-Newton steps of the primary alone per trial.
         stationarity: the converged run's projected gradient, relative to the
-            unprojected one. 1e-7: the cost can be resolved to its rounding
-            (1e-16 c) only while the squared relative gradient exceeds it.
+            unprojected one. 1e-6: a first-order decrease of the cost still
+            possible there is about 1e-12 of it, near what rounding resolves
+            once the corrector's error is counted.
     """
 
     armijo: float = 1e-4
     shrink: float = 0.5
     min_step: float = 1e-8
     corrector_iter: int = 10
-    stationarity: float = 1e-7
+    stationarity: float = 1e-6
 
     def __post_init__(self) -> None:
         for name in ("armijo", "shrink", "min_step", "stationarity"):
@@ -130,10 +143,11 @@ def fixed_run(
         reply = yield Ask(q, False)
         if record is not None:
             record(q, reply)
-        if reply.summary[RESIDUAL_NORM, 0] <= tol and reply.step_norm <= tol:
-            return Outcome(q, True, iterations, iterations + 1)
-        if iterations == max_iter:
-            return Outcome(q, False, iterations, iterations + 1)
+        primary = float(reply.summary[RESIDUAL_NORM, 0])
+        converged = primary <= tol and reply.step_norm <= tol
+        if converged or iterations == max_iter:
+            cost = float(reply.summary[COST, 1]) if reply.summary.shape[1] > 1 else 0.0
+            return Outcome(q, converged, iterations, iterations + 1, primary, cost)
         q = integrate(q, reply.increments[0])
         iterations += 1
 
@@ -151,39 +165,49 @@ def line_search_run(
     """The line search of the module docstring; ``secondary_rows`` are the secondary's rows of the stack."""
     evaluations = 0
 
-    def corrected(q: np.ndarray) -> Generator[Ask, Reply, np.ndarray]:
+    def corrected(q: np.ndarray, budget: int) -> Generator[Ask, Reply, np.ndarray]:
+        """Gauss-Newton steps of the primary alone, to the precision the arithmetic allows.
+
+        A corrector that stopped at ``tol`` would leave the cost uncertain by
+        ``|grad c| tol``, more than the decrease Armijo asks for near a minimum.
+        """
         nonlocal evaluations
-        for _ in range(settings.corrector_iter):
+        last = math.inf
+        for _ in range(budget):
             reply = yield Ask(q, True)
             evaluations += 1
-            if reply.summary[RESIDUAL_NORM, 0] <= tol:
+            residual = float(reply.summary[RESIDUAL_NORM, 0])
+            if residual <= _PRECISION * tol or (residual <= tol and residual > 0.5 * last):
                 break
+            last = residual
             q = integrate(q, reply.increments[0])
         return q
 
-    q = yield from corrected(q0)
+    q = yield from corrected(q0, max(max_iter, settings.corrector_iter))
     reply = yield Ask(q, False)
     evaluations += 1
     iterations = 0
+    accepted = 1.0
     while True:
         if record is not None:
             record(q, reply)
-        primary, cost = reply.summary[RESIDUAL_NORM, 0], reply.summary[COST, 1]
+        primary, cost = float(reply.summary[RESIDUAL_NORM, 0]), float(reply.summary[COST, 1])
         weighted = weights * reply.residuals[secondary_rows]
         jacobian = reply.jacobians[secondary_rows]
         gradient = float(np.linalg.norm(jacobian.T @ weighted))
-        if primary <= tol and reply.summary[STATIONARITY, 1] <= settings.stationarity * gradient:
-            return Outcome(q, True, iterations, evaluations)
-        if iterations == max_iter:
-            return Outcome(q, False, iterations, evaluations)
+        converged = primary <= tol and reply.summary[STATIONARITY, 1] <= settings.stationarity * gradient
+        if converged or iterations == max_iter:
+            return Outcome(q, converged, iterations, evaluations, primary, cost)
         dq_primary = reply.increments[1].copy()
         lower = reply.increments[0] - dq_primary
         slope = float(weighted @ (jacobian @ lower))
         if not slope < 0.0:
-            return Outcome(q, False, iterations, evaluations)
-        alpha = 1.0
+            return Outcome(q, False, iterations, evaluations, primary, cost)
+        # Each search starts from twice the last accepted alpha (at most 1): where the cost is
+        # strongly curved, the full step would be halved down to it again at every iteration.
+        alpha = min(1.0, accepted / settings.shrink)
         while True:
-            trial = yield from corrected(integrate(q, dq_primary + alpha * lower))
+            trial = yield from corrected(integrate(q, dq_primary + alpha * lower), settings.corrector_iter)
             reply = yield Ask(trial, False)
             evaluations += 1
             if (
@@ -193,15 +217,14 @@ def line_search_run(
                 break
             alpha *= settings.shrink
             if alpha < settings.min_step:
-                return Outcome(q, False, iterations, evaluations)
-        q = trial
+                return Outcome(q, False, iterations, evaluations, primary, cost)
+        q, accepted = trial, alpha
         iterations += 1
 
 
-def integrator(
-    model: pin.Model, project: Callable[[np.ndarray], None]
-) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+def integrator(stack: Stack) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """``q (+) dq`` on the robot's configuration manifold, brought back within the limits (rounding)."""
+    model, project = stack.robot.model, stack.project
 
     def integrate(q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         moved = pin.integrate(model, q, dq)
@@ -209,3 +232,121 @@ def integrator(
         return moved
 
     return integrate
+
+
+def drive(stack: Stack, corrector: Stack | None, run: Run) -> Outcome:
+    """Run one problem to its end, each evaluation by :meth:`Stack.iterate` (``corrector``: the primary)."""
+    ask = next(run)
+    while True:
+        evaluator = corrector if ask.primary_only else stack
+        assert evaluator is not None
+        increments, summary = evaluator.iterate(ask.q)
+        reply = Reply(increments, summary, evaluator.step_norm, evaluator.jacobians, evaluator.residuals)
+        try:
+            ask = run.send(reply)
+        except StopIteration as stop:
+            outcome: Outcome = stop.value
+            return outcome
+
+
+class _Buffers:
+    """The stacked task values of many problems for one stack, and its batch workspace."""
+
+    def __init__(self, stack: Stack, count: int) -> None:
+        from .stack import task_views
+
+        nv, rows = stack.robot.nv, int(stack.dims.sum())
+        self.stack = stack
+        self.workspace = stack.workspace(count)
+        self.jacobians = np.empty((count, rows, nv))
+        self.residuals = np.empty((count, rows))
+        self.lower = np.full((count, nv), -np.inf)
+        self.upper = np.full((count, nv), np.inf)
+        self.weighted = stack.weighting.kind != "identity"
+        self.matrices = np.empty((count, nv, nv) if self.weighted else (count, 0, 0))
+        self.active = np.zeros(count, dtype=np.bool_)
+        # Per-problem views, built once: indexing the stacked arrays costs more than using them.
+        self.views = [task_views(stack.tasks, self.jacobians[b], self.residuals[b]) for b in range(count)]
+
+    def evaluate(
+        self,
+        problems: Sequence[int],
+        configurations: Sequence[np.ndarray],
+        prepare: Callable[[int], None] | None = None,
+    ) -> None:
+        """Evaluate the tasks of the given problems at their configurations and resolve them all at once.
+
+        ``prepare(b)`` is called before problem b's tasks are evaluated.
+        """
+        stack, robot = self.stack, self.stack.robot
+        self.active[:] = False
+        for b, q in zip(problems, configurations, strict=True):
+            if prepare is not None:
+                prepare(b)
+            kinematics = Kinematics(robot, q)
+            for task, residual, jacobian in self.views[b]:
+                task.write(kinematics, residual, jacobian)
+            if self.weighted:
+                self.matrices[b] = stack.weighting.at(kinematics)[0]
+            if stack.limits:
+                self.lower[b], self.upper[b] = stack.bounds(kinematics)
+            self.active[b] = True
+        workspace = self.workspace
+        workspace.iterate_batch(
+            self.jacobians, self.residuals, self.matrices, self.lower, self.upper, self.active
+        )
+        norms = workspace.step_norms
+        for b, q in zip(problems, configurations, strict=True):
+            if not np.isfinite(norms[b]):
+                raise stack.not_finite(q, int(workspace.bad_rows[b]))
+
+    def reply(self, b: int) -> Reply:
+        """Problem b's outputs from the last :meth:`evaluate`."""
+        workspace = self.workspace
+        return Reply(
+            workspace.increments[b], workspace.summary[b], float(workspace.step_norms[b]),
+            self.jacobians[b], self.residuals[b],
+        )  # fmt: skip
+
+
+def drive_many(
+    stack: Stack,
+    corrector: Stack | None,
+    runs: Sequence[Run],
+    prepare: Callable[[int], None] | None = None,
+) -> list[Outcome]:
+    """Run many problems to their ends, the evaluations of all of them resolved by one kernel call per round.
+
+    ``prepare(b)`` is called before problem b's tasks are evaluated (to give
+    its target to the primary task). Stacks whose limits give rows or shorten
+    steps resolve one configuration at a time: their runs go through
+    :func:`drive` one after the other.
+    """
+    count = len(runs)
+    outcomes: list[Outcome | None] = [None] * count
+    if stack.stepwise:
+        for b, run in enumerate(runs):
+            if prepare is not None:
+                prepare(b)
+            outcomes[b] = drive(stack, corrector, run)
+    else:
+        evaluators = {
+            False: _Buffers(stack, count),
+            True: None if corrector is None else _Buffers(corrector, count),
+        }
+        asks = [next(run) for run in runs]
+        alive = list(range(count))
+        while alive:
+            for primary_only in (False, True):
+                group = [b for b in alive if asks[b].primary_only is primary_only]
+                evaluator = evaluators[primary_only]
+                if not group or evaluator is None:
+                    continue
+                evaluator.evaluate(group, [asks[b].q for b in group], prepare)
+                for b in group:
+                    try:
+                        asks[b] = runs[b].send(evaluator.reply(b))
+                    except StopIteration as stop:
+                        outcomes[b] = stop.value
+            alive = [b for b in alive if outcomes[b] is None]
+    return [outcome for outcome in outcomes if outcome is not None]

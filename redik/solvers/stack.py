@@ -250,6 +250,16 @@ class Stack:
         self._views = task_views(self.tasks, self._jacobians, self._residuals)
 
     @property
+    def jacobians(self) -> np.ndarray:
+        """(L, nv) the stacked task Jacobians of the last :meth:`iterate`, a view of the stack's buffer."""
+        return self._jacobians
+
+    @property
+    def residuals(self) -> np.ndarray:
+        """(L,) the stacked task residuals of the last :meth:`iterate`, a view of the stack's buffer."""
+        return self._residuals
+
+    @property
     def stepwise(self) -> bool:
         """Whether a limit gives rows or shortens steps: such a stack resolves one configuration at a time."""
         return bool(self._row_limits or self._guards)
