@@ -278,7 +278,11 @@ def workspace(study: WorkspaceStudy) -> Figure:
             label = "global minimum an unstable fixed point (no run can settle there)"
             axis.plot(*study.targets[unstable].T, "x", color="tab:red", ms=9, mew=1.5, ls="none", label=label)
             axis.legend(fontsize=8, loc="lower left")
-        fixed = f"{stats.minimum_fixed_rate:.0%} of the global minima are fixed points of the method"
+        fixed = (
+            f"{stats.minimum_fixed_rate:.0%} of the global minima are fixed points of the method"
+            if stats.gains.step_control == "fixed"
+            else f"{stats.converged_rate:.1%} of the runs converge"
+        )
         axis.set_aspect("equal")
         axis.set_title(
             f"{NAMES[stats.gains.method]}, {_gains(stats.gains)}\nshare of the starts that find the global "
@@ -336,7 +340,7 @@ def workspace(study: WorkspaceStudy) -> Figure:
         )
     bars.set_xticks(positions, [f"{s.gains.method}\n{_gains(s.gains)}" for s in statistics])
     bars.set_ylim(0.0, 1.18)
-    _finish(bars, "per method and gains $k_P$ / $k_S$", "", "share of runs (-)", "center right")
+    _finish(bars, "per method and step", "", "share of runs (-)", "center right")
     figure.suptitle(
         f"Workspace study: {study.setting.targets} targets over the reachable disc x "
         f"{study.setting.starts} random starts each, f = (0, 1) N, A = I"
