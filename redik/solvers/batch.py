@@ -116,12 +116,12 @@ def solve_batch(
         return _in_chunks(tasks, seeds, target_list, settings, chunks, executor)
     runs = [make_run(stack, control, seed, max_iter, tol, None) for seed in seeds]
 
-    def prepare(b: int) -> None:
-        tasks[0].target = target_list[b]  # type: ignore[attr-defined, index]
-
-    outcomes = drive_many(
-        stack, corrector_for(stack, control), runs, None if target_list is None else prepare
-    )
+    primaries = None
+    if target_list is not None:
+        primaries = [copy.copy(tasks[0]) for _ in target_list]
+        for task, target in zip(primaries, target_list, strict=True):
+            task.target = target  # type: ignore[attr-defined]
+    outcomes = drive_many(stack, corrector_for(stack, control), runs, primaries)
     return BatchResult(
         np.array([outcome.q for outcome in outcomes]),
         np.array([outcome.converged for outcome in outcomes]),

@@ -50,6 +50,7 @@ from ..model.kinematics import Kinematics
 from ..resolve._kernel import COST, RESIDUAL_NORM, STATIONARITY
 
 if TYPE_CHECKING:
+    from ..tasks.base import Task
     from .stack import Stack
 
 
@@ -252,7 +253,7 @@ def drive(stack: Stack, corrector: Stack | None, run: Run) -> Outcome:
 class _Buffers:
     """The stacked task values of many problems for one stack, and its batch workspace."""
 
-    def __init__(self, stack: Stack, count: int) -> None:
+    def __init__(self, stack: Stack, count: int, primaries: Sequence[Task] | None) -> None:
         from .stack import task_views
 
         nv, rows = stack.robot.nv, int(stack.dims.sum())
@@ -266,23 +267,20 @@ class _Buffers:
         self.matrices = np.empty((count, nv, nv) if self.weighted else (count, 0, 0))
         self.active = np.zeros(count, dtype=np.bool_)
         # Per-problem views, built once: indexing the stacked arrays costs more than using them.
-        self.views = [task_views(stack.tasks, self.jacobians[b], self.residuals[b]) for b in range(count)]
+        self.views = [
+            task_views(
+                stack.tasks if primaries is None else [primaries[b], *stack.tasks[1:]],
+                self.jacobians[b],
+                self.residuals[b],
+            )
+            for b in range(count)
+        ]
 
-    def evaluate(
-        self,
-        problems: Sequence[int],
-        configurations: Sequence[np.ndarray],
-        prepare: Callable[[int], None] | None = None,
-    ) -> None:
-        """Evaluate the tasks of the given problems at their configurations and resolve them all at once.
-
-        ``prepare(b)`` is called before problem b's tasks are evaluated.
-        """
+    def evaluate(self, problems: Sequence[int], configurations: Sequence[np.ndarray]) -> None:
+        """Evaluate the tasks of the given problems at their configurations and resolve them all at once."""
         stack, robot = self.stack, self.stack.robot
         self.active[:] = False
         for b, q in zip(problems, configurations, strict=True):
-            if prepare is not None:
-                prepare(b)
             kinematics = Kinematics(robot, q)
             for task, residual, jacobian in self.views[b]:
                 task.write(kinematics, residual, jacobian)
@@ -313,26 +311,27 @@ def drive_many(
     stack: Stack,
     corrector: Stack | None,
     runs: Sequence[Run],
-    prepare: Callable[[int], None] | None = None,
+    primaries: Sequence[Task] | None = None,
 ) -> list[Outcome]:
     """Run many problems to their ends, the evaluations of all of them resolved by one kernel call per round.
 
-    ``prepare(b)`` is called before problem b's tasks are evaluated (to give
-    its target to the primary task). Stacks whose limits give rows or shorten
-    steps resolve one configuration at a time: their runs go through
-    :func:`drive` one after the other.
+    ``primaries`` (one per problem, optional) stand in for the stack's primary
+    task: copies of it with each problem's own target. Stacks whose limits give
+    rows or shorten steps resolve one configuration at a time: their runs go
+    through :func:`drive` one after the other, the stack's primary taking each
+    problem's target in turn.
     """
     count = len(runs)
     outcomes: list[Outcome | None] = [None] * count
     if stack.stepwise:
         for b, run in enumerate(runs):
-            if prepare is not None:
-                prepare(b)
+            if primaries is not None:
+                stack.tasks[0].target = primaries[b].target  # type: ignore[attr-defined]
             outcomes[b] = drive(stack, corrector, run)
     else:
         evaluators = {
-            False: _Buffers(stack, count),
-            True: None if corrector is None else _Buffers(corrector, count),
+            False: _Buffers(stack, count, primaries),
+            True: None if corrector is None else _Buffers(corrector, count, primaries),
         }
         asks = [next(run) for run in runs]
         alive = list(range(count))
@@ -342,7 +341,7 @@ def drive_many(
                 evaluator = evaluators[primary_only]
                 if not group or evaluator is None:
                     continue
-                evaluator.evaluate(group, [asks[b].q for b in group], prepare)
+                evaluator.evaluate(group, [asks[b].q for b in group])
                 for b in group:
                     try:
                         asks[b] = runs[b].send(evaluator.reply(b))
