@@ -1,7 +1,9 @@
-"""The README's code runs, and CI runs exactly the README's test command."""
+"""The README's code runs and prints what the README says it prints; CI runs the README's test command."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import re
 
 import pytest
@@ -14,9 +16,24 @@ def _blocks(language: str) -> list[str]:
     return re.findall(rf"```{language}\n(.*?)```", README, flags=re.DOTALL)
 
 
-@pytest.mark.parametrize("index", range(len(_blocks("python"))))
-def test_readme_python_examples_run(index: int) -> None:
-    exec(compile(_blocks("python")[index], f"README.md[python {index}]", "exec"), {})
+# Each Python block, with the ```text block that follows it directly (its printed output), if any.
+EXAMPLES = re.findall(r"```python\n(.*?)```\n(?:\n```text\n(.*?)```)?", README, flags=re.DOTALL)
+
+
+@pytest.mark.parametrize("index", range(len(EXAMPLES)))
+def test_readme_python_examples_run_and_print_what_the_readme_shows(index: int) -> None:
+    code, shown = EXAMPLES[index]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        exec(compile(code, f"README.md[python {index}]", "exec"), {})
+    if shown:
+        assert printed.getvalue() == shown
+
+
+def test_every_example_that_prints_shows_its_output() -> None:
+    for code, shown in EXAMPLES:
+        if "print(" in code and "viewer.url" not in code:
+            assert shown, f"a README example prints but shows no output:\n{code[:200]}"
 
 
 def test_readme_gives_the_two_newcomer_commands_and_ci_runs_the_test_one() -> None:
