@@ -68,7 +68,7 @@ def test_the_quick_workspace_study_on_dask_is_the_local_pools(dask_executor: Exe
 def test_ik_batch_on_dask_is_the_local_batch(dask_executor: Executor, panda: redik.Robot) -> None:
     targets = _targets(panda, 40)
     local = redik.ik_batch(panda, TIP, targets, rng=3)
-    _assert_same_batches(redik.ik_batch(panda, TIP, targets, rng=3, workers=4, executor=dask_executor), local)
+    _assert_same_batches(redik.ik_batch(panda, TIP, targets, rng=3, executor=dask_executor), local)
     assert local.success.all()
 
 
@@ -83,7 +83,7 @@ def test_ik_batch_on_ray_is_the_local_batch(panda: redik.Robot) -> None:
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         executor = RayExecutor(num_cpus=1)
-        _assert_same_batches(redik.ik_batch(panda, TIP, targets, rng=3, workers=2, executor=executor), local)
+        _assert_same_batches(redik.ik_batch(panda, TIP, targets, rng=3, executor=executor), local)
         executor.shutdown()
         with pytest.raises(RuntimeError, match="after shutdown"):
             executor.submit(len, [])

@@ -92,7 +92,7 @@ def test_work_units_in_an_executor_or_in_processes_change_nothing(panda: redik.R
     goals, seeds = _problems(panda, 30, 2)
     local = redik.ik_batch(panda, TIP, goals, seeds, rng=8)
     with ThreadPoolExecutor(3) as executor:
-        threaded = redik.ik_batch(panda, TIP, goals, seeds, rng=8, workers=4, executor=executor)
+        threaded = redik.ik_batch(panda, TIP, goals, seeds, rng=8, executor=executor)
     _assert_same(threaded, local)
     _assert_same(redik.ik_batch(panda, TIP, goals, seeds, rng=8, workers=2), local)
 
@@ -121,6 +121,7 @@ def test_an_unreachable_target_is_reported_not_raised(panda: redik.Robot) -> Non
         ({"restarts": -1}, "restarts"),
         ({"workers": -2}, "workers"),
         ({"rng": -1}, "rng"),
+        ({"executor": object()}, "submit"),
     ],
 )
 def test_bad_arguments(panda: redik.Robot, arguments: dict, needle: str) -> None:

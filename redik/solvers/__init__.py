@@ -4,6 +4,7 @@ from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
 from .ik_batch import IKBatchResult, ik_batch
 from .options import Options
+from .runs import LineSearch
 from .solve import History, Result, solve
 from .stack import Stack, Step, step
 from .track import Controller, TrackResult, track
@@ -14,6 +15,7 @@ __all__ = [
     "History",
     "IKBatchResult",
     "IKResult",
+    "LineSearch",
     "Options",
     "Result",
     "Stack",

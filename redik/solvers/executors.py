@@ -1,18 +1,18 @@
 """Where batched work runs: a pool of this machine's processes, or any ``concurrent.futures.Executor``.
 
-:func:`redik.ik_batch` and :func:`redik.experiments.workspace.run_study`
-take an ``executor``: anything with ``submit(fn, *args)`` returning a
-``concurrent.futures.Future``. A Dask cluster has one, ``client.get_executor()``
-(``pip install "redik[cluster]"``). Ray has none of its own:
-``ray.util.multiprocessing.Pool`` offers ``map`` and ``apply_async``, not
-``submit``. :class:`RayExecutor` is the adaptor, a few lines over
-``ray.remote``::
+:func:`redik.ik_batch`, :func:`redik.solve_batch` and
+:func:`redik.experiments.workspace.run_study` take an ``executor``: anything
+with ``submit(fn, *args)`` returning a ``concurrent.futures.Future``. A Dask
+cluster has one, ``client.get_executor()`` (``pip install "redik[cluster]"``).
+Ray has none of its own: ``ray.util.multiprocessing.Pool`` offers ``map`` and
+``apply_async``, not ``submit``. :class:`RayExecutor` is the adaptor, a few
+lines over ``ray.remote``::
 
     import ray
     from redik.solvers.executors import RayExecutor
 
     ray.init()
-    result = redik.ik_batch(robot, "panda_hand_tcp", targets, workers=8, executor=RayExecutor())
+    result = redik.ik_batch(robot, "panda_hand_tcp", targets, executor=RayExecutor())
 """
 
 from __future__ import annotations

@@ -288,8 +288,10 @@ def ik(
         q=q,
         converged=converged,
         iterations=iterations,
-        history=History(qs, norms, costs),
+        # ik records neither its step norms nor the stationarity of its iterates.
+        history=History(qs, norms, costs, np.full(len(qs), np.nan), np.full(costs.shape, np.nan)),
         method=walk_options.method,
+        evaluations=iterations,
         success=solved.converged,
         restarts=solved.restarts,
         position_error=position_error,

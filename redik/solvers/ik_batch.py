@@ -93,11 +93,12 @@ def ik_batch(
       robots call Pinocchio through Python, one target after another.
     * ``workers=N`` (``0``: one per core): the targets are split into N work
       units, solved in N processes of this machine (started on first use and
-      kept), or by ``executor`` if one is given.
+      kept).
     * ``executor``: any ``concurrent.futures.Executor``, such as a Dask
-      ``client.get_executor()`` or a :class:`~redik.solvers.executors.RayExecutor`;
-      each work unit is one submitted call, which receives the robot without
-      its meshes. It is not shut down.
+      ``client.get_executor()`` or a :class:`~redik.solvers.executors.RayExecutor`,
+      as :func:`redik.solve_batch` takes one: the targets are split into two
+      work units per core of this machine, each one submitted call, which
+      receives the robot without its meshes. It is not shut down.
 
     Args:
         robot: the robot (from :func:`redik.load`).
@@ -112,7 +113,7 @@ def ik_batch(
         max_iter: trial steps per attempt.
         restarts: random restarts allowed per target.
         rng: a seed, a numpy Generator, or None (fresh entropy): see above.
-        workers: work units to split the targets into (see above).
+        workers: processes to split the targets over (see above).
         executor: where the work units run (see above).
 
     Raises:
@@ -129,11 +130,17 @@ def ik_batch(
     max_iter, restarts = counts(max_iter, restarts)
     seeds = _seeds(rng, count)
     workers = _checks.count(workers, "workers") or (os.cpu_count() or 1)
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise InvalidInput(
+            f"executor must be a concurrent.futures.Executor (with submit), got {type(executor).__name__}"
+        )
     problem = _Problem(reach.frame_id, reach.tol, max_iter, restarts)
     if executor is None and workers == 1:
         solved = reach.solve_batch(starts, values, max_iter, restarts, seeds)
     else:
-        solved = _in_units(robot, problem, values, starts, seeds, workers, executor)
+        # As solve_batch does: on an executor, two work units per core of this machine.
+        units = workers if executor is None else max(1, min(count, 2 * (os.cpu_count() or 1)))
+        solved = _in_units(robot, problem, values, starts, seeds, units, executor)
     return IKBatchResult(
         q=solved.q,
         success=solved.converged,
@@ -168,23 +175,24 @@ def _in_units(
     values: np.ndarray,
     starts: np.ndarray,
     seeds: np.ndarray,
-    workers: int,
+    units: int,
     executor: Executor | None,
 ) -> Solutions:
+    """The batch in ``units`` parts, on ``executor`` or on a pool of as many processes of this machine."""
     from concurrent.futures.process import BrokenProcessPool
 
     from .executors import discard_pool, process_pool
 
-    pool = process_pool(workers) if executor is None else executor
+    pool = process_pool(units) if executor is None else executor
     # Workers need the kinematics, not the meshes that would make a robot hundreds of megabytes.
     light = robot.without_geometry()
-    units = [unit for unit in np.array_split(np.arange(values.shape[0]), workers) if unit.size]
+    chunks = [chunk for chunk in np.array_split(np.arange(values.shape[0]), units) if chunk.size]
     try:
-        futures = [pool.submit(solve_unit, light, problem, values[u], starts[u], seeds[u]) for u in units]
+        futures = [pool.submit(solve_unit, light, problem, values[u], starts[u], seeds[u]) for u in chunks]
         parts = [future.result() for future in futures]
     except BrokenProcessPool as exc:
         if executor is None:
-            discard_pool(workers)
+            discard_pool(units)
         raise RedikError(f"a worker process of ik_batch died ({exc})") from exc
     return Solutions(*(np.concatenate(rows) for rows in zip(*parts, strict=True)))
 
