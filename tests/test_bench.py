@@ -126,3 +126,22 @@ def test_collision_stage_times_the_step_and_its_coal_share(report: dict) -> None
     assert figures["redik collision step"]["median_us"] > figures["coal pass"]["median_us"]
     if peers.available()["pink"]:
         assert figures["ratio_pink_over_redik"] > 0
+
+
+def test_the_report_warns_of_a_busy_machine_spread_blocks_and_skipped_peers() -> None:
+    from redik.benchmarks.command import warnings
+
+    quiet = {"median_us": 10.0, "p25_us": 9.5, "p75_us": 10.5}
+    report = {"machine": {"cores": 2}, "step": {"a": quiet}, "skipped_peers": {}}
+    assert warnings(report, load=0.4) == []
+    spread = {**report, "step": {"a": quiet, "b": {"median_us": 10.0, "p25_us": 8.0, "p75_us": 12.0}}}
+    (only,) = warnings(spread, load=0.4)
+    assert only.startswith("b:") and "40%" in only
+    assert "load average reached 3.0 on 2 cores" in warnings(report, load=3.0)[0]
+    skipped = {**report, "skipped_peers": {"pink": "--no-peers"}}
+    assert warnings(skipped, load=0.4) == ["the pink comparison was skipped (--no-peers)"]
+
+
+def test_the_quick_report_lists_its_warnings(report: dict) -> None:
+    for name in report["skipped_peers"]:
+        assert any(name in warning for warning in report["warnings"])

@@ -13,6 +13,7 @@ import datetime
 import json
 import os
 import platform
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -67,8 +68,21 @@ def run(arguments: argparse.Namespace) -> int:
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
     present = [name for name, ok in available.items() if ok]
+    skipped = {
+        name: "--no-peers" if arguments.no_peers else "not installed: pip install '.[bench]'"
+        for name in peers.available()
+        if name not in present
+    }
+    for name, reason in skipped.items():
+        print(f"redik bench: skipping the {name} comparison ({reason})", file=sys.stderr)
+    load_before = _load_average()
     stages = ["cold start", "step", "controller", "scaling", "batch", "ik", "ik batch", "collision", *present]
-    report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
+    report: dict[str, Any] = {
+        "date": datetime.date.today().isoformat(),
+        "machine": machine(),
+        "quick": quick,
+        "skipped_peers": skipped,
+    }
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
         for stage in bar:
@@ -109,11 +123,50 @@ def run(arguments: argparse.Namespace) -> int:
                 )
             elif stage == "roboticstoolbox":
                 report["roboticstoolbox"] = peers.rtb_ik(targets=targets).summary()
+    report["warnings"] = warnings(report, max(load_before, _load_average()))
+    for warning in report["warnings"]:
+        print(f"redik bench: warning: {warning}", file=sys.stderr)
     (out / "bench.json").write_text(json.dumps(report, indent=2) + "\n")
     _plots(report, out)
     print(markdown(report))
     print(f"\nwrote {out / 'bench.json'}, {out / 'step_times.png'} and {out / 'scaling.png'}")
     return 0
+
+
+#: Above this load average per core, other jobs compete for the cores the timings run on.
+LOAD_PER_CORE = 0.5
+#: Above this interquartile spread, relative to the median, a subject's blocks disagree.
+SPREAD = 0.25
+
+
+def _load_average() -> float:
+    try:
+        return float(os.getloadavg()[0])
+    except OSError:  # no load average on this platform
+        return 0.0
+
+
+def warnings(report: dict[str, Any], load: float) -> list[str]:
+    """What makes this run's figures less trustworthy: a busy machine, spread timings, skipped peers."""
+    found = []
+    cores = report["machine"]["cores"] or 1
+    if load > LOAD_PER_CORE * cores:
+        found.append(
+            f"the load average reached {load:.1f} on {cores} cores: other jobs ran beside the timings, "
+            "so absolute times are inflated and even ratios can be off; run again on a quiet machine"
+        )
+    for name, timing in report.get("step", {}).items():
+        if isinstance(timing, dict) and "median_us" in timing:
+            spread = (timing["p75_us"] - timing["p25_us"]) / timing["median_us"]
+            if spread > SPREAD:
+                found.append(
+                    f"{name}: its repeated blocks disagree by {spread:.0%} (interquartile range over the "
+                    f"median, above {SPREAD:.0%}); its ratios are unreliable"
+                )
+    found += [
+        f"the {name} comparison was skipped ({reason})" for name, reason in report["skipped_peers"].items()
+    ]
+    return found
 
 
 def machine() -> dict[str, Any]:
@@ -196,6 +249,8 @@ def markdown(report: dict[str, Any]) -> str:
     lines = [
         f"# redik bench, {report['date']}",
         "",
+        *(f"> **Warning:** {warning}" for warning in report.get("warnings", [])),
+        *([""] if report.get("warnings") else []),
         f"{machine_info['cpu']}, {machine_info['cores']} cores; Python {machine_info['python']}, "
         f"Pinocchio {machine_info['pinocchio']}, kernels {machine_info['kernels']}"
         + (" (quick run)" if report["quick"] else ""),
@@ -355,6 +410,8 @@ def _plots(report: dict[str, Any], out: Path) -> None:
     top = scaling_report[str(joints[-1])]["Stack.step best"]["median_us"]
     reference = [top * (n / joints[-1]) ** 3 for n in joints]
     axes.loglog(joints, reference, ":", color="0.4", label="n³ through the last point")
+    axes.set_xticks(joints, [str(n) for n in joints])
+    axes.minorticks_off()
     axes.set_xlabel("joints n of the planar chain")
     axes.set_ylabel("time per step (µs)")
     axes.set_title("Step time against the number of joints")
