@@ -23,6 +23,13 @@ and ``phi / (2 sin phi)`` below 0.1 rad, the three coefficients of ``Q``
 below 0.5 rad (six terms each, exact to rounding there); within 1e-3 of pi the
 rotation axis comes from the symmetric part of R, where its skew part
 vanishes. The arithmetic is in C++ (``native/lie.hpp``).
+
+**Why fused.** ``python -m redik.benchmarks.lie`` times :func:`pose_error`
+against Pinocchio's own calls for the same residual and Jacobian (an ``SE3``
+product, ``log6``, ``Jlog6`` and ``getFrameJacobian(LOCAL)``), interleaved: on
+2026-12-16, on the 2-core Xeon VM of the README's performance section, 1.11 us
+against 2.99 us (2.7x; 3.1x to 3.9x in repeated runs), the results equal to
+2.2e-16. The gain holds, so the fused call stays.
 """
 
 from __future__ import annotations
