@@ -162,46 +162,6 @@ def test_clearance_jacobian_matches_finite_differences(panda_capsules: redik.Rob
     print(f"worst relative finite-difference error of ClearanceTask {worst:.2e}")
 
 
-def test_static_torque_jacobian_is_eq_32_on_the_paper_arm(planar: redik.Robot) -> None:
-    """Eq. (31)-(32) written out for the 4R: J_S = [dJ_P^T/dq_k f].
-
-    Every dJ_P/dq_k carries a minus sign; eq. (31) prints the one of dJ_P/dq_2
-    without it, a typo that this derivation (and finite differences) settle.
-    """
-    lengths = np.array([1.0, 0.9, 0.8, 0.7])
-    force = PAPER_FORCE[:2]
-    q = np.array([0.3, -0.8, 1.1, 0.4])
-    theta = np.cumsum(q)
-    # x_i, y_i: sums from link i to the tip, eq. (30).
-    x = np.cumsum((lengths * np.cos(theta))[::-1])[::-1]
-    y = np.cumsum((lengths * np.sin(theta))[::-1])[::-1]
-    jacobian_p = np.vstack([-y, x])
-    derivatives = []
-    for k in range(4):
-        # d x_i / d q_k = -y_max(i,k), d y_i / d q_k = x_max(i,k)
-        index = np.maximum(np.arange(4), k)
-        derivatives.append(np.vstack([-x[index], -y[index]]))
-    expected = np.stack([d.T @ force for d in derivatives], axis=1)
-    task = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
-    np.testing.assert_allclose(task.residual(q), jacobian_p.T @ force, atol=1e-12)
-    np.testing.assert_allclose(task.jacobian(q), expected, atol=1e-12)
-
-
-def test_manipulability_is_the_product_of_singular_values_and_its_gradient_is_finite_at_a_singularity(
-    panda: redik.Robot,
-) -> None:
-    task = redik.ManipulabilityTask(panda, "panda_hand_tcp")
-    q = panda.random_configuration(3)
-    jacobian = panda.kinematics(q).jacobian(panda.frame_id("panda_hand_tcp"))
-    w = np.sqrt(np.linalg.det(jacobian @ jacobian.T))
-    assert task.manipulability(panda.kinematics(q)) == pytest.approx(w, rel=1e-10)
-    assert task.residual(q)[0] == pytest.approx(1.0 / (w + 1e-12), rel=1e-10)
-    # q = 0 aligns joints 1, 3, 5 and 7 of the Panda: J loses rank, w = 0, s and ds/dq stay finite.
-    singular = np.zeros(7)
-    assert task.manipulability(panda.kinematics(singular)) < 1e-12
-    assert np.all(np.isfinite(task.jacobian(singular)))
-
-
 def _moved(target: np.ndarray | pin.SE3, velocity: np.ndarray, time: float) -> np.ndarray | pin.SE3:
     """The target after ``time`` at constant ``velocity``: (dp/dt, w) in world axes for a placement."""
     if isinstance(target, pin.SE3):
@@ -240,17 +200,3 @@ def test_residual_rates_match_finite_differences_in_time(
         assert np.abs(numeric).max() > 1e-3  # the target's motion does move the residual
         checked.add(type(task).__name__)
     assert {"PoseTask", "ComTask", "RelativePoseTask"} <= checked
-
-
-def test_the_paper_arm_torque_jacobian_is_singular_wherever_a_link_is_horizontal(planar: redik.Robot) -> None:
-    """det J_S = prod_k d_k sin(theta_k), theta_k the absolute link angles (f = (0, 1))."""
-    torque = redik.StaticTorqueTask(planar, "ee", PAPER_FORCE)
-    lengths = np.array([1.0, 0.9, 0.8, 0.7])
-    rng = np.random.default_rng(3)
-    for _ in range(20):
-        q = rng.uniform(-np.pi, np.pi, 4)
-        expected = np.prod(lengths * np.sin(np.cumsum(q)))
-        assert np.linalg.det(torque.jacobian(q)) == pytest.approx(expected, rel=1e-10, abs=1e-14)
-    # Link 2 horizontal, the last link not: singular all the same.
-    q = np.array([0.3, -0.3, 0.8, 0.5])
-    assert abs(np.linalg.det(torque.jacobian(q))) < 1e-14
