@@ -6,14 +6,13 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .position import PointTask
 
 
-class ComTask(Task):
+class ComTask(PointTask):
     """``r(q) = c(q)[axes] - target``: the world position of the centre of mass.
 
     ``c(q)`` is the mass-weighted mean of the link centres of mass and its
@@ -35,28 +34,15 @@ class ComTask(Task):
                 f"a ComTask needs a robot with mass, but {robot.name!r} weighs {mass} kg "
                 "(its URDF gives its links no <inertial> mass)"
             )
-        self.axes = axes
-        self._rows = _checks.axis_indices(axes)
-        super().__init__(robot, len(self._rows), weight)
-        self.target = target
+        super().__init__(robot, target, axes, weight)
 
-    @property
-    def target(self) -> np.ndarray:
-        """Target coordinates along ``axes``, shape (dim,)."""
-        return self._target
+    def point(self, kinematics: Kinematics) -> np.ndarray:
+        """The centre of mass."""
+        return kinematics.com()
 
-    @target.setter
-    def target(self, value: ArrayLike) -> None:
-        self._target = _checks.vector(value, self.dim, "target")
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """r = c[axes] - target; J = those rows of the centre-of-mass Jacobian."""
-        np.subtract(kinematics.com()[self._rows], self._target, out=residual)
-        jacobian[:] = kinematics.com_jacobian()[self._rows]
-
-    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
-        """``-velocity`` (dim,), the target's velocity along ``axes``: r = c - target falls as it moves."""
-        return -_checks.vector(velocity, self.dim, "velocity", copy=False)
+    def point_jacobian(self, kinematics: Kinematics) -> np.ndarray:
+        """Pinocchio's centre-of-mass Jacobian (3, nv)."""
+        return kinematics.com_jacobian()
 
     def __repr__(self) -> str:
         return f"ComTask(axes={self.axes!r}, target={self._target.tolist()})"
