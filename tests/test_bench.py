@@ -20,6 +20,9 @@ from redik.benchmarks.chains import planar_chain, planar_chain_urdf
 from redik.benchmarks.step import slope
 from redik.benchmarks.timing import measure
 
+# redik bench --quick in this process and new processes for its cold start.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory: pytest.TempPathFactory) -> dict:

@@ -169,6 +169,7 @@ def start_with_workers(arguments: list[str], workers: int) -> tuple[subprocess.P
     return process, workers_of(process.pid)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc for the worker processes")
 @pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
 def test_interrupting_redik_paper_ends_its_workers(sent: signal.Signals, tmp_path: Path) -> None:
@@ -194,6 +195,7 @@ def test_interrupting_redik_paper_ends_its_workers(sent: signal.Signals, tmp_pat
     wait_until(lambda: not running(workers), "the workers have ended")
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the parent-death signal is Linux's")
 def test_workers_end_when_the_study_is_killed() -> None:
     # SIGKILL leaves no handler to run: the workers must notice on their own.

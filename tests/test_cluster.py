@@ -19,6 +19,9 @@ import pytest
 import redik
 from redik.experiments import workspace
 
+# Processes, browsers or kernels started per test: `pytest -m "not slow"` leaves them out.
+pytestmark = pytest.mark.slow
+
 TIP = "panda_hand_tcp"
 
 

@@ -21,9 +21,8 @@ def _null_basis(jacobian: np.ndarray) -> np.ndarray:
 
 @settings(max_examples=40, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.sampled_from(redik.METHODS))
-def test_summary_rows_against_numpy(seed: int, method: redik.Method) -> None:
+def test_summary_rows_against_numpy(panda: redik.Robot, seed: int, method: redik.Method) -> None:
     rng = np.random.default_rng(seed)
-    panda = redik.load("panda", tip="panda_hand_tcp")
     q = panda.random_configuration(rng)
     hand = redik.PositionTask(panda, "panda_hand_tcp", rng.standard_normal(3))
     elbow = redik.PositionTask(panda, "panda_link4", rng.standard_normal(2), axes="xz", weight=[2.0, 0.5])

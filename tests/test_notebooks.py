@@ -13,6 +13,9 @@ import pytest
 from conftest import ROOT
 from nbclient import NotebookClient
 
+# Processes, browsers or kernels started per test: `pytest -m "not slow"` leaves them out.
+pytestmark = pytest.mark.slow
+
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 OUTPUT_BUDGET = 2_000_000
 """Bytes of outputs an executed notebook may hold: figures and text, no inlined viewer page (18 MB)."""
@@ -28,7 +31,6 @@ def test_notebook_executes(path: Path, tmp_path: Path, monkeypatch: pytest.Monke
     # Notebooks run small settings unless REDIK_FULL=1; they never wait for a browser. They run
     # in tmp_path, so that the pages they write stay out of the source tree.
     monkeypatch.delenv("REDIK_FULL", raising=False)
-    monkeypatch.setenv("REDIK_FAST", "1")
     notebook = nbformat.read(path, as_version=4)
     client = NotebookClient(
         # A deadline for a hung kernel, not a speed requirement: a busy machine may be 10x slower.

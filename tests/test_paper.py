@@ -222,6 +222,7 @@ def _command(*arguments: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.slow
 def test_redik_paper_quick_writes_every_file(tmp_path: Path) -> None:
     out = tmp_path / "paper"
     finished = _command("--out", str(out), "--quick", "--no-progress")

@@ -102,6 +102,7 @@ def test_a_viewer_can_draw_into_a_running_meshcat_server(viewer: redik.Viewer, p
     np.testing.assert_allclose(ee[:3, 3], planar.frame_placement(Q2, "ee").translation, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_a_viewer_gives_up_on_a_meshcat_server_that_does_not_answer() -> None:
     # In a subprocess, so that a regression (meshcat waits forever) fails instead of hanging the suite.
     code = (

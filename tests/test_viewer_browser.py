@@ -39,6 +39,9 @@ from redik.viewer.camera import frame_positions
 from redik.viewer.canvas import BACKGROUND, SKELETON_RADIUS
 from redik.viewer.markers import ARROW_LENGTH, ARROW_RADIUS, TARGET_RADIUS
 
+# Processes, browsers or kernels started per test: `pytest -m "not slow"` leaves them out.
+pytestmark = pytest.mark.slow
+
 WIDTH, HEIGHT = 800, 600
 RECALL, PRECISION = 0.95, 0.99
 Q1 = np.array([0.3, 0.6, -0.8, 1.2])
