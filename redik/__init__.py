@@ -32,7 +32,7 @@ from .errors import (
     ViewerError,
 )
 from .limits import Collisions, Limit, PositionLimit, VelocityLimit
-from .model import Kinematics, Robot, load, zoo
+from .model import Kinematics, Robot, load, load_string, zoo
 from .model.collision import Obstacle
 from .plotting import plot_tracking
 from .resolve import METHODS, Method
@@ -40,13 +40,16 @@ from .solvers import (
     BatchResult,
     Controller,
     History,
+    IKBatchResult,
     IKResult,
+    LineSearch,
     Options,
     Result,
     Stack,
     Step,
     TrackResult,
     ik,
+    ik_batch,
     solve,
     solve_batch,
     step,
@@ -85,11 +88,13 @@ __all__ = [
     "FrameNotFound",
     "GravityTorqueTask",
     "History",
+    "IKBatchResult",
     "IKResult",
     "InvalidInput",
     "JointLimitTask",
     "Kinematics",
     "Limit",
+    "LineSearch",
     "ManipulabilityTask",
     "Method",
     "NumericalError",
@@ -117,7 +122,9 @@ __all__ = [
     "ViewerError",
     "__version__",
     "ik",
+    "ik_batch",
     "load",
+    "load_string",
     "plot_tracking",
     "secondary_ellipsoid",
     "solve",

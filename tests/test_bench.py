@@ -20,6 +20,9 @@ from redik.benchmarks.chains import planar_chain, planar_chain_urdf
 from redik.benchmarks.step import slope
 from redik.benchmarks.timing import measure
 
+# redik bench --quick in this process and new processes for its cold start.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory: pytest.TempPathFactory) -> dict:
@@ -74,14 +77,25 @@ def test_ik_stage(report: dict) -> None:
     assert 0.0 <= panda["success_rate"] <= 1.0
 
 
+def test_ik_batch_stage_matches_separate_ik_calls(report: dict) -> None:
+    runs = report["ik_batch"]
+    assert runs[0]["where"] == "threads" and runs[0]["targets"] == 500
+    for run in runs:
+        assert run["identical_to_single_path"] is True
+        assert run["ik_per_second"] > 0 and run["single_path_ik_per_second"] > 0
+        assert run["success_rate"] >= 0.99
+
+
 def test_peer_stages(report: dict) -> None:
     """The peers come with the [bench] extra; CI (REDIK_REQUIRE_PEERS=1) must have them."""
     missing = [name for name, present in peers.available().items() if not present]
     if missing and os.environ.get("REDIK_REQUIRE_PEERS") != "1":
         pytest.skip(f"peers not installed ({', '.join(missing)}): pip install '.[bench]'")
     assert not missing
-    assert report["roboticstoolbox"]["targets"] == 20
-    assert 0.0 <= report["roboticstoolbox"]["success_rate"] <= 1.0
+    rtb = report["roboticstoolbox"]
+    assert rtb["targets"] == 20 and rtb["redik"]["targets"] == 20
+    assert 0.0 <= rtb["success_rate"] <= 1.0 and 0.0 <= rtb["redik"]["success_rate"] <= 1.0
+    assert rtb["ratio_median_peer_over_redik"] > 0
     assert report["pink"]["ratio_pink_over_redik"] > 0
 
 
@@ -116,3 +130,22 @@ def test_collision_stage_times_the_step_and_its_coal_share(report: dict) -> None
     assert figures["near"] <= figures["coal_pairs"] < 2 * figures["pairs"]
     if peers.available()["pink"]:
         assert figures["ratio_pink_over_redik"] > 0
+
+
+def test_the_report_warns_of_a_busy_machine_spread_blocks_and_skipped_peers() -> None:
+    from redik.benchmarks.command import warnings
+
+    quiet = {"median_us": 10.0, "p25_us": 9.5, "p75_us": 10.5}
+    report = {"machine": {"cores": 2}, "step": {"a": quiet}, "skipped_peers": {}}
+    assert warnings(report, load=0.4) == []
+    spread = {**report, "step": {"a": quiet, "b": {"median_us": 10.0, "p25_us": 8.0, "p75_us": 12.0}}}
+    (only,) = warnings(spread, load=0.4)
+    assert only.startswith("b:") and "40%" in only
+    assert "load average reached 3.0 on 2 cores" in warnings(report, load=3.0)[0]
+    skipped = {**report, "skipped_peers": {"pink": "--no-peers"}}
+    assert warnings(skipped, load=0.4) == ["the pink comparison was skipped (--no-peers)"]
+
+
+def test_the_quick_report_lists_its_warnings(report: dict) -> None:
+    for name in report["skipped_peers"]:
+        assert any(name in warning for warning in report["warnings"])

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from redik.resolve import methods
@@ -108,9 +108,14 @@ def test_secondary_increment_is_in_the_primary_null_space(case: Case, method: st
 @settings(max_examples=150, deadline=None)
 @given(cases())
 def test_best_projection_attains_the_smallest_linearised_secondary_residual(case: Case) -> None:
+    null = _null_basis(case.primary)
+    # A singular value of J_S Z near the rank tolerance is rank 1 to a pivoted QR and rank 2 to an
+    # SVD, or the other way round: the claim is about problems whose rank is not in doubt.
+    values = np.linalg.svd(case.secondary @ null, compute_uv=False)
+    scale = np.linalg.norm(case.secondary)
+    assume(not np.any((values > 1e-3 * methods.RTOL * scale) & (values < 1e3 * methods.RTOL * scale)))
     increments = _resolve(case, "best", weighted=True)
     dq_primary = increments[0]
-    null = _null_basis(case.primary)
     # The best any null-space motion can do, by an independent least squares.
     remaining = case.ds - case.secondary @ dq_primary
     gamma = np.linalg.lstsq(case.secondary @ null, remaining, rcond=None)[0]
@@ -142,6 +147,26 @@ def test_best_projection_does_not_depend_on_the_weighting(case: Case) -> None:
         np.testing.assert_allclose(
             axes.T @ case.secondary @ total, axes.T @ case.ds, atol=1e-8 * max(1.0, np.abs(total).max())
         )
+
+
+def test_with_a_primary_motion_the_best_increments_depend_on_the_weighting() -> None:
+    """What eq. (26) does not make independent of A: dq_N once kp > 0, and dq when J_S Z is not injective."""
+    rng = np.random.default_rng(11)
+    basis = rng.standard_normal((5, 5))
+    case = Case(
+        primary=rng.standard_normal((2, 5)),
+        secondary=rng.standard_normal((1, 5)),  # l = 1 < D = 3: J_S Z is not injective
+        dp=rng.standard_normal(2),
+        ds=rng.standard_normal(1),
+        weighting=basis @ basis.T + 0.1 * np.eye(5),
+    )
+    weighted, plain = _resolve(case, "best", weighted=True), _resolve(case, "best", weighted=False)
+    # Changes of a few per cent, twelve orders of magnitude above rounding.
+    assert np.linalg.norm(weighted[1] - plain[1]) > 0.01 * np.linalg.norm(plain[1])
+    assert np.linalg.norm(weighted.sum(axis=0) - plain.sum(axis=0)) > 0.01 * np.linalg.norm(plain.sum(axis=0))
+    # ... while what the secondary attains stays: here U U^T = I (l = 1), so J_S dq = ds exactly.
+    for increments in (weighted, plain):
+        np.testing.assert_allclose(case.secondary @ increments.sum(axis=0), case.ds, atol=1e-10)
 
 
 @settings(max_examples=100, deadline=None)

@@ -6,7 +6,8 @@ import tempfile
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..model.robot import Robot, load
+from ..model.loading import load
+from ..model.robot import Robot
 
 #: Reach of every generated chain, the paper's 4R reach (1.0 + 0.9 + 0.8 + 0.7).
 REACH = 3.4

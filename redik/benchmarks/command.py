@@ -13,13 +13,15 @@ import datetime
 import json
 import os
 import platform
+import sys
 from pathlib import Path
 from typing import Any
 
 DESCRIPTION = """\
 Every performance figure of redik from one run on one machine: the step on
 the Panda, its scaling over planar chains, batched solving, the IK benchmark
-over the zoo and, with the [bench] extra, Pink and Robotics Toolbox beside it.
+over the zoo, batched IK and, with the [bench] extra, Pink and Robotics
+Toolbox beside them.
 
 Prints a Markdown report and writes bench.json, step_times.png and scaling.png
 into --out, which is checked before anything runs. Timings interleave their
@@ -31,7 +33,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Register ``redik bench``."""
     parser = commands.add_parser(
         "bench",
-        help="time the step, the controller, the scaling, batched solving, the IK benchmark and the peers",
+        help="time the step, the controller, the scaling, batched solving, IK, batched IK and the peers",
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -52,7 +54,7 @@ def run(arguments: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .._paths import output_folder
-    from . import cold_start, collision, ik, peers, throughput
+    from . import cold_start, collision, ik, ik_throughput, peers, throughput
     from .step import SCALING_JOINTS, panda_scene, scaling, slope, step_times
     from .tracking import controller_times
 
@@ -66,8 +68,21 @@ def run(arguments: argparse.Namespace) -> int:
     seeds = 200 if quick else 2000
     available = {} if arguments.no_peers else peers.available()
     present = [name for name, ok in available.items() if ok]
-    stages = ["cold start", "step", "controller", "scaling", "batch", "ik", "collision", *present]
-    report: dict[str, Any] = {"date": datetime.date.today().isoformat(), "machine": machine(), "quick": quick}
+    skipped = {
+        name: "--no-peers" if arguments.no_peers else "not installed: pip install '.[bench]'"
+        for name in peers.available()
+        if name not in present
+    }
+    for name, reason in skipped.items():
+        print(f"redik bench: skipping the {name} comparison ({reason})", file=sys.stderr)
+    load_before = _load_average()
+    stages = ["cold start", "step", "controller", "scaling", "batch", "ik", "ik batch", "collision", *present]
+    report: dict[str, Any] = {
+        "date": datetime.date.today().isoformat(),
+        "machine": machine(),
+        "quick": quick,
+        "skipped_peers": skipped,
+    }
     scene = panda_scene()
     with tqdm(stages, desc="redik bench", unit="stage", disable=arguments.no_progress) as bar:
         for stage in bar:
@@ -89,6 +104,10 @@ def run(arguments: argparse.Namespace) -> int:
                 if workers > 1:
                     runs.append(throughput.throughput(scene, seeds, workers))
                 report["batch"] = [result.summary() for result in runs]
+            elif stage == "ik batch":
+                count, check = (500, 50) if quick else (20000, 500)
+                ik_runs = ik_throughput.throughput(count, workers, check=check)
+                report["ik_batch"] = [result.summary() for result in ik_runs]
             elif stage == "collision":
                 figures = collision.step_times(collision.panda_scene(), rounds, available.get("pink", False))
                 report["collision"] = collision.summary(figures)
@@ -104,11 +123,50 @@ def run(arguments: argparse.Namespace) -> int:
                 )
             elif stage == "roboticstoolbox":
                 report["roboticstoolbox"] = peers.rtb_ik(targets=targets).summary()
+    report["warnings"] = warnings(report, max(load_before, _load_average()))
+    for warning in report["warnings"]:
+        print(f"redik bench: warning: {warning}", file=sys.stderr)
     (out / "bench.json").write_text(json.dumps(report, indent=2) + "\n")
     _plots(report, out)
     print(markdown(report))
     print(f"\nwrote {out / 'bench.json'}, {out / 'step_times.png'} and {out / 'scaling.png'}")
     return 0
+
+
+#: Above this load average per core, other jobs compete for the cores the timings run on.
+LOAD_PER_CORE = 0.5
+#: Above this interquartile spread, relative to the median, a subject's blocks disagree.
+SPREAD = 0.25
+
+
+def _load_average() -> float:
+    try:
+        return float(os.getloadavg()[0])
+    except OSError:  # no load average on this platform
+        return 0.0
+
+
+def warnings(report: dict[str, Any], load: float) -> list[str]:
+    """What makes this run's figures less trustworthy: a busy machine, spread timings, skipped peers."""
+    found = []
+    cores = report["machine"]["cores"] or 1
+    if load > LOAD_PER_CORE * cores:
+        found.append(
+            f"the load average reached {load:.1f} on {cores} cores: other jobs ran beside the timings, "
+            "so absolute times are inflated and even ratios can be off; run again on a quiet machine"
+        )
+    for name, timing in report.get("step", {}).items():
+        if isinstance(timing, dict) and "median_us" in timing:
+            spread = (timing["p75_us"] - timing["p25_us"]) / timing["median_us"]
+            if spread > SPREAD:
+                found.append(
+                    f"{name}: its repeated blocks disagree by {spread:.0%} (interquartile range over the "
+                    f"median, above {SPREAD:.0%}); its ratios are unreliable"
+                )
+    found += [
+        f"the {name} comparison was skipped ({reason})" for name, reason in report["skipped_peers"].items()
+    ]
+    return found
 
 
 def machine() -> dict[str, Any]:
@@ -191,6 +249,8 @@ def markdown(report: dict[str, Any]) -> str:
     lines = [
         f"# redik bench, {report['date']}",
         "",
+        *(f"> **Warning:** {warning}" for warning in report.get("warnings", [])),
+        *([""] if report.get("warnings") else []),
         f"{machine_info['cpu']}, {machine_info['cores']} cores; Python {machine_info['python']}, "
         f"Pinocchio {machine_info['pinocchio']}, kernels {machine_info['kernels']}"
         + (" (quick run)" if report["quick"] else ""),
@@ -274,6 +334,19 @@ def markdown(report: dict[str, Any]) -> str:
             f"| {batch['identical_to_single_path']} |"
         )
     lines += ["", "## IK benchmark", "", report["ik_table"]]
+    lines += [
+        "",
+        "## Batched IK on the Panda (ik_batch, the IK benchmark's protocol)",
+        "",
+        "| where | targets | IK/s | ik() alongside (IK/s) | speed-up | identical to ik() | success |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for run in report["ik_batch"]:
+        lines.append(
+            f"| {run['where']} | {run['targets']} | {run['ik_per_second']:.0f} "
+            f"| {run['single_path_ik_per_second']:.0f} | {run['speedup_over_single_path']:.2f} "
+            f"| {run['identical_to_single_path']} | {100 * run['success_rate']:.2f} % |"
+        )
     if "collision" in report:
         lines += ["", "## Collision-aware step", "", collision_markdown(report["collision"])]
     if "pink" in report:
@@ -288,10 +361,14 @@ def markdown(report: dict[str, Any]) -> str:
         ]
     if "roboticstoolbox" in report:
         rtb = report["roboticstoolbox"]
+        mine = rtb["redik"]
         lines += [
             "",
-            f"Robotics Toolbox ik_LM on the Panda targets: {100 * rtb['success_rate']:.1f} % at 1e-6, "
-            f"median {rtb['median_ms']:.3f} ms, p95 {rtb['p95_ms']:.3f} ms",
+            "Robotics Toolbox ik_LM on the Panda targets, timed in turn with redik.ik on each: "
+            f"{100 * rtb['success_rate']:.1f} % at 1e-6, median {rtb['median_ms']:.3f} ms, "
+            f"p95 {rtb['p95_ms']:.3f} ms; redik.ik {100 * mine['success_rate']:.1f} %, "
+            f"median {mine['median_ms']:.3f} ms, p95 {mine['p95_ms']:.3f} ms; "
+            f"ik_LM / redik.ik (medians) {rtb['ratio_median_peer_over_redik']:.2f}",
         ]
     return "\n".join(lines)
 
@@ -333,6 +410,8 @@ def _plots(report: dict[str, Any], out: Path) -> None:
     top = scaling_report[str(joints[-1])]["Stack.step best"]["median_us"]
     reference = [top * (n / joints[-1]) ** 3 for n in joints]
     axes.loglog(joints, reference, ":", color="0.4", label="n³ through the last point")
+    axes.set_xticks(joints, [str(n) for n in joints])
+    axes.minorticks_off()
     axes.set_xlabel("joints n of the planar chain")
     axes.set_ylabel("time per step (µs)")
     axes.set_title("Step time against the number of joints")

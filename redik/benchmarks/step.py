@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ..model.robot import Robot, load
+from ..model.loading import load
+from ..model.robot import Robot
 from ..resolve.methods import METHODS, Method
 from ..solvers.stack import Stack, step
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask, Task

@@ -2,7 +2,9 @@
 
 from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
+from .ik_batch import IKBatchResult, ik_batch
 from .options import Options
+from .runs import LineSearch
 from .solve import History, Result, solve
 from .stack import Stack, Step, step
 from .track import Controller, TrackResult, track
@@ -11,13 +13,16 @@ __all__ = [
     "BatchResult",
     "Controller",
     "History",
+    "IKBatchResult",
     "IKResult",
+    "LineSearch",
     "Options",
     "Result",
     "Stack",
     "Step",
     "TrackResult",
     "ik",
+    "ik_batch",
     "solve",
     "solve_batch",
     "step",

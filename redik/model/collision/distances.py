@@ -153,7 +153,7 @@ class CollisionPairs:
         """(pairs, nv) Lipschitz bounds: over any step dq, no pair's distance changes by more than
         ``motion_bounds @ |dq|`` (see :func:`_motion_bounds`)."""
         placements, results = geometry_views(model, self.data)
-        # The views read self.data's memory: the kernel keeps them (and self keeps data).
+        # The kernel reads self.data's memory where these views point; self keeps both alive.
         self._views = (placements, results)
         self.kernel = _native.PairKernel(
             placements, results, *bounding_shapes(model), geometries, joints, supports,
