@@ -101,3 +101,85 @@ def test_a_kinematics_read_from_another_thread_is_recomputed_there(planar: redik
     np.testing.assert_array_equal(made_here.jacobian(planar.frame_id("ee")), expected)
     placement = planar.frame_placement(q, "ee")
     np.testing.assert_allclose(placement.rotation @ local[:3], expected[:3], atol=1e-12)
+
+
+#: The capsule Panda's start of test_collision_guarantee.
+COLLISION_Q = np.array([0.2, -0.4, 0.1, -2.0, 0.1, 1.8, 0.6])
+
+
+def _collision_scene(robot: redik.Robot) -> tuple[redik.PositionTask, redik.PostureTask, redik.Obstacle]:
+    """The capsule Panda's hand moved 30 cm past a sphere beside its elbow (test_collision_guarantee)."""
+    q = COLLISION_Q
+    kinematics = robot.kinematics(q)
+    elbow = kinematics.placement(robot.frame_id("panda_link4")).translation
+    hand = kinematics.placement(robot.frame_id("panda_hand_tcp")).translation
+    sphere = redik.Obstacle.sphere(elbow + np.array([0.0, 0.22, 0.0]), 0.05, name="ball")
+    primary = redik.PositionTask(robot, "panda_hand_tcp", hand + np.array([0.0, 0.3, 0.0]))
+    return primary, redik.PostureTask(robot, q), sphere
+
+
+def test_collision_objects_of_one_thread_each_match_the_sequential_runs(
+    panda_capsules: redik.Robot, frequent_switches: None
+) -> None:
+    """A Collisions limit and a ClearanceTask per thread, one Robot: every run as it is alone."""
+    primary, posture, sphere = _collision_scene(panda_capsules)
+    rng = np.random.default_rng(3)
+    seeds = [COLLISION_Q + rng.uniform(-0.05, 0.05, panda_capsules.nq) for _ in range(THREADS)]
+
+    def run(seed: np.ndarray) -> list[np.ndarray]:
+        limit = redik.Collisions(panda_capsules, sphere, margin=0.02)
+        clearance = redik.ClearanceTask(panda_capsules, sphere, influence=0.1)
+        limited = redik.solve(primary, posture, seed, limits=[limit], max_iter=60)
+        avoiding = redik.solve(primary, clearance, seed, max_iter=60)
+        return [limited.history.q, avoiding.history.q, avoiding.history.cost]
+
+    expected = [run(seed) for seed in seeds]
+    start = threading.Barrier(THREADS)
+
+    def in_thread(seed: np.ndarray) -> list[np.ndarray]:
+        start.wait()
+        return run(seed)
+
+    with ThreadPoolExecutor(THREADS) as pool:
+        outcomes = list(pool.map(in_thread, seeds))
+    for thread, (got, want) in enumerate(zip(outcomes, expected, strict=True)):
+        for got_array, want_array in zip(got, want, strict=True):
+            assert np.array_equal(got_array, want_array), f"thread {thread} differs"
+
+
+def test_a_collision_object_in_use_refuses_a_second_thread(panda_capsules: redik.Robot) -> None:
+    """While one thread measures a Collisions limit's pairs, another thread's use raises InUseError."""
+    primary, posture, sphere = _collision_scene(panda_capsules)
+    limit = redik.Collisions(panda_capsules, sphere, margin=0.02)
+    clearance = redik.ClearanceTask(panda_capsules, sphere, influence=0.1)
+    kinematics = panda_capsules.kinematics(COLLISION_Q)
+    inside, leave = threading.Event(), threading.Event()
+
+    def hold(exclusive: object) -> None:
+        with exclusive:  # type: ignore[attr-defined]
+            inside.set()
+            leave.wait(timeout=60.0)
+
+    with ThreadPoolExecutor(1) as pool:
+        for exclusive, uses in [
+            (limit.pairs.exclusive, [
+                lambda: limit.inequalities(kinematics),
+                lambda: limit.check_start(kinematics),
+                lambda: redik.solve(primary, posture, COLLISION_Q, limits=[limit], max_iter=5),
+            ]),
+            (clearance.pairs.exclusive, [lambda: redik.step(primary, clearance, COLLISION_Q)]),
+        ]:  # fmt: skip
+            inside.clear()
+            leave.clear()
+            holder = pool.submit(hold, exclusive)
+            assert inside.wait(timeout=60.0)
+            for use in uses:
+                with pytest.raises(redik.InUseError, match=r"in use by another thread.*one per thread"):
+                    use()
+            leave.set()
+            holder.result(timeout=60.0)
+    # Released, the objects serve this thread again; the thread inside may re-enter.
+    with limit.pairs.exclusive:
+        matrix, lower, names = limit.inequalities(kinematics)
+    assert matrix.shape[0] == len(names) == lower.shape[0]
+    assert redik.step(primary, clearance, COLLISION_Q).dq.shape == (panda_capsules.nv,)

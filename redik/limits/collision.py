@@ -162,10 +162,11 @@ class Collisions(Limit):
         :class:`~redik.CollisionError` if a pair is closer than the margin,
         unless ``allow_start_in_collision`` (see :meth:`check_start`).
         """
-        self._measure(kinematics)
-        near, matrix, lower = self.pairs.kernel.damper(
-            kinematics.joint_jacobians(), self.margin, self.influence, self.xi
-        )
+        with self.pairs.exclusive:
+            self._measure(kinematics)
+            near, matrix, lower = self.pairs.kernel.damper(
+                kinematics.joint_jacobians(), self.margin, self.influence, self.xi
+            )
         names = self.pairs.names
         return Inequalities(matrix, lower, [names[i] for i in near.tolist()])
 
@@ -179,6 +180,10 @@ class Collisions(Limit):
         Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
         after ``HALVINGS`` halvings that all failed.
         """
+        with self.pairs.exclusive:
+            return self._admit(kinematics, dq, landing)
+
+    def _admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
         pairs, kernel = self.pairs, self.pairs.kernel
         if self._known is not kinematics:
             self._measure(kinematics)

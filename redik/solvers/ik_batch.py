@@ -202,8 +202,9 @@ def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
     if isinstance(targets, pin.SE3):
         raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
     items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else None
-    if items is not None and items and all(isinstance(item, pin.SE3) for item in items):
-        homogeneous = np.array([item.homogeneous for item in items])
+    poses = [item for item in items if isinstance(item, pin.SE3)] if items else []
+    if poses and len(poses) == len(items or ()):
+        homogeneous = np.array([pose.homogeneous for pose in poses])
     else:
         array = _as_array(targets)
         if array.ndim == 2 and array.shape[1] == 3 and array.shape[0] >= 1:
