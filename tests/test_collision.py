@@ -305,6 +305,11 @@ def test_obstacles_with_bad_sizes_or_poses_are_refused(tmp_path: Path) -> None:
     _raises(lambda: Obstacle.sphere([0, 0, 0], float("nan")), "radius", "finite")
     _raises(lambda: Obstacle.sphere([0, np.nan, 0], 0.1), "sphere's pose", "finite")
     _raises(lambda: Obstacle.sphere([0, 0], 0.1), "sphere's pose", "(4, 4)", "point (3,)")
+    # What numpy would convert by accident: a bool, a complex number, a numeric string.
+    _raises(lambda: Obstacle.sphere([True, 0, 0], 0.1), "sphere's pose", "True", "not a real number")
+    _raises(lambda: Obstacle.sphere([0, 1j, 0], 0.1), "sphere's pose", "1j", "not a real number")
+    _raises(lambda: Obstacle.sphere(["0.5", 0, 0], 0.1), "sphere's pose", "'0.5'", "not a real number")
+    _raises(lambda: Obstacle.box(np.eye(4, dtype=complex), 0.1), "box's pose", "complex128")
     _raises(lambda: Obstacle.box(here, [0.1, 0.0, 0.2]), "size", "positive")
     _raises(lambda: Obstacle.box(here, [0.1, np.nan, 0.2]), "size", "finite")
     _raises(lambda: Obstacle.box(here, [0.1, 0.2]), "size", "(3,)")

@@ -152,10 +152,8 @@ def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:
         rotation, translation = np.array(pose.rotation), np.array(pose.translation)
     else:
         expected = "a pinocchio.SE3 or a (4, 4) homogeneous matrix" + (", or a point (3,)" if point else "")
-        try:
-            array = np.array(pose, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInput(f"{name} must be {expected}, got {pose!r}") from exc
+        # Bools, complex numbers and numeric strings are refused, not converted by accident.
+        array = _checks.real_array(pose, name, expected)
         if point and array.shape == (3,):
             rotation, translation = np.eye(3), array
         elif array.shape == (4, 4):
