@@ -14,6 +14,7 @@ from redik.experiments.ground_truth import torque_extremum
 from redik.experiments.paper import paper_tasks
 
 LIMIT_CYCLES = json.loads((ROOT / "tests" / "data" / "limit_cycles.json").read_text())["cases"]
+CRAWLS = json.loads((ROOT / "tests" / "data" / "line_search_crawls.json").read_text())["cases"]
 
 
 def _problem(robot: redik.Robot, rng: np.random.Generator, kind: str) -> tuple[list[redik.Task], np.ndarray]:
@@ -71,6 +72,31 @@ def test_where_the_fixed_gains_circle_the_line_search_converges(case: dict) -> N
     assert np.linalg.norm(hand.residual(searched.q)) <= 1e-10
     minimum = torque_extremum(np.array(case["target"]))
     assert np.linalg.norm(torque.residual(searched.q)) >= minimum.torque_norm - 1e-9
+
+
+@pytest.mark.parametrize("case", CRAWLS, ids=lambda case: f"target{case['target_index']}")
+def test_where_the_line_search_crawls_damping_makes_it_converge(case: dict) -> None:
+    """Far from the base the undamped search crawls to its cap or stalls; damped (0.1) it converges."""
+    hand, torque = paper_tasks(case["target"])
+    q0 = np.array(case["q0"])
+    settings = {"method": "best", "step_control": "line_search", "max_iter": 1000}
+    crawling = redik.solve(hand, torque, q0, **settings)
+    assert not crawling.converged
+    if case["undamped_end"] == "cap":
+        assert crawling.iterations == 1000
+        assert crawling.history.cost[-1] < crawling.history.cost[-100]  # still descending, slowly
+    else:  # no trial down to alpha = min_step met Armijo's condition
+        assert crawling.iterations < 1000
+    damped = redik.solve(hand, torque, q0, damping=0.1, **settings)
+    assert damped.converged and damped.iterations < 1000
+    assert np.linalg.norm(hand.residual(damped.q)) <= 1e-10
+    # Converged means stationary on the manifold: the projected gradient vanishes (relative).
+    residual, jacobian = torque.residual(damped.q), torque.jacobian(damped.q)
+    gradient = np.linalg.norm(jacobian.T @ (torque.weight * residual))
+    assert damped.history.stationarity[-1] <= redik.LineSearch().stationarity * gradient
+    assert np.all(np.diff(damped.history.cost) < 0.0)
+    minimum = torque_extremum(np.array(case["target"]))
+    assert np.linalg.norm(torque.residual(damped.q)) >= minimum.torque_norm - 1e-9
 
 
 def test_gradient_projection_stops_where_its_direction_climbs() -> None:

@@ -44,12 +44,15 @@ def _run(arguments: argparse.Namespace) -> int:
     with worker_pool(arguments.workers) as pool:
         summary = write_report(out, quick=arguments.quick, executor=pool, progress=not arguments.no_progress)
     print(f"wrote {', '.join(str(out / name) for name in OUTPUTS)}")
+    width = max(
+        len(label) for name in ("workspace", "workspace_line_search") for label in summary[name]["all_gains"]
+    )
     for name in ("workspace", "workspace_line_search"):
         workspace = summary[name]
         print(f"{name}: {workspace['targets']} targets x {workspace['starts_per_target']} starts")
         for label, stats in workspace["all_gains"].items():
             print(
-                f"  {label:<22} global {stats['global_rate']:6.1%}  "
+                f"  {label:<{width}} global {stats['global_rate']:6.1%}  "
                 f"converged {stats['converged_rate']:6.1%}  "
                 f"median iterations {stats['median_iterations']:7.0f}  "
                 f"evaluations {stats['median_evaluations']:7.0f}  "

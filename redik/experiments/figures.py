@@ -43,9 +43,10 @@ _NORMS = (
 
 
 def _gains(gains: Gains) -> str:
+    damped = f", damping {gains.damping:g}" if gains.damping else ""
     if gains.step_control == "line_search":
-        return "line search"
-    return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}"
+        return "line search" + damped
+    return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}" + damped
 
 
 def _style(method: str) -> dict[str, Any]:
@@ -296,7 +297,7 @@ def workspace(study: WorkspaceStudy) -> Figure:
     for index, stats in enumerate(statistics):
         values = np.sort(study.cost_ratio(index).ravel())
         style = _style(stats.gains.method)
-        if stats.gains.method == "best" and stats.gains.ks < 0.1:
+        if stats.gains.method == "best" and (stats.gains.ks < 0.1 or stats.gains.damping):
             style = {**style, "ls": "--"}
         ratios.step(
             values,
@@ -338,7 +339,10 @@ def workspace(study: WorkspaceStudy) -> Figure:
             ha="center",
             fontsize=8,
         )
-    bars.set_xticks(positions, [f"{s.gains.method}\n{_gains(s.gains)}" for s in statistics])
+    bars.set_xticks(
+        positions,
+        [f"{s.gains.method}\n{_gains(s.gains)}".replace(", damping", "\ndamping") for s in statistics],
+    )
     bars.set_ylim(0.0, 1.18)
     _finish(bars, "per method and step", "", "share of runs (-)", "center right")
     figure.suptitle(

@@ -52,13 +52,17 @@ class Gains:
     ks: float
     step_control: Literal["fixed", "line_search"] = "fixed"
     """``"fixed"``: the paper's eq. (35) at these gains; ``"line_search"``: the gains start a line search."""
+    damping: float = 0.0
+    """The ``damping`` option of the solver (lambda of damped least squares)."""
 
     @property
     def label(self) -> str:
-        """Short name such as ``best@0.5/0.25``, or ``best+line_search``."""
+        """Short name such as ``best@0.5/0.25``, ``best+line_search`` or ``best+line_search+damping0.1``."""
         if self.step_control == "line_search":
-            return f"{self.method}+line_search"
-        return f"{self.method}@{self.kp:g}/{self.ks:g}"
+            label = f"{self.method}+line_search"
+        else:
+            label = f"{self.method}@{self.kp:g}/{self.ks:g}"
+        return label + (f"+damping{self.damping:g}" if self.damping else "")
 
 
 #: Fig. 3: approach (a) at the paper's two gain pairs.

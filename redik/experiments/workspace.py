@@ -48,9 +48,12 @@ PAPER_GAINS: tuple[Gains, ...] = (
     Gains("best", 0.05, 0.025),
 )
 #: Each method with the line search of :mod:`redik.solvers.runs`, started at the
-#: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial.
-LINE_SEARCH_GAINS: tuple[Gains, ...] = tuple(
-    Gains(method, 1.0, 1.0, "line_search") for method in ("best", "gradient", "priority")
+#: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial; then
+#: best projection's again with damping 0.1, which bounds the steps where J_S Z is nearly
+#: singular (far from the base), where the undamped search crawls.
+LINE_SEARCH_GAINS: tuple[Gains, ...] = (
+    *(Gains(method, 1.0, 1.0, "line_search") for method in ("best", "gradient", "priority")),
+    Gains("best", 1.0, 1.0, "line_search", damping=0.1),
 )
 #: A run within this share of the global minimum has found it.
 GLOBAL_TOLERANCE = 0.01
@@ -163,10 +166,14 @@ def fixed_point_radius(
     if gains.step_control != "fixed":
         return float("nan")  # a line search is no fixed map of q
     unprojected = np.linalg.lstsq(secondary.jacobian(q), secondary.residual(q), rcond=None)[0]
-    secondary_step = redik.step(primary, secondary, q, method=gains.method, kp=0.0, ks=1.0).dq
+    secondary_step = redik.step(
+        primary, secondary, q, method=gains.method, kp=0.0, ks=1.0, damping=gains.damping
+    ).dq
     if np.linalg.norm(secondary_step) > FIXED_POINT_SHARE * np.linalg.norm(unprojected):
         return float("nan")
-    stack = redik.Stack([primary, secondary], method=gains.method, kp=gains.kp, ks=gains.ks)
+    stack = redik.Stack(
+        [primary, secondary], method=gains.method, kp=gains.kp, ks=gains.ks, damping=gains.damping
+    )
     delta = 1e-6
     columns = [
         (
@@ -207,7 +214,7 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
     for g, gains in enumerate(setting.gains):
         batch = redik.solve_batch(
             hand, torque, seeds, targets=unit_targets, method=gains.method, kp=gains.kp, ks=gains.ks,
-            max_iter=setting.max_iter, step_control=gains.step_control,
+            max_iter=setting.max_iter, step_control=gains.step_control, damping=gains.damping,
         )  # fmt: skip
         for row, q in enumerate(batch.q):
             t, s = divmod(row, setting.starts)

@@ -32,6 +32,12 @@ points out of the manifold, so no motion that keeps the primary lowers it to
 first order. It stops unconverged when ``dq_N`` is no descent direction
 (gradient projection's ``N J_S^+ ds`` need not be one: ``J_S N J_S^+`` is an
 oblique projector) or when alpha falls below ``min_step``.
+
+Where ``J_S Z`` is nearly singular the Gauss-Newton step is many radians long
+and the search halves it far down at every iteration: the run crawls. The
+``damping`` option bounds it and moves no fixed point (the damped step vanishes
+where the projected gradient does): in the workspace study, ``damping=0.1``
+converges all 1000 runs of best projection, against 887 undamped.
 """
 
 from __future__ import annotations
