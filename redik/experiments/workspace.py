@@ -430,9 +430,12 @@ def run_study(
     if setting.targets < 1 or setting.starts < 1 or setting.chunk < 1:
         raise redik.InvalidInput(f"targets, starts and chunk must be >= 1, got {setting}")
     targets = spread_targets(setting.targets, setting.margin)
+    # The outermost targets first: the targets go outwards with their index, and the far ones
+    # take several times longer (more limit cycles run to the cap), so a pool that gets them
+    # last ends with one worker busy and the others idle. The results are merged by index.
     units = [
         list(range(start, min(start + setting.chunk, setting.targets)))
-        for start in range(0, setting.targets, setting.chunk)
+        for start in reversed(range(0, setting.targets, setting.chunk))
     ]
     begin = time.perf_counter()
     with contextlib.nullcontext(executor) if executor is not None else worker_pool() as pool:
