@@ -50,15 +50,6 @@ class CollisionError(InvalidInput):
         super().__init__(message)
 
 
-class InUseError(RedikError, RuntimeError):
-    """An object that keeps state between calls was used by two threads at once.
-
-    :class:`~redik.CollisionPairs` (and the :class:`~redik.Collisions` limit and
-    :class:`~redik.ClearanceTask` built on it) holds one coal ``GeometryData``
-    and the distances of the last step: build one per thread.
-    """
-
-
 class RedundancyWarning(UserWarning):
     """A secondary task was given, but the primary leaves no redundancy to serve it."""
 

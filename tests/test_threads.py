@@ -118,20 +118,20 @@ def _collision_scene(robot: redik.Robot) -> tuple[redik.PositionTask, redik.Post
     return primary, redik.PostureTask(robot, q), sphere
 
 
-def test_collision_objects_of_one_thread_each_match_the_sequential_runs(
+def test_collision_objects_shared_by_eight_threads_match_the_sequential_runs(
     panda_capsules: redik.Robot, frequent_switches: None
 ) -> None:
-    """A Collisions limit and a ClearanceTask per thread, one Robot: every run as it is alone."""
+    """One Collisions limit and one ClearanceTask used by 8 threads at once: every run as it is alone."""
     primary, posture, sphere = _collision_scene(panda_capsules)
+    limit = redik.Collisions(panda_capsules, sphere, margin=0.02)
+    clearance = redik.ClearanceTask(panda_capsules, sphere, influence=0.1)
     rng = np.random.default_rng(3)
     seeds = [COLLISION_Q + rng.uniform(-0.05, 0.05, panda_capsules.nq) for _ in range(THREADS)]
 
     def run(seed: np.ndarray) -> list[np.ndarray]:
-        limit = redik.Collisions(panda_capsules, sphere, margin=0.02)
-        clearance = redik.ClearanceTask(panda_capsules, sphere, influence=0.1)
         limited = redik.solve(primary, posture, seed, limits=[limit], max_iter=60)
         avoiding = redik.solve(primary, clearance, seed, max_iter=60)
-        return [limited.history.q, avoiding.history.q, avoiding.history.cost]
+        return [limited.history.q, limited.history.cost, avoiding.history.q, avoiding.history.cost]
 
     expected = [run(seed) for seed in seeds]
     start = threading.Barrier(THREADS)
@@ -144,42 +144,5 @@ def test_collision_objects_of_one_thread_each_match_the_sequential_runs(
         outcomes = list(pool.map(in_thread, seeds))
     for thread, (got, want) in enumerate(zip(outcomes, expected, strict=True)):
         for got_array, want_array in zip(got, want, strict=True):
+            assert got_array.shape == want_array.shape, f"thread {thread}: another number of iterates"
             assert np.array_equal(got_array, want_array), f"thread {thread} differs"
-
-
-def test_a_collision_object_in_use_refuses_a_second_thread(panda_capsules: redik.Robot) -> None:
-    """While one thread measures a Collisions limit's pairs, another thread's use raises InUseError."""
-    primary, posture, sphere = _collision_scene(panda_capsules)
-    limit = redik.Collisions(panda_capsules, sphere, margin=0.02)
-    clearance = redik.ClearanceTask(panda_capsules, sphere, influence=0.1)
-    kinematics = panda_capsules.kinematics(COLLISION_Q)
-    inside, leave = threading.Event(), threading.Event()
-
-    def hold(exclusive: object) -> None:
-        with exclusive:  # type: ignore[attr-defined]
-            inside.set()
-            leave.wait(timeout=60.0)
-
-    with ThreadPoolExecutor(1) as pool:
-        for exclusive, uses in [
-            (limit.pairs.exclusive, [
-                lambda: limit.inequalities(kinematics),
-                lambda: limit.check_start(kinematics),
-                lambda: redik.solve(primary, posture, COLLISION_Q, limits=[limit], max_iter=5),
-            ]),
-            (clearance.pairs.exclusive, [lambda: redik.step(primary, clearance, COLLISION_Q)]),
-        ]:  # fmt: skip
-            inside.clear()
-            leave.clear()
-            holder = pool.submit(hold, exclusive)
-            assert inside.wait(timeout=60.0)
-            for use in uses:
-                with pytest.raises(redik.InUseError, match=r"in use by another thread.*one per thread"):
-                    use()
-            leave.set()
-            holder.result(timeout=60.0)
-    # Released, the objects serve this thread again; the thread inside may re-enter.
-    with limit.pairs.exclusive:
-        matrix, lower, names = limit.inequalities(kinematics)
-    assert matrix.shape[0] == len(names) == lower.shape[0]
-    assert redik.step(primary, clearance, COLLISION_Q).dq.shape == (panda_capsules.nv,)

@@ -162,7 +162,7 @@ class Collisions(Limit):
         :class:`~redik.CollisionError` if a pair is closer than the margin,
         unless ``allow_start_in_collision`` (see :meth:`check_start`).
         """
-        with self.pairs.exclusive:
+        with self.pairs.lock:
             self._measure(kinematics)
             near, matrix, lower = self.pairs.kernel.damper(
                 kinematics.joint_jacobians(), self.margin, self.influence, self.xi
@@ -180,7 +180,7 @@ class Collisions(Limit):
         Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
         after ``HALVINGS`` halvings that all failed.
         """
-        with self.pairs.exclusive:
+        with self.pairs.lock:
             return self._admit(kinematics, dq, landing)
 
     def _admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:

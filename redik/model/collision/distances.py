@@ -33,7 +33,7 @@ import numpy as np
 import pinocchio as pin
 
 from ... import _checks, _native
-from ...errors import InUseError, InvalidInput, NumericalError
+from ...errors import InvalidInput, NumericalError
 from ..kinematics import Kinematics
 from ..robot import Robot
 from .bounds import SLACK, bounding_shapes
@@ -70,42 +70,6 @@ class Distances(NamedTuple):
     """(r, 3) the unit normal from the first body to the second: ``d = normal . (point2 - point1)``."""
     gradient: np.ndarray
     """(r, nv) the gradient dd/dq, in the tangent space."""
-
-
-class Exclusive:
-    """A ``with`` block that one thread at a time may enter; another thread entering raises InUseError.
-
-    The thread inside may enter again (a limit's step calls the pairs' own
-    methods). Entering costs a lock attempt, never a wait: a second thread is
-    told of its mistake rather than made to wait for state that is not its own.
-    """
-
-    __slots__ = ("_depth", "_lock", "_owner", "_what")
-
-    def __init__(self, what: str) -> None:
-        self._what = what
-        self._lock = threading.Lock()
-        self._owner: int | None = None
-        self._depth = 0
-
-    def __enter__(self) -> None:
-        me = threading.get_ident()
-        if self._owner == me:  # only this thread can have set it to its own ident
-            self._depth += 1
-            return
-        if not self._lock.acquire(blocking=False):
-            raise InUseError(
-                f"{self._what} is in use by another thread: it holds one coal GeometryData and the "
-                "distances of the last step, so build one per thread (a Collisions limit or a "
-                "ClearanceTask of its own)"
-            )
-        self._owner, self._depth = me, 1
-
-    def __exit__(self, *exc: object) -> None:
-        self._depth -= 1
-        if self._depth == 0:
-            self._owner = None
-            self._lock.release()
 
 
 class CollisionPairs:
@@ -206,8 +170,11 @@ class CollisionPairs:
         # Joint placements for the configurations that no Kinematics holds (a step's landing).
         self._joint_data = robot.model.createData()
         self._placed: Kinematics | np.ndarray | None = None
-        self.exclusive = Exclusive(repr(self))
-        """Held while a thread measures these pairs (:class:`Exclusive`): one thread at a time."""
+        self.lock = threading.RLock()
+        """Held while a thread measures these pairs: threads that share them take turns. A
+        measurement derives what it keeps from the Kinematics it is given (``placed`` and the
+        limit's last measured configuration are compared by identity), so turns may interleave
+        between the calls of a step, and the results are those of one thread alone."""
 
     def __len__(self) -> int:
         return len(self.names)
@@ -247,13 +214,13 @@ class CollisionPairs:
         One coal pass over every pair (GJK, then EPA where bodies overlap),
         on the joint placements that ``kinematics`` already holds; no gradient.
         """
-        with self.exclusive:
+        with self.lock:
             self.place(kinematics)
             return self.measure(self._every)
 
     def signed_distances_of(self, kinematics: Kinematics, pairs: np.ndarray) -> np.ndarray:
         """(len(pairs),) the signed distances of the pairs indexed by ``pairs`` only; coal skips the rest."""
-        with self.exclusive:
+        with self.lock:
             self.place(kinematics)
             return self.measure(pairs)
 
@@ -313,7 +280,7 @@ class CollisionPairs:
         :meth:`select_within` selects; then the witness points and gradients of those
         reported, from the Jacobians that ``kinematics`` already holds.
         """
-        with self.exclusive:
+        with self.lock:
             if within == np.inf:
                 self.place(kinematics)
                 self.kernel.select(self._every)
