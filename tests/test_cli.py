@@ -153,10 +153,17 @@ def wait_until(condition: Callable[[], bool], what: str, polls: int = 6000) -> N
     pytest.fail(f"gave up waiting until {what}")
 
 
+def _as_from_a_terminal() -> None:
+    # A command started in the background of a script (`pytest &`) inherits SIGINT ignored, and
+    # Python then installs no Ctrl-C handler: give the child the disposition a terminal gives it.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_with_workers(arguments: list[str], workers: int) -> tuple[subprocess.Popen[str], set[int]]:
-    """Start a command and wait until its worker pool runs ``workers`` processes."""
+    """Start a command as from a terminal and wait until its worker pool runs ``workers`` processes."""
     process = subprocess.Popen(
-        arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT
+        arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+        preexec_fn=_as_from_a_terminal,
     )  # fmt: skip
     try:
         wait_until(
