@@ -42,8 +42,8 @@ _NORMS = (
 )
 
 
-def _gains(gains: Gains) -> str:
-    damped = f", damping {gains.damping:g}" if gains.damping else ""
+def _gains(gains: Gains, separator: str = ", ") -> str:
+    damped = f"{separator}damping {gains.damping:g}" if gains.damping else ""
     if gains.step_control == "line_search":
         return "line search" + damped
     return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}" + damped
@@ -339,10 +339,8 @@ def workspace(study: WorkspaceStudy) -> Figure:
             ha="center",
             fontsize=8,
         )
-    bars.set_xticks(
-        positions,
-        [f"{s.gains.method}\n{_gains(s.gains)}".replace(", damping", "\ndamping") for s in statistics],
-    )
+    names = [s.gains.method + "\n" + _gains(s.gains, separator="\n") for s in statistics]
+    bars.set_xticks(positions, names)
     bars.set_ylim(0.0, 1.18)
     _finish(bars, "per method and step", "", "share of runs (-)", "center right")
     figure.suptitle(

@@ -201,9 +201,9 @@ def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
     """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 16) or (n, 3), and whether poses."""
     if isinstance(targets, pin.SE3):
         raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
-    items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else None
-    poses = [item for item in items if isinstance(item, pin.SE3)] if items else []
-    if poses and len(poses) == len(items or ()):
+    items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else []
+    poses = [item for item in items if isinstance(item, pin.SE3)]
+    if items and len(poses) == len(items):
         homogeneous = np.array([pose.homogeneous for pose in poses])
     else:
         array = _as_array(targets)
