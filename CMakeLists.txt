@@ -1,19 +1,65 @@
-# redik._native, built by `pip install .` through scikit-build-core (see pyproject.toml).
+# redik._native, the compiled core, built by `pip install .` through scikit-build-core.
+#
+# It is built on the field's own libraries, found where their wheels put them: Eigen's headers
+# (cmeel-eigen), Pinocchio's headers (libpinocchio; its templates are instantiated here, so no
+# Pinocchio library is linked), coal (libcoal, linked) and Boost.Serialization (cmeel-boost, linked,
+# for the model that Python hands over as text). redik/_native.py checks at import that the coal and
+# Boost found then are the ones installed.
 cmake_minimum_required(VERSION 3.18...3.31)
 project(redik_native LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+include(CheckCXXSourceCompiles)
+check_cxx_source_compiles("#include <optional>\nint main() { std::optional<int> x = 1; return *x - 1; }" REDIK_HAS_CXX17)
+if(NOT REDIK_HAS_CXX17)
+  message(FATAL_ERROR "redik needs a C++17 compiler (gcc >= 8 or clang >= 7); ${CMAKE_CXX_COMPILER} is not one.")
+endif()
 
 find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(nanobind CONFIG REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-nanobind_add_module(_native NOMINSIZE native/module.cpp)
-# Plain IEEE arithmetic in the written order: no FMA contraction, no fast-math, so that a step is
-# the same to the bit on every machine and compiler. tgamma is left to libm rather than folded
-# to the exact factorial at compile time: the small-angle series of the log map use libm's value.
-target_compile_options(_native PRIVATE -O3 -ffp-contract=off -fno-builtin-tgamma)
-target_link_libraries(_native PRIVATE OpenMP::OpenMP_CXX)
+# Where the wheels of the build environment put their prefixes.
+function(redik_locate distribution relative variable)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+      "import importlib.metadata as m, pathlib; print(pathlib.Path(m.distribution('${distribution}').locate_file('${relative}')).resolve())"
+    OUTPUT_VARIABLE location OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE failed ERROR_QUIET)
+  if(failed OR NOT EXISTS "${location}")
+    message(FATAL_ERROR "redik's build needs the Python package ${distribution} (it ships ${relative}); "
+                        "pip installs it from pyproject.toml's build requirements.")
+  endif()
+  set(${variable} "${location}" PARENT_SCOPE)
+endfunction()
+redik_locate(cmeel-eigen "cmeel.prefix/include/eigen3" EIGEN_INCLUDE)
+redik_locate(libpinocchio "cmeel.prefix" PINOCCHIO_PREFIX)
+redik_locate(libcoal "cmeel.prefix" COAL_PREFIX)
+redik_locate(cmeel-boost "cmeel.prefix" BOOST_PREFIX)
+
+set(ROOMS
+  native/model/robot.cpp native/model/kinematics.cpp native/model/dynamics.cpp native/model/lie.cpp native/model/bind.cpp
+  native/resolve/linalg.cpp native/resolve/methods.cpp native/resolve/constrain.cpp
+  native/resolve/resolution.cpp native/resolve/bind.cpp
+  native/tasks/task.cpp native/tasks/point.cpp native/tasks/pose.cpp native/tasks/dynamics.cpp
+  native/tasks/joints.cpp native/tasks/bind.cpp
+  native/limits/limit.cpp native/limits/joints.cpp native/limits/bind.cpp
+  native/solvers/stack.cpp native/solvers/runs.cpp native/solvers/batch.cpp native/solvers/bind.cpp)
+nanobind_add_module(_native NOMINSIZE native/module.cpp ${ROOMS})
+target_include_directories(_native SYSTEM PRIVATE
+  "${EIGEN_INCLUDE}" "${PINOCCHIO_PREFIX}/include" "${COAL_PREFIX}/include" "${BOOST_PREFIX}/include")
+# What Pinocchio's CMake config would set (pinocchioTargets.cmake): its Boost.MPL and Fusion sizes.
+target_compile_definitions(_native PRIVATE
+  BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30 BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS
+  BOOST_FUSION_INVOKE_MAX_ARITY=12)
+# Plain IEEE arithmetic in the written order: no FMA contraction, no fast-math, so that a step is the
+# same to the bit on every machine and compiler.
+target_compile_options(_native PRIVATE -O2 -ffp-contract=off)
+find_library(BOOST_SERIALIZATION boost_serialization PATHS "${BOOST_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
+find_library(COAL coal PATHS "${COAL_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
+target_link_libraries(_native PRIVATE "${BOOST_SERIALIZATION}" "${COAL}")
+# Installed beside pin's wheels: site-packages/redik/ next to site-packages/cmeel.prefix/lib.
+set_target_properties(_native PROPERTIES
+  BUILD_RPATH "${BOOST_PREFIX}/lib;${COAL_PREFIX}/lib"
+  INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib")
 
 install(TARGETS _native LIBRARY DESTINATION redik)

@@ -1,0 +1,42 @@
+// What every room's bindings share: nanobind with its Eigen casters, and the arrays they hand back.
+#pragma once
+
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/shared_ptr.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <vector>
+
+#include "types.hpp"
+
+namespace redik {
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+template <class T>
+using NumPy = nb::ndarray<nb::numpy, T>;
+
+// A NumPy array that owns a copy of `count` values, with the given shape.
+template <class T>
+NumPy<T> numpy_copy(const T* values, std::initializer_list<size_t> shape) {
+    size_t count = 1;
+    for (const size_t side : shape) count *= side;
+    auto* owned = new std::vector<T>(values, values + count);
+    owned->reserve(1);  // a non-null pointer even for an empty array
+    nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+    return NumPy<T>(owned->data(), shape, owner);
+}
+
+// The rooms, each bound into its own submodule of redik._native.
+void bind_model(nb::module_& m);
+void bind_resolve(nb::module_& m);
+void bind_tasks(nb::module_& m);
+void bind_limits(nb::module_& m);
+void bind_collision(nb::module_& m);
+void bind_solvers(nb::module_& m);
+
+}  // namespace redik

@@ -1,0 +1,111 @@
+// redik._native.limits: the built-in limits, compiled, and the bridge to limits written in Python.
+#include <nanobind/stl/function.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/tuple.h>
+
+#include <cmath>
+
+#include "../core/bind.hpp"
+#include "joints.hpp"
+#include "python.hpp"
+
+namespace redik {
+
+struct PythonLimit::Callbacks {
+    nb::object owner, bridge;
+};
+
+PythonLimit::PythonLimit(std::shared_ptr<const Robot> robot, std::string name, std::shared_ptr<Callbacks> callbacks)
+    : Limit(std::move(name)), robot_(std::move(robot)), callbacks_(std::move(callbacks)) {}
+
+PythonLimit::~PythonLimit() {
+    if (callbacks_.use_count() == 1 && Py_IsInitialized()) {
+        nb::gil_scoped_acquire gil;
+        callbacks_.reset();
+    }
+}
+
+namespace {
+
+nb::object borrowed(Kinematics& kinematics) { return nb::cast(&kinematics, nb::rv_policy::reference); }
+
+// A NumPy view of an Eigen vector, for the Python side to write into.
+NumPy<double> view(Vector& v) { return NumPy<double>(v.data(), {static_cast<size_t>(v.size())}); }
+
+}  // namespace
+
+void PythonLimit::bound(Kinematics& kinematics, const Vector& previous, Box& box, Report&) const {
+    nb::gil_scoped_acquire gil;
+    callbacks_->bridge.attr("bound")(callbacks_->owner, borrowed(kinematics), view(box.lower), view(box.upper), Vector(previous));
+    for (Index v = 0; v < box.lower.size(); ++v)
+        require(!std::isnan(box.lower[v]) && !std::isnan(box.upper[v]) && box.lower[v] <= box.upper[v],
+                name() + ".bound left the box of joint coordinate " + std::to_string(v) + " empty or NaN: [" +
+                    std::to_string(box.lower[v]) + ", " + std::to_string(box.upper[v]) +
+                    "]; a limit narrows the box to a non-empty interval");
+}
+
+void PythonLimit::rows(Kinematics& kinematics, RowsBuilder& rows, LimitState*) const {
+    nb::gil_scoped_acquire gil;
+    const nb::object out = callbacks_->bridge.attr("rows")(callbacks_->owner, borrowed(kinematics));
+    if (out.is_none()) return;
+    const auto parts = nb::cast<std::tuple<Matrix, Vector, std::vector<std::pair<std::string, std::string>>>>(out);
+    const Matrix& matrix = std::get<0>(parts);
+    const Vector& bounds = std::get<1>(parts);
+    const auto& names = std::get<2>(parts);
+    const Index count = bounds.size();
+    require(matrix.rows() == count && (count == 0 || matrix.cols() == robot_->nv()) &&
+                static_cast<Index>(names.size()) == count,
+            name() + ".inequalities must give matrix (r, nv), lower (r,) and r names; got matrix (" +
+                std::to_string(matrix.rows()) + ", " + std::to_string(matrix.cols()) + "), lower (" +
+                std::to_string(count) + ",), " + std::to_string(names.size()) + " names");
+    require(matrix.allFinite() && bounds.allFinite(), name() + ".inequalities gave rows holding NaN or inf");
+    if (count > 0) rows.append(matrix, bounds, names);
+}
+
+double PythonLimit::admit(Kinematics& kinematics, const Vector& dq, const Landing& landing, LimitState*) const {
+    nb::gil_scoped_acquire gil;
+    auto python_landing = [&landing](double fraction) { return Vector(landing(fraction)); };
+    const nb::object out = callbacks_->bridge.attr("admit")(callbacks_->owner, borrowed(kinematics), Vector(dq),
+                                             nb::cpp_function(python_landing));
+    require(nb::isinstance<nb::float_>(out) || nb::isinstance<nb::int_>(out),
+            name() + ".admit must return a fraction in [0, 1], got " + nb::cast<std::string>(nb::repr(out)));
+    const double fraction = nb::cast<double>(out);
+    require(fraction >= 0.0 && fraction <= 1.0,
+            name() + ".admit must return a fraction in [0, 1], got " + std::to_string(fraction));
+    return fraction;
+}
+
+void PythonLimit::project(const Vector&, VectorRef q) const {
+    nb::gil_scoped_acquire gil;
+    Vector moved = q;
+    callbacks_->bridge.attr("project")(callbacks_->owner, view(moved));
+    require(moved.allFinite(), name() + ".project left q holding NaN or inf");
+    q = moved;
+}
+
+void bind_limits(nb::module_& m) {
+    nb::class_<Limit>(m, "Limit", "A compiled limit: a box, rows and a guard on each step.")
+        .def_prop_ro("name", &Limit::name)
+        .def_prop_ro("compiled", &Limit::compiled);
+    nb::class_<PositionLimit, Limit>(m, "PositionLimit", "robot.lower <= q (+) dq <= robot.upper.")
+        .def(nb::new_([](std::shared_ptr<const Robot> robot) { return std::make_shared<PositionLimit>(robot); }),
+             "robot"_a);
+    nb::class_<VelocityLimit, Limit>(m, "VelocityLimit", "|dq| <= v dt, and |dq - previous| <= a dt^2.")
+        .def(nb::new_([](std::shared_ptr<const Robot> robot, double dt, const Vector& velocity, const Vector& acceleration) {
+            return std::make_shared<VelocityLimit>(robot, dt, velocity, acceleration);
+        }), "robot"_a, "dt"_a, "velocity"_a, "acceleration"_a, "acceleration (0,): none.")
+        .def_prop_ro("dt", &VelocityLimit::dt)
+        .def_prop_ro("velocity", &VelocityLimit::velocity)
+        .def_prop_ro("acceleration", &VelocityLimit::acceleration);
+    nb::class_<PythonLimit, Limit>(m, "PythonLimit", "A limit written in Python, called back with the GIL.")
+        .def(nb::new_([](std::shared_ptr<const Robot> robot, std::string name, nb::object owner, nb::object bridge) {
+            auto callbacks = std::make_shared<PythonLimit::Callbacks>();
+            *callbacks = {std::move(owner), std::move(bridge)};
+            return std::make_shared<PythonLimit>(robot, std::move(name), std::move(callbacks));
+        }), "robot"_a, "name"_a, "owner"_a, "bridge"_a,
+             "The bridge's methods take the owner first: bound(owner, kinematics, lower, upper, previous), "
+             "rows(owner, kinematics) -> (matrix, lower, names) or None, admit(owner, kinematics, dq, landing) -> "
+             "fraction, project(owner, q).");
+}
+
+}  // namespace redik

@@ -1,0 +1,148 @@
+// redik._native.solvers: a stack stepped at a configuration, runs of one problem, batches of many.
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/tuple.h>
+
+#include <mutex>
+
+#include "../core/bind.hpp"
+#include "batch.hpp"
+
+namespace redik {
+
+namespace {
+
+// A stack as Python holds it: its definition, and one workspace that callers take turns in.
+class Stack {
+  public:
+    explicit Stack(std::shared_ptr<const Definition> definition)
+        : definition_(std::move(definition)), workspace_(definition_) {}
+    const std::shared_ptr<const Definition>& definition() const { return definition_; }
+
+    StepResult step(const Vector& q, const Vector* previous, const Vector* feedforward) {
+        const Index nq = definition_->robot->nq(), nv = definition_->robot->nv();
+        require(q.size() == nq, "q must be (nq,)");
+        require(!previous || previous->size() == nv, "previous must be (nv,)");
+        require(!feedforward || feedforward->size() == definition_->resolution.rows(), "feedforward must be (L,)");
+        const Vector rest = previous ? *previous : Vector::Zero(nv);
+        nb::gil_scoped_release release;
+        std::lock_guard<std::mutex> turn(mutex_);
+        return workspace_.step(q, rest, feedforward);
+    }
+
+    Outcome run(const Vector& q0, const RunSettings& settings) {
+        require(q0.size() == definition_->robot->nq(), "q0 must be (nq,)");
+        nb::gil_scoped_release release;
+        std::lock_guard<std::mutex> turn(mutex_);
+        return redik::run(workspace_, q0, settings);
+    }
+
+    void check_start(const Vector& q) {
+        require(q.size() == definition_->robot->nq(), "q must be (nq,)");
+        nb::gil_scoped_release release;
+        std::lock_guard<std::mutex> turn(mutex_);
+        workspace_.check_start(q);
+    }
+
+  private:
+    std::shared_ptr<const Definition> definition_;
+    Workspace workspace_;
+    std::mutex mutex_;
+};
+
+Matrix rows_of(const std::vector<Vector>& rows, Index width) {
+    Matrix out(static_cast<Index>(rows.size()), width);
+    for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Index>(k)) = rows[k].transpose();
+    return out;
+}
+
+Vector vector_of(const std::vector<double>& values) {
+    return Eigen::Map<const Vector>(values.data(), static_cast<Index>(values.size()));
+}
+
+}  // namespace
+
+void bind_solvers(nb::module_& m) {
+    nb::enum_<Weighting>(m, "Weighting")
+        .value("IDENTITY", Weighting::IDENTITY)
+        .value("INERTIA", Weighting::INERTIA)
+        .value("MATRIX", Weighting::MATRIX);
+
+    nb::class_<StepResult>(m, "StepResult", "One step, and the task values it was taken from.")
+        .def_prop_ro("increments", [](const StepResult& s) { return s.resolved.increments; },
+                     "(k + 1, nv) the total increment, then each level's.")
+        .def_prop_ro("residual_norms", [](const StepResult& s) { return s.resolved.residual_norms; })
+        .def_prop_ro("costs", [](const StepResult& s) { return s.resolved.costs; })
+        .def_prop_ro("ranks", [](const StepResult& s) { return s.resolved.ranks; })
+        .def_prop_ro("nullities", [](const StepResult& s) { return s.resolved.nullities; })
+        .def_prop_ro("stationarity", [](const StepResult& s) { return s.resolved.stationarity; })
+        .def_prop_ro("saturated", [](const StepResult& s) { return s.resolved.saturated; })
+        .def_prop_ro("step_norm", [](const StepResult& s) { return s.resolved.step_norm; })
+        .def_ro("scale", &StepResult::scale, "The fraction of the resolved step taken.")
+        .def_ro("active", &StepResult::active, "The rows met as equalities, by the names of their bodies.")
+        .def_ro("relaxed", &StepResult::relaxed, "The bounds the limits could not hold at this step.")
+        .def_ro("jacobians", &StepResult::jacobians, "(L, nv) the task Jacobians at q.")
+        .def_ro("residuals", &StepResult::residuals, "(L,) the task residuals at q.");
+
+    nb::class_<RunSettings>(m, "RunSettings", "How a run iterates and when it stops.")
+        .def(nb::init<>())
+        .def_rw("max_iter", &RunSettings::max_iter)
+        .def_rw("tol", &RunSettings::tol)
+        .def_rw("line_search", &RunSettings::line_search)
+        .def_rw("record", &RunSettings::record)
+        .def_prop_rw("armijo", [](const RunSettings& s) { return s.search.armijo; },
+                     [](RunSettings& s, double v) { s.search.armijo = v; })
+        .def_prop_rw("shrink", [](const RunSettings& s) { return s.search.shrink; },
+                     [](RunSettings& s, double v) { s.search.shrink = v; })
+        .def_prop_rw("min_step", [](const RunSettings& s) { return s.search.min_step; },
+                     [](RunSettings& s, double v) { s.search.min_step = v; })
+        .def_prop_rw("corrector_iter", [](const RunSettings& s) { return s.search.corrector_iter; },
+                     [](RunSettings& s, Index v) { s.search.corrector_iter = v; })
+        .def_prop_rw("stationarity", [](const RunSettings& s) { return s.search.stationarity; },
+                     [](RunSettings& s, double v) { s.search.stationarity = v; });
+
+    nb::class_<Outcome>(m, "Outcome", "How a run ended, with its history.")
+        .def_ro("q", &Outcome::q)
+        .def_ro("converged", &Outcome::converged)
+        .def_ro("iterations", &Outcome::iterations)
+        .def_ro("evaluations", &Outcome::evaluations)
+        .def_ro("primary", &Outcome::primary)
+        .def_ro("cost", &Outcome::cost)
+        .def_prop_ro("history", [](const Outcome& o) {
+            const History& h = o.history;
+            const Index nq = o.q.size(), lower = h.costs.empty() ? 0 : h.costs[0].size();
+            return nb::make_tuple(rows_of(h.q, nq), vector_of(h.primary), rows_of(h.costs, lower), vector_of(h.step),
+                                  rows_of(h.stationarity, lower));
+        }, "(q (r + 1, nq), primary (r + 1,), level costs (r + 1, k - 1), step (r + 1,), stationarity).");
+
+    nb::class_<Stack>(m, "Stack", "A priority stack, stepped by one caller at a time.")
+        .def(nb::new_([](std::shared_ptr<const Robot> robot, std::vector<TaskPtr> tasks, const Resolution& resolution,
+                         Weighting weighting, const Matrix& matrix, std::vector<LimitPtr> limits) {
+            auto definition = std::make_shared<Definition>();
+            *definition = {std::move(robot), std::move(tasks), resolution, weighting, matrix, std::move(limits)};
+            definition->check();
+            return std::make_shared<Stack>(definition);
+        }), "robot"_a, "tasks"_a, "resolution"_a, "weighting"_a, "matrix"_a, "limits"_a)
+        .def_prop_ro("compiled", [](const Stack& s) { return s.definition()->compiled(); },
+                     "Whether every task and limit is compiled (no Python in a step).")
+        .def("step", &Stack::step, "q"_a, "previous"_a = nb::none(), "feedforward"_a = nb::none(),
+             "The step at q; previous (nv,) the last increment (None: at rest); feedforward (L,) a tracking term.")
+        .def("run", &Stack::run, "q0"_a, "settings"_a, "One problem from q0 to its end.")
+        .def("check_start", &Stack::check_start, "q"_a, "Raise if a run may not start at q (collision margins).")
+        .def("with_primary", [](const Stack& s, TaskPtr primary) {
+            return std::make_shared<Stack>(s.definition()->with_primary(std::move(primary)));
+        }, "primary"_a, "The same stack with another primary task.");
+
+    m.def("run_batch", [](const std::vector<std::shared_ptr<Stack>>& stacks, const std::vector<Vector>& starts,
+                          const RunSettings& settings) {
+        std::vector<std::shared_ptr<const Definition>> definitions;
+        for (const auto& stack : stacks) definitions.push_back(stack->definition());
+        for (const Vector& start : starts) require(start.size() == definitions[0]->robot->nq(), "starts (n, nq)");
+        nb::gil_scoped_release release;
+        return run_batch(definitions, starts, settings);
+    }, "stacks"_a, "starts"_a, "settings"_a,
+          "run() of every problem, shared out over threads: one stack for all, or one per problem.");
+    m.def("set_threads", &set_threads, "threads"_a, "Run batches on at most this many threads (0: one per core).");
+    m.def("thread_count", &thread_count, "How many threads a batch runs on.");
+}
+
+}  // namespace redik

@@ -1,0 +1,81 @@
+// A priority stack, and one step of it at a configuration: kinematics -> tasks -> limits -> resolve -> guards.
+//
+// The documented home is redik/solvers/stack.py. A Definition is immutable and may be shared by threads;
+// each thread steps it in a Workspace of its own (its kinematics, buffers and limit states).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../limits/limit.hpp"
+#include "../resolve/resolve.hpp"
+#include "../tasks/task.hpp"
+
+namespace redik {
+
+enum class Weighting : int { IDENTITY = 0, INERTIA = 1, MATRIX = 2 };
+
+struct Definition {
+    std::shared_ptr<const Robot> robot;
+    std::vector<TaskPtr> tasks;
+    Resolution resolution;  // its weighting is set at each step from `weighting`
+    Weighting weighting = Weighting::IDENTITY;
+    Matrix matrix;  // A, for Weighting::MATRIX
+    std::vector<LimitPtr> limits;
+
+    // Checks the tasks against the resolution and the robot; throws InvalidInput.
+    void check() const;
+    // Whether every task and limit runs without the GIL, so that runs may share out over threads.
+    bool compiled() const;
+    // The same stack with another primary (a batch problem's own target).
+    std::shared_ptr<Definition> with_primary(TaskPtr primary) const;
+};
+
+// One step, and what it was taken from.
+struct StepResult {
+    Resolved resolved;
+    double scale = 1.0;  // the fraction of the resolved step taken: the guards' and a conflict's
+    std::vector<std::pair<std::string, std::string>> active;  // the rows met as equalities, by their bodies
+    std::vector<std::string> relaxed;  // the bounds the limits could not hold at this step
+    Matrix jacobians;  // (L, nv) the task Jacobians at q
+    Vector residuals;  // (L,) the task residuals at q
+};
+
+class Workspace {
+  public:
+    explicit Workspace(std::shared_ptr<const Definition> definition);
+    const Definition& definition() const { return *definition_; }
+    // Step another definition of the same robot from now on (a batch's next problem).
+    void use(std::shared_ptr<const Definition> definition);
+
+    // The step at q, `previous` the last increment (zero: at rest), `feedforward` (L) a tracking law's term.
+    const StepResult& step(const Vector& q, const Vector& previous, const Vector* feedforward = nullptr);
+    // The primary alone, resolved at gain 1 (a Gauss-Newton step on it), without limits: a line search's corrector.
+    const StepResult& correct(const Vector& q);
+    // q (+) dq, brought back within every limit (rounding only).
+    Vector integrate(const Vector& q, const Vector& dq);
+    // Check that a run may start at q (collision margins); throws CollisionError.
+    void check_start(const Vector& q);
+    Kinematics& kinematics() { return kinematics_; }
+    const StepResult& last() const { return result_; }
+
+  private:
+    void evaluate(const Vector& q, Index levels);
+    const StepResult& resolve_at(const Vector& q, const Vector& previous, const Vector* feedforward,
+                                 Resolution& resolution);
+    [[noreturn]] void not_finite(const Vector& q) const;
+
+    std::shared_ptr<const Definition> definition_;
+    Kinematics kinematics_;
+    Resolution resolution_, corrector_;
+    std::vector<std::unique_ptr<LimitState>> states_;
+    StepResult result_;
+    Box box_;
+    RowsBuilder rows_;
+    Report report_;
+    Vector landing_;
+};
+
+}  // namespace redik
