@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 
 from ... import _checks
 from ...errors import InvalidInput
+from .meshes import checked_mesh, convex_hull, finite_vertices
 
 # How far R^T R may be from I before a rotation is called non-rigid: far above
 # the rounding of a product of rotations, far below any real shear or scaling.
@@ -45,10 +46,15 @@ class Obstacle:
             raise InvalidInput(f"geometry must be a coal CollisionGeometry, got {type(geometry).__name__}")
         if name is not None and not isinstance(name, str):
             raise InvalidInput(f"name must be a string, got {name!r}")
-        self.geometry = geometry
-        """The coal shape, in the obstacle's frame."""
         self.name = name or _KINDS.get(type(geometry), type(geometry).__name__.lower())
         """The obstacle's name in errors and reports."""
+        # A mesh of the user's own passes the checks of a mesh file (see .meshes).
+        if isinstance(geometry, coal.BVHModelBase):
+            geometry = checked_mesh(geometry, f"obstacle {self.name!r}")
+        elif isinstance(geometry, coal.ConvexBase):
+            finite_vertices(np.asarray(geometry.points()), f"obstacle {self.name!r}")
+        self.geometry = geometry
+        """The coal shape, in the obstacle's frame (a mesh without its triangles of no area)."""
         self._pose = pin.SE3.Identity()
         self.pose = pose
 
@@ -91,8 +97,13 @@ class Obstacle:
                 hull are smooth and signed (a penetration depth inside), but
                 the hull fills the mesh's concavities: a shelf becomes a block.
                 Without it, distances are to the nearest triangle, which are
-                exact outside the mesh but not smooth across its edges.
+                exact outside the mesh but not smooth across its edges. A flat
+                mesh has no hull and keeps its triangles (see :mod:`.meshes`).
             name: its name in errors and reports (default: the file's stem).
+
+        Raises:
+            InvalidInput: the file is missing or unreadable, or its mesh has
+                a vertex that is not finite or no triangle with an area.
         """
         if not isinstance(path, (str, os.PathLike)):
             raise InvalidInput(f"path must be a mesh file path, got {path!r}")
@@ -110,8 +121,8 @@ class Obstacle:
             raise InvalidInput(f"coal cannot read the mesh file {os.fspath(where)!r}: {exc}") from exc
         if geometry.num_tris == 0:
             raise InvalidInput(f"mesh file {os.fspath(where)!r} holds no triangle")
-        if convex:
-            geometry = convex_hull(geometry)
+        label = f"mesh file {os.fspath(where)!r}"
+        geometry = convex_hull(geometry, label) if convex else checked_mesh(geometry, label)
         return cls(geometry, pin.SE3.Identity() if pose is None else pose, name or where.stem)
 
     @property
@@ -137,13 +148,6 @@ def labels(obstacles: Sequence[Obstacle]) -> list[str]:
         obstacle.name if counts[obstacle.name] == 1 else f"{obstacle.name}[{index}]"
         for index, obstacle in enumerate(obstacles)
     ]
-
-
-def convex_hull(mesh: coal.BVHModelBase) -> coal.ConvexBase:
-    """The convex hull of a triangle mesh, as a coal convex shape (built once, kept by the mesh)."""
-    if mesh.convex is None:
-        mesh.buildConvexHull(False, "Qt")
-    return mesh.convex
 
 
 def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:

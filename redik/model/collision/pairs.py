@@ -27,7 +27,7 @@ import pinocchio as pin
 
 from ...errors import InvalidInput, URDFError, closest
 from ..robot import Robot
-from .obstacle import convex_hull
+from .meshes import checked_mesh, convex_hull
 
 LinkPairs = Sequence[tuple[str, str]]
 
@@ -44,7 +44,13 @@ def robot_geometry(
             then gives smooth, signed distances (with a penetration depth
             inside) and runs faster. A hull contains its mesh, so distances
             to it are never larger than to the mesh; collision meshes are
-            usually convex already (the Panda's and the UR5's are).
+            usually convex already (the Panda's and the UR5's are). A flat
+            mesh has no hull and keeps its triangles (see :mod:`.meshes`).
+
+    Raises:
+        InvalidInput: an object hangs from a joint or frame the robot does
+            not have, or a mesh has a vertex that is not finite or no
+            triangle with an area.
     """
     source = robot.collision_model if geometry is None else geometry
     if not isinstance(source, pin.GeometryModel):
@@ -58,8 +64,9 @@ def robot_geometry(
                 f"frame {item.parentFrame}, which {robot.name!r} does not have"
             )
         shape = item.geometry
-        if convex and isinstance(shape, coal.BVHModelBase):
-            shape = convex_hull(shape)
+        if isinstance(shape, coal.BVHModelBase):
+            label = f"collision object {item.name!r} of link {link_name(robot, item)!r} ({item.meshPath})"
+            shape = convex_hull(shape, label) if convex else checked_mesh(shape, label)
         copy.addGeometryObject(
             pin.GeometryObject(item.name, item.parentJoint, item.parentFrame, item.placement, shape)
         )
