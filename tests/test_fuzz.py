@@ -285,6 +285,86 @@ def test_what_pinocchio_prints_on_stderr_goes_into_the_error(capfd: pytest.Captu
     assert "mass element" not in capfd.readouterr().err  # captured, not printed
 
 
+# -- XML that redik's checks and Pinocchio's parser would read as two robots -----------------------
+
+
+def _moving(parent: str, child: str, joint: str, limit: str = 'effort="1" velocity="1"') -> str:
+    """A link ``child`` on a revolute joint ``joint`` from link ``parent``."""
+    return (
+        f'<link name="{child}"/><joint name="{joint}" type="revolute"><parent link="{parent}"/>'
+        f'<child link="{child}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" {limit}/></joint>'
+    )
+
+
+def _entity(markup: str) -> str:
+    """``markup`` as the value of an internal entity: expat expands the character references, urdfdom not."""
+    return markup.replace("<", "&#60;").replace(">", "&#62;").replace('"', "&#34;")
+
+
+_DOCUMENT_TYPES = {
+    # Pinocchio read one link and no joint: Robot(nq=0), and the first Jacobian crashed the interpreter.
+    "only_joint": (
+        f'<!DOCTYPE robot [<!ENTITY arm "{_entity(_moving("a", "b", "j"))}">]>'
+        '<robot name="r"><link name="a"/>&arm;</robot>'
+    ),
+    # Pinocchio read one joint of two, without a word.
+    "part_of_the_arm": (
+        f'<!DOCTYPE robot [<!ENTITY hand "{_entity(_moving("b", "c", "j2"))}">]>'
+        f'<robot name="r"><link name="a"/>{_moving("a", "b", "j1")}&hand;</robot>'
+    ),
+    "plain": (
+        '<?xml version="1.0"?>\n<!DOCTYPE robot>\n'
+        f'<robot name="r"><link name="a"/>{_moving("a", "b", "j")}</robot>'
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_DOCUMENT_TYPES))
+def test_a_document_type_is_refused_in_a_live_interpreter(tmp_path: Path, name: str) -> None:
+    path = tmp_path / f"{name}.urdf"
+    path.write_text(_DOCUMENT_TYPES[name])
+    outcome = _probe(path)
+    assert outcome.get("error") == "URDFError", outcome
+    assert "<!DOCTYPE robot>" in str(outcome["message"]) and "entities" in str(outcome["message"])
+
+
+def test_redik_info_refuses_a_document_type(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """It printed Robot(nq=0) and exited with 0."""
+    from redik.cli import main
+
+    path = tmp_path / "only_joint.urdf"
+    path.write_text(_DOCUMENT_TYPES["only_joint"])
+    with pytest.raises(SystemExit) as exit_info:
+        main(["info", str(path)])
+    assert exit_info.value.code == 2
+    captured = capsys.readouterr()
+    assert "nq=0" not in captured.out and "DOCTYPE" in captured.err
+
+
+@pytest.mark.parametrize("where", ["link", "robot"])
+def test_xml_nested_too_deep_is_refused_by_name(where: str) -> None:
+    """Nesting inside a link gave a RecursionError; outside, one when the text is written again."""
+    deep = "<a>" * 100_000 + "</a>" * 100_000
+    inner, outer = (deep, "") if where == "link" else ("", deep)
+    text = (
+        f'<robot name="r"><link name="a">{inner}</link>{outer}'
+        + _moving("a", "b", "j").replace('xyz="0 0 1"', 'xyz="0 0 2"')  # non-unit: the text is written again
+        + "</robot>"
+    )
+    _raises(redik.URDFError, lambda: redik.load_string(text), "nested", "deeper than")
+
+
+@pytest.mark.parametrize("attribute", ["velocity", "effort"])
+@pytest.mark.parametrize("kind", ["revolute", "continuous", "prismatic"])
+def test_a_negative_speed_or_effort_limit_names_its_joint(attribute: str, kind: str) -> None:
+    """Pinocchio said 'Some components of min_velocity are greater than max_velocity', naming no joint."""
+    joint = _moving(
+        "a", "b", "j", limit='effort="1" velocity="1"'.replace(f'{attribute}="1"', f'{attribute}="-1"')
+    )
+    text = f'<robot name="r"><link name="a"/>{joint.replace("revolute", kind)}</robot>'
+    _raises(redik.URDFError, lambda: redik.load_string(text), "joint 'j'", f"{attribute}='-1'", "negative")
+
+
 # -- generated URDFs ----------------------------------------------------------------------------------
 
 _numbers = st.floats(-1.0, 1.0, allow_nan=False).map(repr)

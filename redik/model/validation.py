@@ -7,6 +7,12 @@ load silently, and then give wrong numbers or crash the interpreter on the
 first Jacobian. :func:`validate` refuses each of them with a
 :class:`~redik.errors.URDFError` that names the joint or link and the
 attribute, normalises non-unit axes, and returns the text Pinocchio is given.
+
+The checks must read the robot that Pinocchio reads. Python's XML parser
+expands the entities of a ``<!DOCTYPE>`` and applies its attribute defaults;
+Pinocchio's (urdfdom, on TinyXML) does neither, so the two read two robots: an
+entity holding the only moving joint gave ``Robot(nq=0)``, and the first
+Jacobian crashed the interpreter. A URDF with a document type is refused.
 """
 
 from __future__ import annotations
@@ -34,6 +40,11 @@ MAX_CHARACTERS = 20_000_000
 #: Most links redik loads. Pinocchio's parser takes time quadratic in the
 #: number of frames: 0.3 s for 2000 links, 30 s for 16 000.
 MAX_LINKS = 2000
+
+#: Deepest nesting of elements redik parses. A URDF nests five deep
+#: (robot, link, collision, geometry, mesh); the checks, and the writing of
+#: the text Pinocchio reads, recurse through the elements.
+MAX_DEPTH = 100
 
 #: Most ``<visual>`` (and, apart, ``<collision>``) elements redik loads.
 #: Pinocchio builds geometry in time that grows faster than quadratically
@@ -115,8 +126,10 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
         )
     # Text from a YAML block or a launch file often starts with a line break, before the <?xml ...?>.
     text = text.lstrip()
+    parser = ElementTree.XMLParser(target=_Builder(where))
     try:
-        root = ElementTree.fromstring(text)
+        parser.feed(text)
+        root = parser.close()
     except ElementTree.ParseError as exc:
         raise URDFError(where, f"not well-formed XML ({exc})") from exc
     if root.tag != "robot":
@@ -136,6 +149,8 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
             changed |= _normalise_axis(joint, name, where)
         if types[name] in {"revolute", "prismatic"}:
             _range(joint, name, where)
+        if types[name] != "fixed":
+            _rates(joint, name, where)
     # Only the links that some joint moves enter gravity and inertia, g(q) and M(q).
     for name in moved:
         _check_inertial(links[name], name, where)
@@ -154,6 +169,38 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
     if changed:
         text = ElementTree.tostring(root, encoding="unicode")
     return Description(text, root.get("name", ""), dof, mimics)
+
+
+class _Builder(ElementTree.TreeBuilder):
+    """The element tree of a URDF, refusing a document type and nesting deeper than :data:`MAX_DEPTH`."""
+
+    def __init__(self, where: str) -> None:
+        super().__init__()
+        self._where = where
+        self._depth = 0
+
+    def start(self, tag: str, attrs: dict[str, str]) -> ElementTree.Element:
+        """Open an element."""
+        self._depth += 1
+        if self._depth > MAX_DEPTH:
+            raise URDFError(
+                self._where, f"<{tag}> is nested deeper than {MAX_DEPTH} elements (a URDF nests five deep)"
+            )
+        return super().start(tag, attrs)
+
+    def end(self, tag: str) -> ElementTree.Element:
+        """Close an element."""
+        self._depth -= 1
+        return super().end(tag)
+
+    def doctype(self, name: str, pubid: str | None, system: str | None) -> None:
+        """Refuse the document type, before its declarations are read."""
+        raise URDFError(
+            self._where,
+            f"it declares a document type, <!DOCTYPE {name}>: Pinocchio's URDF parser expands none of "
+            "its entities and applies none of its attribute defaults, so it would read another robot "
+            "than redik's checks; expand them (xacro, or xmllint --noent) and remove the <!DOCTYPE>",
+        )
 
 
 def _named(root: ElementTree.Element, tag: str, where: str) -> dict[str, ElementTree.Element]:
@@ -326,6 +373,19 @@ def _range(joint: ElementTree.Element, name: str, where: str) -> tuple[float, fl
     if lower > upper:
         raise URDFError(where, f"joint {name!r} <limit> has lower={lower:g} > upper={upper:g}")
     return lower, upper
+
+
+def _rates(joint: ElementTree.Element, name: str, where: str) -> None:
+    """The ``<limit>`` speed and effort of a moving joint are at least 0 (Pinocchio names no joint)."""
+    limit = joint.find("limit")
+    for attribute in ("velocity", "effort"):
+        value = None if limit is None else limit.get(attribute)
+        if value is not None and float(value) < 0.0:
+            raise URDFError(
+                where,
+                f"joint {name!r} <limit> {attribute}={value!r} is negative: it bounds the joint's "
+                f"{'speed' if attribute == 'velocity' else 'effort'} from both sides, and is at least 0",
+            )
 
 
 def _check_inertial(link: ElementTree.Element, name: str, where: str) -> None:
