@@ -17,6 +17,10 @@ from .errors import InvalidInput
 
 _FLOAT = np.dtype(np.float64)
 
+# How far R^T R may be from I before a rotation is called non-rigid: far above
+# the rounding of a product of rotations, far below any real shear or scaling.
+_ORTHONORMAL = 1e-9
+
 
 def real_array(value: object, name: str, expected: str) -> np.ndarray:
     """``value`` as a new float64 array, refusing what converts only by accident.
@@ -87,6 +91,18 @@ def finite(array: np.ndarray, name: str) -> None:
         index = tuple(int(i) for i in np.argwhere(bad)[0])
         where = index[0] if len(index) == 1 else index
         raise InvalidInput(f"{name} must be finite, but {name}[{where}] is {array[index]}")
+
+
+def rotation(matrix: np.ndarray, name: str) -> None:
+    """Raise unless ``matrix`` (3, 3) is a rotation: finite, orthonormal (to 1e-9), determinant +1."""
+    finite(matrix, f"{name} (rotation)")
+    shear = float(np.abs(matrix.T @ matrix - np.eye(3)).max())
+    determinant = float(np.linalg.det(matrix))
+    if shear > _ORTHONORMAL or determinant < 0.0:
+        raise InvalidInput(
+            f"{name} is not rigid: its rotation must be orthonormal with determinant +1 "
+            f"(|R^T R - I| = {shear:.1e}, det R = {determinant:.3f})"
+        )
 
 
 def number(value: object, name: str, *, minimum: float | None = None, positive: bool = False) -> float:

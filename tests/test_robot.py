@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from conftest import PLANAR_4R
 
 import redik
@@ -86,3 +87,100 @@ def test_a_name_shared_by_a_joint_and_a_link_means_the_link(so100: redik.Robot) 
     )
     z1 = redik.load("z1", tip="gripperStator")
     assert z1.model.frames[z1.frame_id("gripperStator")].type == pin.FrameType.BODY
+
+
+# -- a Robot built from a Pinocchio model passes the checks of a URDF ---------------------------------
+
+
+def _arm(joint: pin.JointModel | None = None) -> pin.Model:
+    """A one-joint arm with a unit mass on its link and a frame 'tip' at its end."""
+    model = pin.Model()
+    index = model.addJoint(0, joint or pin.JointModelRZ(), pin.SE3.Identity(), "shoulder")
+    model.appendBodyToJoint(
+        index, pin.Inertia(1.0, np.array([0.5, 0.0, 0.0]), np.eye(3) * 0.01), pin.SE3.Identity()
+    )
+    tip = pin.SE3(np.eye(3), np.array([1.0, 0.0, 0.0]))
+    model.addFrame(pin.Frame("tip", index, 0, tip, pin.FrameType.OP_FRAME))
+    return model
+
+
+def _limit(attribute: str, value: float, model: pin.Model | None = None) -> pin.Model:
+    model = model or _arm()
+    values = np.array(getattr(model, attribute))
+    values[0] = value
+    setattr(model, attribute, values)
+    return model
+
+
+def _nan_origin() -> pin.Model:
+    model = _arm()
+    placement = pin.SE3.Identity()
+    placement.translation = np.array([np.nan, 0.0, 0.0])
+    model.jointPlacements[1] = placement
+    return model
+
+
+def _sheared_frame() -> pin.Model:
+    model = _arm()
+    frame = model.frames[model.getFrameId("tip")].copy()
+    frame.placement = pin.SE3(np.diag([1.0, 2.0, 1.0]), np.zeros(3))
+    model.frames[model.getFrameId("tip")] = frame
+    return model
+
+
+def _inertia(mass: float, rotational: np.ndarray) -> pin.Model:
+    model = _arm()
+    inertia = pin.Inertia(abs(mass), np.zeros(3), np.eye(3))
+    inertia.mass, inertia.inertia = mass, rotational  # what the constructor would refuse
+    model.inertias[1] = inertia
+    return model
+
+
+_BAD_MODELS = {
+    "no_joint": (pin.Model, ["no moving joint"]),
+    "zero_axis": (lambda: _arm(pin.JointModelRevoluteUnaligned(0.0, 0.0, 0.0)), ["joint 'shoulder'", "unit"]),
+    "long_axis": (lambda: _arm(pin.JointModelPrismaticUnaligned(np.array([0.0, 2.0, 0.0]))), ["unit"]),
+    "nan_origin": (_nan_origin, ["joint 'shoulder'", "placement", "finite"]),
+    "sheared_frame": (_sheared_frame, ["frame 'tip'", "placement", "rotation"]),
+    "limits_reversed": (
+        lambda: _limit("lowerPositionLimit", 2.0, _limit("upperPositionLimit", 1.0)),
+        ["'shoulder'", "lower", "upper"],
+    ),
+    "nan_limit": (lambda: _limit("upperPositionLimit", np.nan), ["'shoulder'", "NaN"]),
+    "negative_velocity": (lambda: _limit("velocityLimit", -1.0), ["'shoulder'", "velocity", "negative"]),
+    "negative_effort": (lambda: _limit("effortLimit", -1.0), ["'shoulder'", "effort", "negative"]),
+    "negative_mass": (lambda: _inertia(-1.0, np.eye(3)), ["joint 'shoulder'", "mass", "negative"]),
+    "indefinite": (
+        lambda: _inertia(1.0, np.diag([1.0, -1.0, 1.0])),
+        ["'shoulder'", "positive semi-definite"],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(_BAD_MODELS))
+def test_a_model_is_refused_where_its_urdf_would_be(case: str) -> None:
+    """The constructor ran no check: Robot(pin.Model()) had nq=0, and its first Jacobian crashed."""
+    make, needles = _BAD_MODELS[case]
+    with pytest.raises(redik.InvalidInput) as info:
+        redik.Robot(make(), name="arm")
+    for needle in needles:
+        assert needle in str(info.value), str(info.value)
+
+
+def test_a_good_model_and_the_arguments_are_checked() -> None:
+    robot = redik.Robot(_arm(), name="arm")
+    assert (robot.nq, robot.nv) == (1, 1)
+    with pytest.raises(redik.InvalidInput, match=r"pinocchio\.Model"):
+        redik.Robot("panda", name="arm")  # type: ignore[arg-type]
+    with pytest.raises(redik.InvalidInput, match="name"):
+        redik.Robot(_arm(), name=3)  # type: ignore[arg-type]
+    with pytest.raises(redik.InvalidInput, match="collision_model"):
+        redik.Robot(_arm(), name="arm", collision_model="meshes")  # type: ignore[arg-type]
+
+
+def test_a_model_too_large_is_refused_with_the_limit() -> None:
+    model = pin.Model()
+    for index in range(redik.model.validation.MAX_DOF + 1):
+        model.addJoint(index, pin.JointModelRZ(), pin.SE3.Identity(), f"j{index}")
+    with pytest.raises(redik.InvalidInput, match="201 degrees of freedom"):
+        redik.Robot(model, name="long")

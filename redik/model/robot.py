@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import FrameNotFound, InvalidInput
+from .validation import MAX_DOF
 
 if TYPE_CHECKING:
     from .kinematics import Kinematics
@@ -99,6 +100,10 @@ class Robot:
         periodic: (nq,) which coordinates are revolute joints whose range spans
             a full turn, so that turning them by 2 pi changes no frame.
         mimic_joints: names of the joints that follow another (URDF ``<mimic>``).
+
+    Raises:
+        InvalidInput: the model is one that :func:`redik.load` refuses as a
+            URDF (see :func:`check_model`), or an argument has the wrong type.
     """
 
     def __init__(
@@ -115,6 +120,14 @@ class Robot:
         source: Source | None = None,
         token: str | None = None,
     ) -> None:
+        if not isinstance(name, str):
+            raise InvalidInput(f"name must be a string, got {name!r}")
+        check_model(model, name)
+        for label, geometry in (("visual_model", visual_model), ("collision_model", collision_model)):
+            if not (geometry is None or isinstance(geometry, pin.GeometryModel)):
+                raise InvalidInput(
+                    f"{label} must be a pinocchio.GeometryModel or None, got {type(geometry).__name__}"
+                )
         self.model = model
         # Plain ints: reading them through the binding costs more than a step's arithmetic.
         self._nq = int(model.nq)
@@ -271,6 +284,82 @@ class Robot:
     def frame_placement(self, q: ArrayLike, frame: str | int) -> pin.SE3:
         """World placement of a frame at configuration q."""
         return self.kinematics(q).placement(self.frame_id(frame)).copy()
+
+
+def check_model(model: object, name: str) -> None:
+    """Refuse a Pinocchio model that :func:`redik.load` would refuse as a URDF.
+
+    A URDF passes :mod:`redik.model.validation` before Pinocchio builds its
+    model; a model built otherwise meets the same conditions here, for the
+    same reasons: without a moving joint the first Jacobian crashes the
+    interpreter, a NaN, a shear or a non-unit axis gives placements that are no
+    rigid motions, limits the wrong way round or a negative mass give wrong
+    numbers without a word, and more than :data:`~redik.model.validation.MAX_DOF`
+    degrees of freedom ask for Pinocchio data of many gigabytes.
+
+    Raises:
+        InvalidInput: naming the joint or frame and what is wrong with it.
+    """
+    if not isinstance(model, pin.Model):
+        raise InvalidInput(f"a Robot needs a pinocchio.Model, got {type(model).__name__}")
+    if model.nv == 0:
+        raise InvalidInput(
+            f"model {name!r} has no moving joint: a robot needs at least one joint that is not fixed"
+        )
+    if model.nv > MAX_DOF:
+        raise InvalidInput(
+            f"model {name!r} has {model.nv} degrees of freedom, more than the {MAX_DOF} redik loads: "
+            f"Pinocchio's Data holds (nv, nv, nv) tensors, 64 nv^3 bytes ({64 * model.nv**3 / 1e9:.3g} GB)"
+        )
+    for joint in range(1, model.njoints):
+        label = f"model {name!r}: joint {model.names[joint]!r}"
+        _check_placement(model.jointPlacements[joint], f"{label} placement")
+        axis = getattr(model.joints[joint].extract(), "axis", None)
+        if axis is not None and not abs(float(np.linalg.norm(axis)) - 1.0) <= 1e-9:
+            raise InvalidInput(f"{label} has the axis {np.asarray(axis).tolist()}: it must be a unit vector")
+        _check_inertia(model.inertias[joint], label)
+        _check_limits(model, joint, label)
+    for frame in model.frames:
+        _check_placement(frame.placement, f"model {name!r}: frame {frame.name!r} placement")
+
+
+def _check_placement(placement: pin.SE3, name: str) -> None:
+    _checks.finite(np.asarray(placement.translation), f"{name} (translation)")
+    _checks.rotation(np.asarray(placement.rotation), name)
+
+
+def _check_inertia(inertia: pin.Inertia, label: str) -> None:
+    """The body a joint moves has a finite mass >= 0 and a positive semi-definite inertia, as a URDF link."""
+    mass = float(inertia.mass)
+    if not mass >= 0.0:
+        raise InvalidInput(f"{label} moves a mass of {mass} kg, which is negative or not a number")
+    rotational = np.asarray(inertia.inertia)
+    _checks.finite(rotational, f"{label} inertia")
+    _checks.finite(np.asarray(inertia.lever), f"{label} centre of mass")
+    lowest = float(np.linalg.eigvalsh(rotational)[0])
+    if lowest < -1e-12 * max(float(np.abs(rotational).max()), 1.0):
+        raise InvalidInput(
+            f"{label} moves an inertia that is not positive semi-definite "
+            f"(its smallest eigenvalue is {lowest:.3g})"
+        )
+
+
+def _check_limits(model: pin.Model, joint: int, label: str) -> None:
+    """The joint's position limits are not NaN and lower <= upper; its speed and effort limits are >= 0."""
+    positions = slice(model.idx_qs[joint], model.idx_qs[joint] + model.nqs[joint])
+    lower, upper = (
+        np.asarray(model.lowerPositionLimit)[positions],
+        np.asarray(model.upperPositionLimit)[positions],
+    )
+    if np.isnan(lower).any() or np.isnan(upper).any():
+        raise InvalidInput(f"{label} has a position limit that is NaN (lower {lower}, upper {upper})")
+    if (lower > upper).any():
+        raise InvalidInput(f"{label} has a lower position limit above its upper one ({lower} > {upper})")
+    rates = slice(model.idx_vs[joint], model.idx_vs[joint] + model.nvs[joint])
+    for kind, values in (("velocity", model.velocityLimit), ("effort", model.effortLimit)):
+        limit = np.asarray(values)[rates]
+        if not (limit >= 0.0).all():
+            raise InvalidInput(f"{label} has the {kind} limit {limit}, which is negative or NaN")
 
 
 def live(token: str) -> Robot | None:

@@ -16,10 +16,6 @@ from ... import _checks
 from ...errors import InvalidInput
 from .meshes import checked_mesh, convex_hull, finite_vertices
 
-# How far R^T R may be from I before a rotation is called non-rigid: far above
-# the rounding of a product of rotations, far below any real shear or scaling.
-_ORTHONORMAL = 1e-9
-
 
 class Obstacle:
     """A rigid body of the world, described by coal geometry at a pose.
@@ -168,11 +164,5 @@ def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:
         else:
             raise InvalidInput(f"{name} must be {expected}, got shape {array.shape}")
     _checks.finite(translation, f"{name} (translation)")
-    _checks.finite(rotation, f"{name} (rotation)")
-    shear = float(np.abs(rotation.T @ rotation - np.eye(3)).max())
-    if shear > _ORTHONORMAL or np.linalg.det(rotation) < 0.0:
-        raise InvalidInput(
-            f"{name} is not rigid: its rotation must be orthonormal with determinant +1 "
-            f"(|R^T R - I| = {shear:.1e}, det R = {np.linalg.det(rotation):.3f})"
-        )
+    _checks.rotation(rotation, name)
     return pin.SE3(rotation, translation)
