@@ -12,7 +12,18 @@ from collections.abc import Iterable
 
 
 class RedikError(Exception):
-    """Base class of every exception redik raises on purpose."""
+    """Base class of every exception redik raises on purpose.
+
+    It pickles as the arguments its constructor took (``_arguments``, where
+    a subclass takes others than the message), so that an error raised in a
+    worker process reaches the caller as itself.
+    """
+
+    _arguments: tuple[object, ...]
+
+    def __reduce__(self) -> tuple[object, ...]:
+        """The constructor, its arguments and the error's fields."""
+        return type(self), getattr(self, "_arguments", self.args), self.__dict__
 
 
 class InvalidInput(RedikError, ValueError):
@@ -23,6 +34,7 @@ class URDFError(RedikError):
     """A URDF file is missing, malformed, or describes something redik cannot use."""
 
     def __init__(self, path: str, reason: str) -> None:
+        self._arguments = (path, reason)
         self.path = path
         self.reason = reason
         super().__init__(f"{path}: {reason}")
@@ -45,6 +57,7 @@ class CollisionError(InvalidInput):
     """
 
     def __init__(self, message: str, pair: tuple[str, str], distance: float) -> None:
+        self._arguments = (message, pair, distance)
         self.pair = pair
         self.distance = distance
         super().__init__(message)
@@ -71,6 +84,7 @@ class RobotNotFound(RedikError, LookupError):
     def __init__(self, name: str, valid: Iterable[str], note: str = "") -> None:
         self.name = name
         self.valid = sorted(valid)
+        self._arguments = (name, self.valid, note)
         suggestions = ", ".join(closest(name, self.valid))
         super().__init__(
             f"no robot named {name!r}: it is not an existing URDF file nor an "
@@ -85,6 +99,7 @@ class FrameNotFound(RedikError, LookupError):
     def __init__(self, name: object, valid: Iterable[str]) -> None:
         self.name = name
         self.suggestions = closest(str(name), valid)
+        self._arguments = (name, self.suggestions)
         super().__init__(
             f"the robot has no frame {name!r}; closest valid names: {', '.join(self.suggestions)}"
         )

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -125,3 +129,45 @@ def test_batch_of_a_long_chain_through_lapack_equals_single_solves(method: str) 
     options = dict(method=method, kp=0.5, ks=0.1, max_iter=6, tol=1e-9)
     batch = redik.solve_batch(primary, secondary, seeds, **options)
     _assert_same(batch, [redik.solve(primary, secondary, seed, **options) for seed in seeds])
+
+
+def test_a_task_class_defined_in_a_function_is_named_before_workers_start(planar: redik.Robot) -> None:
+    """pickle raised "Can't pickle local object" (an AttributeError) from inside the pool."""
+
+    class Hand(redik.PositionTask):
+        pass
+
+    hand = Hand(planar, "ee", [1.2, 0.9], axes="xy")
+    seeds = np.random.default_rng(0).uniform(-1.0, 1.0, (8, 4))
+    with pytest.raises(redik.InvalidInput, match=r"Hand.*cannot be sent to worker processes.*top level"):
+        redik.solve_batch(hand, None, seeds, workers=2)
+
+
+_GUARDED_CLASS = """
+import numpy as np
+import redik
+
+if __name__ == "__main__":
+    class Hand(redik.PositionTask):  # the workers import this file without running this block
+        pass
+
+    robot = redik.load("planar_4r")
+    seeds = np.random.default_rng(0).uniform(-1.0, 1.0, (8, 4))
+    try:
+        redik.solve_batch(Hand(robot, "ee", [1.2, 0.9], axes="xy"), None, seeds, workers=2)
+    except redik.InvalidInput as error:
+        print("InvalidInput:", error)
+"""
+
+
+@pytest.mark.slow
+def test_a_task_class_the_workers_cannot_import_is_named(tmp_path: Path) -> None:
+    """The worker died unpickling it, and the caller read only that a worker process died."""
+    script = tmp_path / "guarded.py"
+    script.write_text(_GUARDED_CLASS)
+    finished = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=600, check=False
+    )
+    assert finished.returncode == 0, finished.stderr[-3000:]
+    assert "InvalidInput: a worker process cannot rebuild the tasks" in finished.stdout, finished.stdout
+    assert "'Hand'" in finished.stdout and "top level" in finished.stdout

@@ -115,3 +115,52 @@ def test_a_deep_copy_is_another_robot(planar: redik.Robot) -> None:
     np.testing.assert_array_equal(copied.jacobian(q), task.jacobian(q))
     copied.robot.model.upperPositionLimit = np.zeros(4)
     assert planar.model.upperPositionLimit[0] > 0  # the original is untouched
+
+
+def _edited_copy(tmp_path: Path) -> tuple[redik.Robot, Path]:
+    """planar_4r loaded from a copy, whose second link is then made 0.5 m longer on disk."""
+    path = tmp_path / "arm.urdf"
+    path.write_text(PLANAR_4R.read_text())
+    robot = redik.load(path, tip="ee")
+    path.write_text(PLANAR_4R.read_text().replace('<origin xyz="0.9 0 0"/>', '<origin xyz="1.4 0 0"/>'))
+    return robot, path
+
+
+def test_a_file_changed_after_load_is_refused_where_the_robot_is_loaded_again(tmp_path: Path) -> None:
+    """A robot pickled as its path came back as whatever the file held then: another robot."""
+    robot, path = _edited_copy(tmp_path)
+    script = (
+        "try:\n    loads(0)\n"
+        "except redik.URDFError as error:\n    print(json.dumps({'error': str(error)}))\n"
+        "else:\n    print(json.dumps({'loaded': True}))\n"
+    )
+    there = _in_a_fresh_process(script, pickle.dumps(robot), folder=tmp_path)
+    assert str(path) in str(there.get("error")) and "changed since" in str(there.get("error")), there
+    path.write_text(PLANAR_4R.read_text())  # as it was: the robot loads again
+    assert _in_a_fresh_process(script, pickle.dumps(robot), folder=tmp_path) == {"loaded": True}
+
+
+def test_solve_batch_in_workers_refuses_a_file_changed_after_load(tmp_path: Path) -> None:
+    """It solved the longer arm: 0.9 rad from workers=1."""
+    robot, path = _edited_copy(tmp_path)
+    hand = redik.PositionTask(robot, "ee", [1.2, 0.9], axes="xy")
+    seeds = np.random.default_rng(0).uniform(-1.0, 1.0, (8, 4))
+    try:
+        redik.solve_batch(hand, None, seeds, workers=2)
+    except redik.URDFError as error:
+        assert str(path) in str(error) and "changed since" in str(error)
+    else:
+        raise AssertionError("the workers solved the robot the file holds now, not the robot in memory")
+
+
+def test_errors_travel_back_from_workers() -> None:
+    """An error of a worker is pickled to the parent: each keeps its message and its fields."""
+    errors = [
+        redik.URDFError("arm.urdf", "no such file"),
+        redik.RobotNotFound("pand", ["panda", "ur5"]),
+        redik.FrameNotFound("tpi", ["tip", "base"]),
+        redik.CollisionError("too close", ("hand", "sphere"), -0.01),
+    ]
+    for error in errors:
+        copy = pickle.loads(pickle.dumps(error))
+        assert type(copy) is type(error) and str(copy) == str(error) and vars(copy) == vars(error)

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import contextlib
 import copyreg
+import dataclasses
 import functools
+import hashlib
 import os
 import sys
 import tempfile
@@ -173,6 +175,10 @@ def _from_state(token: str, state: dict[str, Any]) -> Robot:
 def _reduce(robot: Robot) -> tuple[Callable[..., Robot], tuple[object, ...]]:
     """How a Robot pickles: as its source (a few hundred bytes), with the token that makes it one robot.
 
+    The source of a file holds the digest of the text it was built from, so
+    that a process loading it again refuses a file changed since
+    (:func:`build`): it would have built another robot than the one in memory.
+
     A Robot built from a Pinocchio model has no source: it pickles its model and geometry.
     """
     if robot.source is not None:
@@ -198,14 +204,18 @@ def build(source: Source, token: str | None = None) -> Robot:
     """Load the robot that ``source`` describes (for :func:`load` and :func:`restore`)."""
     dirs = list(source.package_dirs)
     urdf_path: str | None
+    digest = None
     if source.kind == "example":
-        model, visual, collision, reference, urdf_path, dirs, description = _from_example_robot_data(
-            source.value, source.floating_base
+        model, visual, collision, reference, urdf_path, dirs, description, digest = _from_example_robot_data(
+            source.value, source.floating_base, source.digest
         )
         name = source.value
     else:
         urdf_path = source.value if source.kind == "file" else None
-        text = _read(Path(source.value)) if source.kind == "file" else source.value
+        if source.kind == "file":
+            text, digest = _read_as_loaded(Path(source.value), source.digest)
+        else:
+            text = source.value
         description = validate(text, urdf_path or TEXT, 6 if source.floating_base else 0)
         root = (pin.JointModelFreeFlyer(),) if source.floating_base else ()
         model = _pinocchio(
@@ -244,9 +254,27 @@ def build(source: Source, token: str | None = None) -> Robot:
         base=source.base,
         urdf_path=urdf_path,
         package_dirs=dirs,
-        source=source,
+        source=dataclasses.replace(source, digest=digest),
         token=token,
     )
+
+
+def _read_as_loaded(path: Path, digest: str | None) -> tuple[str, str]:
+    """The URDF text of a file and its SHA-256, refusing a text other than ``digest`` (if given).
+
+    Raises:
+        URDFError: the file cannot be read, or it changed since the robot with ``digest`` was loaded.
+    """
+    text = _read(path)
+    now = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    if digest is not None and now != digest:
+        raise URDFError(
+            os.fspath(path),
+            f"changed since the robot was loaded from it (SHA-256 {now[:12]}..., not {digest[:12]}...): "
+            "it would give another robot than the one in memory. Load the robot again from the file "
+            "as it is now, or restore the file",
+        )
+    return text, now
 
 
 def _read(path: Path) -> str:
@@ -342,8 +370,18 @@ def _refuse_second_free_flyer(model: pin.Model, name: str) -> None:
 
 
 def _from_example_robot_data(
-    name: str, floating_base: bool
-) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel, np.ndarray, str, list[str], Description | None]:
+    name: str, floating_base: bool, digest: str | None
+) -> tuple[
+    pin.Model,
+    pin.GeometryModel,
+    pin.GeometryModel,
+    np.ndarray,
+    str,
+    list[str],
+    Description | None,
+    str | None,
+]:
+    """What the example-robot-data loader builds, its URDF checked; ``digest``: as :func:`_read_as_loaded`."""
     from example_robot_data.robots_loader import ROBOTS
 
     kind = ROBOTS[name]
@@ -360,9 +398,10 @@ def _from_example_robot_data(
     urdf_path = os.fspath(Path(loader.df_path).resolve())
     # Its URDF passes the same checks as any other, which also read its <mimic> joints.
     root_dof = 6 if loader.free_flyer else 0
-    description = (
-        validate(_read(Path(urdf_path)), urdf_path, root_dof) if urdf_path.endswith(".urdf") else None
-    )
+    description, now = None, None
+    if urdf_path.endswith(".urdf"):
+        text, now = _read_as_loaded(Path(urdf_path), digest)
+        description = validate(text, urdf_path, root_dof)
     return (
         wrapper.model,
         wrapper.visual_model,
@@ -371,6 +410,7 @@ def _from_example_robot_data(
         urdf_path,
         [os.fspath(Path(loader.model_path).resolve())],
         description,
+        now,
     )
 
 

@@ -43,6 +43,9 @@ class Source:
     package_dirs: tuple[str, ...] = ()
     floating_base: bool = False
     """A free-flyer was put under the URDF's root link."""
+    digest: str | None = None
+    """The SHA-256 of the URDF text read from the file (or example-robot-data's), once loaded: a
+    process that loads the robot again refuses a file that no longer holds that text."""
 
 
 class Workspace(threading.local):

@@ -20,6 +20,7 @@ from __future__ import annotations
 import atexit
 import copy
 import os
+import pickle
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -178,7 +179,10 @@ def _in_chunks(
     parts_of = np.array_split(np.arange(seeds.shape[0]), chunks)
     # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
     payloads = [
-        (tasks, seeds[part], None if target_list is None else [target_list[i] for i in part], *settings)
+        _pickled(
+            tasks,
+            (tasks, seeds[part], None if target_list is None else [target_list[i] for i in part], *settings),
+        )
         for part in parts_of
         if part.size
     ]
@@ -211,8 +215,36 @@ _Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, fl
 # next batch of the same robot finds it alive instead of loading it again.
 _last_tasks: list[Task] = []
 
+_HOW = (
+    "a task's class must be importable by the worker processes: define it at the top level of a "
+    "module (not inside a function, nor in an interactive session's __main__), or use workers=1"
+)
 
-def _solve_chunk(payload: _Payload) -> BatchResult:
+
+def _pickled(tasks: list[Task], payload: _Payload) -> bytes:
+    """The work of one chunk, pickled here, so that what cannot travel is named before any worker starts."""
+    try:
+        return pickle.dumps(payload)
+    except (pickle.PicklingError, AttributeError, TypeError) as exc:
+        failing = next((task for task in tasks if not _pickles(task)), None)
+        what = "the batch" if failing is None else f"the task {failing!r} ({type(failing).__qualname__})"
+        raise InvalidInput(f"{what} cannot be sent to worker processes ({exc}): {_HOW}") from exc
+
+
+def _pickles(task: Task) -> bool:
+    try:
+        pickle.dumps(task)
+    except (pickle.PicklingError, AttributeError, TypeError):
+        return False
+    return True
+
+
+def _solve_chunk(blob: bytes) -> BatchResult:
+    # Unpickled here rather than by the pool, whose worker dies on a failure: raised, it reaches the caller.
+    try:
+        payload: _Payload = pickle.loads(blob)
+    except (AttributeError, ImportError) as exc:
+        raise InvalidInput(f"a worker process cannot rebuild the tasks ({exc}): {_HOW}") from exc
     tasks, seeds, targets, options, max_iter, tol, step_control = payload
     _last_tasks[:] = tasks
     return solve_batch(
