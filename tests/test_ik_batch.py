@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -12,6 +14,9 @@ import redik
 from redik.solvers.ik_batch import IKBatchResult
 
 TIP = "panda_hand_tcp"
+
+_LAST_ROW_OF_ONES = np.eye(4)[None].copy()
+_LAST_ROW_OF_ONES[0, 3] = 1.0
 
 
 def _problems(robot: redik.Robot, count: int, seed: int) -> tuple[list[pin.SE3], np.ndarray]:
@@ -115,6 +120,13 @@ def test_an_unreachable_target_is_reported_not_raised(panda: redik.Robot) -> Non
         ({"targets": [[0.1, np.nan, 0.2]]}, "finite"),
         ({"targets": pin.SE3.Identity()}, "sequence"),
         ({"targets": "poses"}, "targets"),
+        ({"targets": [[True, False, True]]}, "bool"),
+        ({"targets": [["0.4", "0", "0.5"]]}, "str"),
+        ({"targets": np.array([[0.4 + 0j, 0.0, 0.5]])}, "complex"),
+        (
+            {"targets": _LAST_ROW_OF_ONES},
+            r"targets\[0\].*last row is \[1.0, 1.0, 1.0, 1.0\], not \[0, 0, 0, 1\]",
+        ),
         ({"q0": np.zeros((3, 7))}, "one per target"),
         ({"q0": np.zeros(3)}, "q0"),
         ({"tol": -1.0}, "tol"),
@@ -137,3 +149,36 @@ def test_a_frame_no_joint_moves_and_a_non_robot_are_rejected(panda: redik.Robot)
         redik.ik_batch(panda, "panda_hand_tpc", [[0.4, 0.0, 0.5]])
     with pytest.raises(redik.InvalidInput, match=r"redik\.Robot"):
         redik.ik_batch(panda.model, TIP, [[0.4, 0.0, 0.5]])
+
+
+class _Tampering(Executor):
+    """Runs each submitted call here, then hands back what ``change`` makes of its result."""
+
+    def __init__(self, change: Callable[[Any], Any]) -> None:
+        self._change = change
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
+        future: Future[Any] = Future()
+        future.set_result(self._change(fn(*args, **kwargs)))
+        return future
+
+
+@pytest.mark.parametrize(
+    ("change", "needle"),
+    [
+        (
+            lambda solutions: type(solutions)(*(rows[:-1] for rows in solutions)),
+            r"shape \(2, 7\), not \(3, 7\)",
+        ),
+        (lambda solutions: None, "None"),
+        (lambda solutions: tuple(solutions), "tuple"),
+        (lambda solutions: solutions._replace(q=solutions.q[:, :3]), "q"),
+    ],
+    ids=["dropped_rows", "none", "a_tuple", "short_q"],
+)
+def test_what_an_executor_returns_is_checked(panda: redik.Robot, change, needle: str) -> None:
+    """Dropped rows gave 8 results for 12 targets; None gave a raw TypeError."""
+    goals, seeds = _problems(panda, 12, seed=5)
+    with pytest.raises(redik.InvalidInput, match=needle) as info:
+        redik.ik_batch(panda, TIP, goals, seeds, rng=1, restarts=0, executor=_Tampering(change))
+    assert "executor" in str(info.value) and "work unit" in str(info.value)

@@ -194,7 +194,20 @@ def _in_units(
         if executor is None:
             discard_pool(units)
         raise RedikError(f"a worker process of ik_batch died ({exc})") from exc
+    for unit, (part, chunk) in enumerate(zip(parts, chunks, strict=True)):
+        _check_unit(part, unit, chunk, robot.nq)
     return Solutions(*(np.concatenate(rows) for rows in zip(*parts, strict=True)))
+
+
+def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
+    """Refuse what an executor returns for a work unit unless it is the unit's :class:`Solutions`."""
+    where = f"the executor's result for work unit {unit} (targets {chunk[0]} to {chunk[-1]})"
+    if not isinstance(part, Solutions):
+        raise InvalidInput(f"{where} is {type(part).__name__}, not the Solutions that solve_unit returns")
+    for field, rows in zip(Solutions._fields, part, strict=True):
+        expected = (len(chunk), nq) if field == "q" else (len(chunk),)
+        if np.shape(rows) != expected:
+            raise InvalidInput(f"{where} has {field} of shape {np.shape(rows)}, not {expected}")
 
 
 def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
@@ -215,6 +228,12 @@ def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
                 "targets must be n >= 1 poses (pinocchio.SE3 objects, or homogeneous transforms of shape "
                 f"(n, 4, 4)) or points of shape (n, 3), got shape {array.shape}"
             )
+        bottom = np.flatnonzero((array[:, 3] != [0.0, 0.0, 0.0, 1.0]).any(axis=1))
+        if bottom.size:
+            last = array[bottom[0], 3].tolist()
+            raise InvalidInput(
+                f"targets[{bottom[0]}] is no homogeneous transform: its last row is {last}, not [0, 0, 0, 1]"
+            )
         homogeneous = array
     values = np.empty((homogeneous.shape[0], 16))
     for index, placement in enumerate(homogeneous):
@@ -224,12 +243,10 @@ def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
 
 
 def _as_array(targets: object) -> np.ndarray:
-    try:
-        return np.array(targets, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInput(
-            f"targets must be pinocchio.SE3 poses, homogeneous transforms (n, 4, 4) or points (n, 3) ({exc})"
-        ) from exc
+    # Bools, numeric strings and complex numbers are refused, not converted by accident.
+    return _checks.real_array(
+        targets, "targets", "pinocchio.SE3 poses, homogeneous transforms (n, 4, 4) or points (n, 3)"
+    )
 
 
 def _starts(robot: Robot, q0: ArrayLike | None, count: int) -> np.ndarray:
