@@ -95,11 +95,13 @@ class Waypoints(Trajectory):
     SE(3), see the module documentation).
 
     Args:
-        points: two or more points or placements.
+        points: two or more points or placements; points may be the rows of an array (n, d).
         times: their times (same count), strictly increasing.
     """
 
-    def __init__(self, points: Sequence[ArrayLike | pin.SE3], times: ArrayLike) -> None:
+    def __init__(self, points: Sequence[ArrayLike | pin.SE3] | np.ndarray, times: ArrayLike) -> None:
+        if isinstance(points, np.ndarray) and points.ndim == 2:  # one point per row
+            points = list(points)
         if isinstance(points, (str, pin.SE3)) or not isinstance(points, Sequence) or len(points) < 2:
             raise InvalidInput(f"points must be a list of two or more points or placements, got {points!r}")
         self.points: list[Any] = [_point_or_placement(p, f"points[{i}]") for i, p in enumerate(points)]

@@ -412,3 +412,45 @@ def test_bad_periods_times_and_trajectories(panda: redik.Robot) -> None:
     _raises(redik.InvalidInput, lambda: redik.Controller([hand, torque], 1e-3, circle), "needs a redik.Stack")
     limited = redik.Stack([hand, torque], limits=[redik.VelocityLimit(panda, 0.01)])
     _raises(redik.InvalidInput, lambda: redik.Controller(limited, 1e-3, circle), "dt=0.01", "dt=0.001")
+
+
+@pytest.mark.parametrize("dt", [1e-320, 1e-300, 1e-17])
+def test_a_period_too_short_for_the_duration_is_refused_by_name(panda: redik.Robot, dt: float) -> None:
+    """numpy said "Maximum allowed size exceeded" (a ValueError), or asked for 711 PiB (a MemoryError)."""
+    from redik.trajectory import Circle
+
+    stack, hand, _, q = _tracking(panda)
+    circle = Circle(hand.target, 0.1, 1.0, duration=1.0)
+    _raises(redik.InvalidInput, lambda: redik.track(stack, circle, q, dt), "updates", f"dt={dt}", "at most")
+
+
+# -- options ----------------------------------------------------------------
+
+
+def test_an_unknown_option_lists_the_options() -> None:
+    """The dataclass raised "got an unexpected keyword argument 'bogus'" (a TypeError)."""
+    _raises(redik.InvalidInput, lambda: redik.Options(bogus=1), "unknown option 'bogus'", "kp, ks")
+    _raises(redik.InvalidInput, lambda: redik.Options().replace(bogus=1), "unknown option 'bogus'")
+    _raises(redik.InvalidInput, lambda: redik.Options("best", 1.0, 1.0, None, 0.0, 1e-10, False, 3), "8")
+
+
+@pytest.mark.parametrize(
+    ("ks", "expected"),
+    [
+        (np.array([1.0, 0.5]), (1.0, 0.5)),
+        (np.array(0.5), 0.5),
+        (np.float64(0.25), 0.25),
+        ([np.float32(1.0), 2], (1.0, 2.0)),
+    ],
+)
+def test_numpy_gains_are_gains(ks: object, expected: object) -> None:
+    """np.array([1.0, 0.5]) was refused as "not a real number >= 0 or one per lower level"."""
+    options = redik.Options(ks=ks)
+    assert options.ks == expected and type(options.ks) is type(expected)
+
+
+@pytest.mark.parametrize(
+    "ks", [np.array([[1.0, 0.5]]), np.array([1.0, -0.5]), np.array([True, False]), np.array(["1"])]
+)
+def test_numpy_gains_are_checked_as_lists_are(ks: np.ndarray) -> None:
+    _raises(redik.InvalidInput, lambda: redik.Options(ks=ks), "ks")

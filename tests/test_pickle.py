@@ -164,3 +164,34 @@ def test_errors_travel_back_from_workers() -> None:
     for error in errors:
         copy = pickle.loads(pickle.dumps(error))
         assert type(copy) is type(error) and str(copy) == str(error) and vars(copy) == vars(error)
+
+
+def test_a_stack_pickles_as_its_tasks_and_options(planar: redik.Robot, tmp_path: Path) -> None:
+    """It raised "cannot pickle 'nanobind.nb_bound_method' object" (a TypeError)."""
+    hand = redik.PositionTask(planar, "ee", [1.2, 0.9], axes="xy")
+    torque = redik.StaticTorqueTask(planar, "ee", [0.0, 1.0, 0.0])
+    stack = redik.Stack([hand, torque], ks=0.25, limits=True)
+    q = np.array([2.43, -2.18, 0.70, -1.57])
+    script = (
+        "stack, q = loads(0)\nprint(json.dumps({'dq': stack.step(q).dq.tolist(), 'ks': stack.options.ks}))\n"
+    )
+    there = _in_a_fresh_process(script, pickle.dumps((stack, q)), folder=tmp_path)
+    assert np.array_equal(np.array(there["dq"]), stack.step(q).dq) and there["ks"] == 0.25
+    twin = copy.copy(stack)
+    assert (
+        twin.tasks == stack.tasks and twin is not stack and np.array_equal(twin.step(q).dq, stack.step(q).dq)
+    )
+
+
+def test_a_controller_refuses_to_pickle_and_says_what_travels(planar: redik.Robot) -> None:
+    from redik.trajectory import Linear
+
+    hand = redik.PositionTask(planar, "ee", [1.2, 0.9], axes="xy")
+    controller = redik.Controller(redik.Stack([hand]), 0.01, Linear([1.2, 0.9], [1.0, 0.9], 1.0))
+    for send in (pickle.dumps, copy.copy, copy.deepcopy):
+        try:
+            send(controller)
+        except redik.InvalidInput as error:
+            assert "Controller" in str(error) and "Stack" in str(error) and "previous" in str(error)
+        else:
+            raise AssertionError(f"{send.__name__} passed a Controller without its state")

@@ -126,3 +126,18 @@ def test_a_time_outside_the_span_is_refused(time: object) -> None:
 def test_bad_trajectories_are_refused(build, match: str) -> None:
     with pytest.raises(redik.InvalidInput, match=match):
         build()
+
+
+def test_waypoints_take_an_array_of_points() -> None:
+    """Waypoints(np.array(...)) was refused as "not a list of two or more points"."""
+    points = np.array([[0.0, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 1.0, 1.0]])
+    from_array = Waypoints(points, [0.0, 1.0, 3.0])
+    from_list = Waypoints(list(points), [0.0, 1.0, 3.0])
+    for time in (0.0, 0.4, 1.0, 2.2, 3.0):
+        expected, sampled = from_list.sample(time), from_array.sample(time)
+        np.testing.assert_array_equal(sampled.target, expected.target)
+        np.testing.assert_array_equal(sampled.velocity, expected.velocity)
+    with pytest.raises(redik.InvalidInput, match="two or more"):
+        Waypoints(np.zeros((1, 3)), [0.0])
+    with pytest.raises(redik.InvalidInput, match="points"):
+        Waypoints(np.zeros(3), [0.0, 1.0, 2.0])

@@ -1,5 +1,6 @@
 """Solvers: one step, an iteration to convergence, many problems at once, IK, and tracking in time."""
 
+from . import pickling  # noqa: F401  (registers how a Stack and a Controller pickle)
 from .batch import BatchResult, solve_batch
 from .ik import IKResult, ik
 from .ik_batch import IKBatchResult, ik_batch

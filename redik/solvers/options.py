@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import dataclasses
 import numbers
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, TypedDict
+
+import numpy as np
 
 from .. import _checks
 from ..errors import InvalidInput
@@ -77,16 +79,22 @@ class Options:
     rtol: float = RTOL
     limits: bool | Sequence[Limit] = False
 
+    def __new__(cls, *args: object, **keywords: object) -> Options:
+        """Refuse unknown options by name, where the dataclass's constructor raises a TypeError."""
+        _known(len(args), keywords)
+        return super().__new__(cls)
+
     def __post_init__(self) -> None:
         method_code(self.method)
         _checks.number(self.kp, "kp", minimum=0.0)
-        if isinstance(self.ks, (str, bytes)) or not isinstance(self.ks, (numbers.Real, Sequence)):
+        # A numpy vector of gains is a list of gains, a 0-d array one gain.
+        ks = self.ks.tolist() if isinstance(self.ks, np.ndarray) and self.ks.ndim <= 1 else self.ks
+        if isinstance(ks, (str, bytes)) or not isinstance(ks, (numbers.Real, Sequence)):
             raise InvalidInput(f"ks must be a real number >= 0 or one per lower level, got {self.ks!r}")
-        if isinstance(self.ks, Sequence):
-            gains = tuple(_checks.number(gain, "ks", minimum=0.0) for gain in self.ks)
-            object.__setattr__(self, "ks", gains)
+        if isinstance(ks, Sequence):
+            object.__setattr__(self, "ks", tuple(_checks.number(gain, "ks", minimum=0.0) for gain in ks))
         else:
-            _checks.number(self.ks, "ks", minimum=0.0)
+            object.__setattr__(self, "ks", _checks.number(ks, "ks", minimum=0.0))
         if isinstance(self.weighting, str) and self.weighting != "inertia":
             raise InvalidInput(
                 "weighting must be None, 'inertia' or a symmetric positive definite array, "
@@ -105,11 +113,7 @@ class Options:
     @classmethod
     def build(cls, options: Options | None, keywords: OptionKeywords) -> Options:
         """``options`` (default: ``Options()``) with the keyword arguments laid over it."""
-        unknown = sorted(set(keywords) - set(_FIELDS))
-        if unknown:
-            raise InvalidInput(
-                f"unknown option {unknown[0]!r}; the options are {', '.join(_FIELDS)} (see redik.Options)"
-            )
+        _known(0, keywords)
         if options is None:
             return cls(**keywords)
         if not isinstance(options, Options):
@@ -118,6 +122,20 @@ class Options:
 
 
 _FIELDS = tuple(field.name for field in dataclasses.fields(Options))
+
+
+def _known(positional: int, keywords: Mapping[str, object]) -> None:
+    """Raise unless the arguments name options: at most one positional per field, keywords among them."""
+    unknown = sorted(set(keywords) - set(_FIELDS))
+    if unknown:
+        raise InvalidInput(
+            f"unknown option {unknown[0]!r}; the options are {', '.join(_FIELDS)} (see redik.Options)"
+        )
+    if positional > len(_FIELDS):
+        raise InvalidInput(
+            f"Options takes at most {len(_FIELDS)} positional arguments ({', '.join(_FIELDS)}), "
+            f"got {positional}"
+        )
 
 
 def _limits(value: object) -> bool | tuple[Limit, ...]:

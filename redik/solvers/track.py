@@ -276,6 +276,10 @@ class TrackResult:
         return int(self.saturated.sum())
 
 
+#: Most updates :func:`track` runs: it records each (a few hundred bytes), 2.8 hours at 1 kHz.
+MAX_UPDATES = 10_000_000
+
+
 def track(
     stack: Stack,
     trajectory: TrajectoryLike | Mapping[Task, TrajectoryLike],
@@ -315,6 +319,11 @@ def track(
             raise InvalidInput("give a duration: the trajectory does not say when it ends")
         duration = last - start
     duration = _checks.number(duration, "duration", positive=True)
+    if not duration / controller.dt <= MAX_UPDATES:
+        raise InvalidInput(
+            f"duration={duration} at dt={controller.dt} makes {duration / controller.dt:.3g} updates; track "
+            f"records at most {MAX_UPDATES:,} (call Controller.update in a loop of your own for more)"
+        )
     # The tolerance keeps a duration that is a whole number of periods from losing its last one to rounding.
     steps = math.floor(duration / controller.dt + 1e-9)
     if steps < 1:
