@@ -65,6 +65,20 @@ def test_a_robot_without_mass_gets_a_clear_error(tmp_path: Path) -> None:
         redik.ComTask(robot, np.zeros(3))
 
 
+def test_a_robot_whose_only_mass_is_fixed_says_where_it_is() -> None:
+    """It said the robot weighs 0 kg and its URDF gives no mass, of a robot with 2 kg on its base."""
+    heavy_base = MASSLESS.replace(
+        '<link name="base"/>',
+        '<link name="base"><inertial><mass value="2"/>'
+        '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>',
+    )
+    robot = redik.load_string(heavy_base)
+    with pytest.raises(redik.InvalidInput) as info:
+        redik.ComTask(robot, np.zeros(3))
+    for needle in ("2 kg", "fixed to the world", "no joint moves", "floating_base=True"):
+        assert needle in str(info.value), str(info.value)
+
+
 @pytest.mark.parametrize(
     ("target", "axes", "match"),
     [

@@ -21,14 +21,23 @@ class ComTask(PointTask):
     keeps the centre of mass over the support and leaves its height free.
 
     Raises:
-        InvalidInput: the robot has no mass (its URDF gives no ``<inertial>``),
-            so it has no centre of mass.
+        InvalidInput: no joint moves any mass (the URDF gives no ``<inertial>``,
+            or only to links fixed to the world), so no motion moves the centre of mass.
     """
 
     def __init__(
         self, robot: Robot, target: ArrayLike, axes: str = "xyz", weight: ArrayLike | None = None
     ) -> None:
         mass = pin.computeTotalMass(robot.model)
+        # Pinocchio keeps the mass of the links fixed to the world (the root link's) on the universe.
+        fixed = float(robot.model.inertias[0].mass)
+        if not mass > 0.0 and fixed > 0.0:
+            raise InvalidInput(
+                f"a ComTask needs mass that its joints move, but all {fixed:g} kg of {robot.name!r} lie on "
+                "links fixed to the world (its root link, and those fixed to it), which no joint moves: "
+                "give its moving links <inertial> masses, or load it with floating_base=True so that "
+                "its base moves"
+            )
         if not mass > 0.0:
             raise InvalidInput(
                 f"a ComTask needs a robot with mass, but {robot.name!r} weighs {mass} kg "
