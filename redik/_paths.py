@@ -16,7 +16,15 @@ from .errors import InvalidInput
 
 
 def output_folder(path: str | os.PathLike[str], option: str) -> Path:
-    """A folder that files can be written into, created (with its parents) if missing."""
+    """A folder that files can be written into, created (with its parents) if missing.
+
+    An empty path is refused: ``Path("")`` is the working directory, which nobody names that way.
+    """
+    if isinstance(path, str) and not path.strip():
+        raise InvalidInput(
+            f"{option} {path!r} is empty: name a folder to write into (such as {option} paper; "
+            "'.' is the working directory)"
+        )
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise InvalidInput(f"{option} {folder}: this is a file, not a folder; name a folder to write into")

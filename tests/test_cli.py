@@ -65,6 +65,27 @@ def test_out_naming_an_existing_file(command: str, existing_file: Path) -> None:
     assert finished.stdout == "" and existing_file.read_text() == "keep me\n"
 
 
+@pytest.mark.parametrize("command", ["paper", "bench"])
+@pytest.mark.parametrize("out", ["", "  "])
+def test_an_empty_out_is_refused(command: str, out: str, tmp_path: Path) -> None:
+    """It wrote into the working directory."""
+    finished = subprocess.run(
+        [sys.executable, "-m", "redik", command, "--quick", "--out", out],
+        capture_output=True, text=True, timeout=HANG, cwd=tmp_path,
+    )  # fmt: skip
+    assert_one_line_error(finished, "--out", "empty", "name a folder")
+    assert finished.stdout == "" and list(tmp_path.iterdir()) == []
+
+
+def test_two_named_views_are_refused(tmp_path: Path) -> None:
+    """The last flag won: --obstacles --paper drew the paper's view."""
+    page = tmp_path / "view.html"
+    finished = redik("view", str(PLANAR_4R), "--obstacles", "--paper", "--html", str(page))
+    assert finished.returncode == 2, finished.stderr
+    assert "argument --paper: not allowed with argument --obstacles" in finished.stderr
+    assert finished.stdout == "" and not page.exists()
+
+
 @pytest.mark.parametrize(
     ("option", "path", "needle"),
     [

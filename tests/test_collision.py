@@ -290,12 +290,13 @@ def test_obstacles_are_paired_with_every_moving_link(panda: redik.Robot) -> None
 # -- bad input ---------------------------------------------------------------
 
 
-def _raises(call, *needles: str, kind: type[Exception] = redik.InvalidInput) -> None:
+def _raises(call, *needles: str, kind: type[Exception] = redik.InvalidInput) -> str:
     with pytest.raises(kind) as info:
         call()
     assert isinstance(info.value, redik.RedikError)
     for needle in needles:
         assert needle in str(info.value), f"{needle!r} not in {str(info.value)!r}"
+    return str(info.value)
 
 
 def test_obstacles_with_bad_sizes_or_poses_are_refused(tmp_path: Path) -> None:
@@ -372,6 +373,33 @@ def test_a_missing_srdf_is_named(panda: redik.Robot, tmp_path: Path) -> None:
         "no such SRDF",
         kind=redik.URDFError,
     )
+
+
+def test_an_srdf_that_names_links_the_robot_lacks_is_refused(panda: redik.Robot, tmp_path: Path) -> None:
+    """They were ignored without a word: the pair it meant to disable stayed."""
+    srdf = tmp_path / "typo.srdf"
+    srdf.write_text(
+        '<robot name="panda"><disable_collisions link1="panda_link1" link2="panda_link3" reason="Never"/>'
+        '<disable_collisions link1="panda_link3" link2="panda_lnk5" reason="Never"/></robot>'
+    )
+    message = _raises(lambda: CollisionPairs(panda, srdf=srdf), "typo.srdf", kind=redik.URDFError)
+    for needle in (
+        "<disable_collisions> number 2",
+        "link2='panda_lnk5'",
+        "'panda' has no such link",
+        "panda_link5",
+    ):
+        assert needle in message, message
+    srdf.write_text('<!DOCTYPE robot><robot name="panda"/>')
+    _raises(lambda: CollisionPairs(panda, srdf=srdf), "DOCTYPE", kind=redik.URDFError)
+
+
+def test_a_shipped_srdf_shared_with_larger_robots_is_read_as_it_applies() -> None:
+    """example-robot-data's talos_arm reads talos.srdf, which names 36 links of the rest of Talos."""
+    arm = redik.load("talos_arm")
+    srdf = srdf_path(arm)
+    assert srdf is not None and srdf.name == "talos.srdf"
+    assert len(CollisionPairs(arm)) > 0
 
 
 def test_collision_pairs_refuse_to_pickle_with_a_clear_error(panda: redik.Robot) -> None:

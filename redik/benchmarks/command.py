@@ -37,7 +37,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--out", type=Path, default=Path("bench"), help="output folder (default: bench)")
+    parser.add_argument("--out", default="bench", help="output folder (default: bench)")
     parser.add_argument("--quick", action="store_true", help="a small version of everything, for tests")
     parser.add_argument("--targets", type=int, help="IK targets per arm (default: 1000, quick: 20)")
     parser.add_argument("--arms", nargs="+", metavar="ARM", help="IK benchmark arms (default: the whole zoo)")

@@ -126,12 +126,7 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
         )
     # Text from a YAML block or a launch file often starts with a line break, before the <?xml ...?>.
     text = text.lstrip()
-    parser = ElementTree.XMLParser(target=_Builder(where))
-    try:
-        parser.feed(text)
-        root = parser.close()
-    except ElementTree.ParseError as exc:
-        raise URDFError(where, f"not well-formed XML ({exc})") from exc
+    root = parse(text, where)
     if root.tag != "robot":
         raise URDFError(where, f"the root element is <{root.tag}>, a URDF needs <robot>")
     links = _named(root, "link", where)
@@ -169,6 +164,22 @@ def validate(text: str, where: str, root_dof: int = 0) -> Description:
     if changed:
         text = ElementTree.tostring(root, encoding="unicode")
     return Description(text, root.get("name", ""), dof, mimics)
+
+
+def parse(text: str, where: str) -> ElementTree.Element:
+    """The root element of XML text that Pinocchio's parsers read alike: without a document type.
+
+    Raises:
+        URDFError: the text is not well-formed, declares a ``<!DOCTYPE>`` or
+            nests deeper than :data:`MAX_DEPTH`.
+    """
+    parser = ElementTree.XMLParser(target=_Builder(where))
+    try:
+        parser.feed(text)
+        root: ElementTree.Element = parser.close()
+    except ElementTree.ParseError as exc:
+        raise URDFError(where, f"not well-formed XML ({exc})") from exc
+    return root
 
 
 class _Builder(ElementTree.TreeBuilder):

@@ -70,8 +70,10 @@ def add_parser(commands: Any, views: Sequence[NamedView] = ()) -> None:
         "--tip", help="the hand: the frame that ends the chain and that the self-motion holds"
     )
     parser.add_argument("--base", help="frame that starts the chain")
+    # One view at a time: with two flags, argparse's last would win without a word.
+    named = parser.add_mutually_exclusive_group()
     for view in views:
-        parser.add_argument(
+        named.add_argument(
             f"--{view.flag}", dest="named_view", action="store_const", const=view, help=view.help
         )
     parser.add_argument("--elbow", help="frame whose ellipsoid is drawn (default: panda_link4 on the Panda)")

@@ -11,6 +11,12 @@ The self-collision pairs are every pair of links minus the *adjacent* ones
 parent of the other, with a joint between them) minus the pairs that the
 robot's SRDF disables (``<disable_collisions link1= link2=>``: pairs that
 never or always touch), or a user's list of link pairs.
+
+An SRDF given with ``srdf=`` must name links of the robot: a name it lacks
+(a typo, or the SRDF of another robot) is refused, where Pinocchio would
+ignore it and leave the pair it meant to disable. The SRDF that
+example-robot-data ships is shared by the variants of a robot (``talos_arm``
+reads ``talos.srdf``), so its entries for links the robot lacks are skipped.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import pinocchio as pin
 
 from ...errors import InvalidInput, URDFError, closest
 from ..robot import Robot
+from ..validation import parse
 from .meshes import checked_mesh, convex_hull
 
 LinkPairs = Sequence[tuple[str, str]]
@@ -147,6 +154,8 @@ def _default_pairs(
         where = os.fspath(path)
         if not path.is_file():
             raise URDFError(where, "no such SRDF file")
+        if srdf is not None:
+            _check_srdf_links(robot, path)
         try:
             with contextlib.redirect_stderr(io.StringIO()):
                 pin.removeCollisionPairs(robot.model, geometry, where)
@@ -155,6 +164,26 @@ def _default_pairs(
     pairs = sorted((int(pair.first), int(pair.second)) for pair in geometry.collisionPairs)
     geometry.removeAllCollisionPairs()
     return pairs
+
+
+def _check_srdf_links(robot: Robot, path: Path) -> None:
+    """Refuse an SRDF whose ``<disable_collisions>`` names a link the robot does not have."""
+    where = os.fspath(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise URDFError(where, f"cannot be read ({exc})") from exc
+    links = {frame.name for frame in robot.model.frames if frame.type == pin.FrameType.BODY}
+    for position, element in enumerate(parse(text, where).iter("disable_collisions")):
+        for attribute in ("link1", "link2"):
+            link = element.get(attribute)
+            if link not in links:
+                raise URDFError(
+                    where,
+                    f"<disable_collisions> number {position + 1} has {attribute}={link!r}, but "
+                    f"{robot.name!r} has no such link (closest: {', '.join(closest(str(link), links))}); "
+                    "fix the name, or remove the entry",
+                )
 
 
 def _listed_pairs(robot: Robot, geometry: pin.GeometryModel, links: LinkPairs) -> list[tuple[int, int]]:
