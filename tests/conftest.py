@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.util
+import os
 from pathlib import Path
 
 import numpy as np
@@ -98,3 +100,13 @@ def finite_difference(function, robot: redik.Robot, q: np.ndarray, step: float =
         backward = function(pin.integrate(robot.model, q, -step * direction))
         columns.append((forward - backward) / (2.0 * step))
     return np.stack(columns, axis=-1)
+
+
+def require_mujoco() -> None:
+    """Skip the calling test module without the ``[mujoco]`` extra; fail where REDIK_REQUIRE_MUJOCO=1."""
+    if importlib.util.find_spec("mujoco") is not None:
+        return
+    reason = "mujoco is not installed (pip install 'redik[mujoco]')"
+    if os.environ.get("REDIK_REQUIRE_MUJOCO") == "1":
+        pytest.fail(f"{reason}; REDIK_REQUIRE_MUJOCO=1 requires these tests to run", pytrace=False)
+    pytest.skip(reason, allow_module_level=True)
