@@ -8,6 +8,8 @@ REDIK_REQUIRE_MUJOCO=1 (CI sets it), where they fail.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -116,8 +118,9 @@ def test_a_controller_of_the_torque_arm_tracks_too(robot: redik.Robot) -> None:
     assert np.abs(steps).max() > 0.0
 
 
-def test_a_diverging_simulation_raises() -> None:
+def test_a_diverging_simulation_raises(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Gains far too stiff for the time step, on a pendulum whose URDF bounds no torque: it blows up."""
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warnings to MUJOCO_LOG.TXT in the working folder
     pendulum = redik.load("double_pendulum_continuous")
     arm = MujocoArm(pendulum, control="torque", kp=1e7, kd=1e5)
     q0 = pendulum.neutral()
