@@ -9,6 +9,7 @@ theme:
     - content.code.copy
 nav:
   - Home: index.md
+  - MuJoCo: mujoco.md
   - API reference:
       - Robots: api/model.md
       - Tasks: api/tasks.md
@@ -18,6 +19,7 @@ nav:
       - Null-space methods: api/resolve.md
       - Ellipsoid: api/ellipsoid.md
       - Viewer: api/viewer.md
+      - Simulation: api/sim.md
       - Experiments: api/experiments.md
       - Errors: api/errors.md
 plugins:

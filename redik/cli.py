@@ -52,10 +52,10 @@ def build_parser() -> argparse.ArgumentParser:
     for module in SUBCOMMAND_MODULES:
         importlib.import_module(module).add_parser(commands)
     # redik view knows no study; the studies that own a view hand it over here.
-    from .experiments.cli import OBSTACLES_VIEW, PAPER_VIEW, WHOLE_BODY_VIEW
+    from .experiments.cli import MUJOCO_VIEW, OBSTACLES_VIEW, PAPER_VIEW, WHOLE_BODY_VIEW
     from .viewer.command import add_parser as add_view
 
-    add_view(commands, views=[PAPER_VIEW, WHOLE_BODY_VIEW, OBSTACLES_VIEW])
+    add_view(commands, views=[PAPER_VIEW, WHOLE_BODY_VIEW, OBSTACLES_VIEW, MUJOCO_VIEW])
     return parser
 
 

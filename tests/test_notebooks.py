@@ -23,6 +23,7 @@ PAGES = {
     "02_panda_null_space.ipynb": ["panda_self_motion.html"],
     "03_obstacles.ipynb": ["panda_obstacles.html"],
     "05_whole_body.ipynb": ["talos_whole_body.html"],
+    "06_mujoco.ipynb": ["panda_mujoco.html"],
 }
 """The viewer pages each notebook writes next to itself and links."""
 

@@ -8,12 +8,15 @@ REDIK_REQUIRE_MUJOCO=1 (CI sets it), where they fail.
 
 from __future__ import annotations
 
+import contextlib
+import io
+import re
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import require_mujoco
+from conftest import ROOT, require_mujoco
 
 import redik
 
@@ -22,6 +25,7 @@ require_mujoco()
 from redik.experiments import mujoco_circle as scene  # noqa: E402  (after the check above)
 from redik.sim import MujocoArm, Payload, Record, run  # noqa: E402
 
+DOCS = ROOT / "docs" / "mujoco.md"
 DURATION = 2.0
 TRACKING_RMS = 3.3e-3
 """The RMS of the hand's pose error |log6| over these 2 s without a secondary, as docs/mujoco.md states."""
@@ -159,3 +163,18 @@ def test_commanded_is_the_step_from_the_measured_configuration(robot: redik.Robo
         np.testing.assert_allclose(
             hand_only.commanded[index], pin.integrate(robot.model, hand_only.q[index], step.dq), atol=1e-12
         )
+
+
+# Each Python block of docs/mujoco.md, with the ```text block that follows it directly, if any.
+DOCS_EXAMPLES = re.findall(
+    r"```python\n(.*?)```\n(?:\n```text\n(.*?)```)?", DOCS.read_text(), flags=re.DOTALL
+)
+
+
+@pytest.mark.parametrize("index", range(len(DOCS_EXAMPLES)))
+def test_the_docs_examples_run_and_print_what_the_page_shows(index: int) -> None:
+    code, shown = DOCS_EXAMPLES[index]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        exec(compile(code, f"docs/mujoco.md[python {index}]", "exec"), {})
+    assert printed.getvalue() == shown

@@ -129,3 +129,32 @@ distance; a ghost shows the arm in the sphere without avoidance.
     draw=_obstacles_view,
 )
 """``redik view panda_collision --tip panda_hand_tcp --obstacles``: notebook 03's scene."""
+
+
+def _mujoco_view(viewer: Viewer) -> Scene:
+    import importlib.util
+
+    from ..errors import InvalidInput
+
+    if importlib.util.find_spec("mujoco") is None:
+        raise InvalidInput("--mujoco needs MuJoCo, which is not installed: pip install 'redik[mujoco]'")
+    from .mujoco_circle import mujoco_view
+
+    return mujoco_view(viewer)
+
+
+MUJOCO_VIEW = NamedView(
+    flag="mujoco",
+    help="the Panda in MuJoCo: redik's controller in closed loop with physics (notebook 06)",
+    description="""\
+With --mujoco (redik view panda --tip panda_hand_tcp; needs the [mujoco]
+extra): MuJoCo simulates the Panda with a 20 N payload in its hand for 3 s,
+while redik's controller drives its position servos in closed loop: the hand
+on a 10 cm circle, the load's torques lowered by best projection, a 5 cm
+sphere beside the elbow's path kept 2 cm away by Collisions. The view replays
+the configurations MuJoCo measured, with the sphere; the still is where the
+arm comes closest to it.
+""",
+    draw=_mujoco_view,
+)
+"""``redik view panda --tip panda_hand_tcp --mujoco``: notebook 06's closed loop, replayed."""

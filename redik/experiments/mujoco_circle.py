@@ -2,12 +2,12 @@
 
 The hand of example-robot-data's Panda (STL collision meshes) follows a
 10 cm circle, one turn in 5 s with its orientation held (a
-:class:`~redik.PoseTask` on :class:`~redik.trajectory.Circle`), while the
+``redik.PoseTask`` on ``redik.trajectory.Circle``), while the
 one joint motion left over lowers the static torques of a 20 N load in the
-hand (:class:`~redik.StaticTorqueTask`). MuJoCo simulates the arm with that
-load as a payload, and redik's :class:`~redik.Controller` drives its
-position servos in closed loop (:func:`redik.sim.run`). A 5 cm sphere stands
-beside the elbow's path; with :class:`~redik.Collisions` in the stack the arm
+hand (``redik.StaticTorqueTask``). MuJoCo simulates the arm with that
+load as a payload, and redik's ``redik.Controller`` drives its
+position servos in closed loop (``redik.sim.run``). A 5 cm sphere stands
+beside the elbow's path; with ``redik.Collisions`` in the stack the arm
 keeps 2 cm from it.
 
 It needs the ``[mujoco]`` extra; ``redik.experiments`` does not import it.
@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 import redik
-from redik.sim import MujocoArm, Payload, Record, run
+from redik.sim import Control, MujocoArm, Payload, Record, run
 from redik.trajectory import Circle
 from redik.viewer.camera import frame_positions
 from redik.viewer.scenes import Scene, Shown
@@ -47,6 +47,8 @@ SERVO_KP, SERVO_KD = 2000.0, 100.0
 METHODS: tuple[redik.Method | None, ...] = ("best", "gradient", None)
 """The secondaries compared: best projection, gradient projection, and none."""
 FPS = 30.0
+VIEW_DIRECTION = (0.0, 1.0, 0.35)
+"""Camera direction: from the sphere's side, a little above, where the gap to the elbow shows."""
 
 
 def load() -> redik.Robot:
@@ -66,11 +68,13 @@ def circle(robot: redik.Robot, duration: float) -> Circle:
     return Circle(centre, RADIUS, PERIOD, duration=duration, orientation=start.rotation)
 
 
-def stack(robot: redik.Robot, method: redik.Method | None, obstacle: redik.Obstacle | None) -> redik.Stack:
+def stack(
+    robot: redik.Robot, method: redik.Method | None, obstacle: redik.Obstacle | None, kp: float = KP
+) -> redik.Stack:
     """The hand's pose, then the load's torques by ``method`` (none if ``None``), within the limits.
 
     The position limits and the URDF's joint speeds bound every step; with
-    an ``obstacle``, Collisions keeps the arm :data:`MARGIN` from it. The
+    an ``obstacle``, Collisions keeps the arm ``MARGIN`` from it. The
     measured configurations may dip below the margin between two updates,
     which Collisions then pushes back out (``allow_start_in_collision``).
     """
@@ -80,15 +84,18 @@ def stack(robot: redik.Robot, method: redik.Method | None, obstacle: redik.Obsta
         limits.append(redik.Collisions(robot, obstacle, MARGIN, INFLUENCE, allow_start_in_collision=True))
     hand = redik.PoseTask(robot, TIP, start)
     if method is None:
-        return redik.Stack([hand], kp=KP, limits=limits)
+        return redik.Stack([hand], kp=kp, limits=limits)
     load_torques = redik.StaticTorqueTask(robot, TIP, list(LOAD))
-    return redik.Stack([hand, load_torques], method=method, kp=KP, ks=KS, limits=limits)
+    return redik.Stack([hand, load_torques], method=method, kp=kp, ks=KS, limits=limits)
 
 
-def arm(robot: redik.Robot, obstacle: redik.Obstacle | None = None) -> MujocoArm:
-    """The Panda in MuJoCo: position servos, the load as a payload, the obstacle in the scene."""
+def arm(
+    robot: redik.Robot, obstacle: redik.Obstacle | None = None, control: Control = "position"
+) -> MujocoArm:
+    """The Panda in MuJoCo: its servos (``control``), the load as a payload, the obstacle in the scene."""
+    obstacles = [] if obstacle is None else [obstacle]
     payload = Payload(TIP, -LOAD[2] / 9.81)
-    return MujocoArm(robot, [] if obstacle is None else [obstacle], kp=SERVO_KP, kd=SERVO_KD, payload=payload)
+    return MujocoArm(robot, obstacles, control=control, kp=SERVO_KP, kd=SERVO_KD, payload=payload)
 
 
 def closed_loop(
@@ -96,23 +103,28 @@ def closed_loop(
     method: redik.Method | None,
     duration: float,
     obstacle: redik.Obstacle | None = None,
+    *,
     avoid: bool = True,
+    control: Control = "position",
+    kp: float = KP,
 ) -> Record:
-    """One run from rest at :data:`Q0`: ``method``'s stack (with Collisions if ``avoid``) on the servos.
+    """One run from rest at ``Q0``: ``method``'s stack (with Collisions if ``avoid``) on the servos.
 
     The obstacle is in MuJoCo's scene whether the stack avoids it or not.
     """
-    resolved = stack(robot, method, obstacle if avoid else None)
+    resolved = stack(robot, method, obstacle if avoid else None, kp)
     controller = redik.Controller(resolved, DT, circle(robot, duration))
-    return run(controller, arm(robot, obstacle), duration, Q0, physics_dt=PHYSICS_DT)
+    return run(controller, arm(robot, obstacle, control), duration, Q0, physics_dt=PHYSICS_DT)
 
 
 def mujoco_view(viewer: redik.Viewer, duration: float = 3.0, record: Record | None = None) -> Scene:
     """A closed-loop run replayed from the configurations MuJoCo measured, with the sphere.
 
-    ``record`` is a run of :func:`closed_loop` (default: best projection with
-    Collisions, ``duration`` s long). The still is where the arm comes
-    closest to the sphere.
+    ``record`` is a run of ``closed_loop`` (default: best projection with
+    Collisions, ``duration`` s long). The segments join coal's closest points
+    of the pairs within the influence distance, red at the margin and green
+    at the influence distance. The still is where the arm comes closest to
+    the sphere.
 
     Raises:
         InvalidInput: the viewer's robot is not the Panda with the hand's frame as its tip.
@@ -130,17 +142,21 @@ def mujoco_view(viewer: redik.Viewer, duration: float = 3.0, record: Record | No
     viewer.clear()
     viewer.obstacles(obstacle)
     viewer.ghosts([Q0], opacity=0.25, colors=["#8c8c99"])
+    viewer.clearance(redik.Collisions(robot, obstacle, MARGIN, INFLUENCE, allow_start_in_collision=True), Q0)
     viewer.play(frames, fps=FPS)
     corners = np.asarray(SPHERE_CENTER) + SPHERE_RADIUS * np.vstack([np.eye(3), -np.eye(3)])
-    viewer.fit(np.vstack([*(frame_positions(robot, q) for q in frames[::10]), corners]), margin=1.15)
+    points = [frame_positions(robot, q) for q in (Q0, record.q[closest])]
+    viewer.fit(np.vstack([*points, corners]), direction=VIEW_DIRECTION, margin=1.15)
     duration = len(record.time) * record.control_dt
     caption = (
         f"The Panda in MuJoCo, its hand on a {100 * RADIUS:g} cm circle with a {-LOAD[2]:g} N load, "
         f"{duration:g} s at {1 / record.control_dt:g} Hz: redik's controller drives the position servos "
-        f"in closed loop, replayed from the configurations MuJoCo measured. RMS tracking error "
-        f"{record.rms_error():.1e}, mean actuator torque {record.mean_torque:.1f} N m, closest approach "
-        f"to the {100 * SPHERE_RADIUS:g} cm sphere {1000 * record.clearance[closest]:.1f} mm "
-        f"({len(record.contacts)} contacts). Grey ghost: the start."
+        f"in closed loop, replayed from the configurations MuJoCo measured. RMS pose error "
+        f"{record.rms_error():.1e} (m, rad), mean actuator torque {record.mean_torque:.1f} N m, closest "
+        f"approach to the {100 * SPHERE_RADIUS:g} cm sphere {1000 * record.clearance[closest]:.1f} mm "
+        f"({len(record.contacts)} contacts).\nGrey ghost: the start. Segments: the pairs within "
+        f"{100 * INFLUENCE:g} cm of the sphere, red at the {1000 * MARGIN:g} mm margin, green at the "
+        "influence distance."
     )
     torque = redik.StaticTorqueTask(robot, TIP, list(LOAD))
     shown = [

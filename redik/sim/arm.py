@@ -1,7 +1,7 @@
 r"""A redik robot simulated by MuJoCo: its model, its joint names both ways, its actuators and obstacles.
 
-:class:`MujocoArm` compiles the robot's own URDF with MuJoCo
-(:mod:`redik.sim.urdf`), so that the physics has the same joints, limits,
+``MujocoArm`` compiles the robot's own URDF with MuJoCo
+(``redik.sim.urdf``), so that the physics has the same joints, limits,
 inertias and collision geometry as the redik model, and drives each joint
 of the robot's configuration in one of two ways:
 
@@ -65,7 +65,7 @@ _JOINT = mujoco.mjtTrn.mjTRN_JOINT
 
 @dataclass(frozen=True)
 class Payload:
-    """A mass held at a frame: a ball of :data:`PAYLOAD_RADIUS` centred on the frame's origin."""
+    """A mass held at a frame: a ball of ``PAYLOAD_RADIUS`` centred on the frame's origin."""
 
     frame: str
     """The frame of the robot that holds it."""
@@ -94,8 +94,8 @@ class MujocoArm:
         robot: the robot; it must come from a URDF (file, text or
             example-robot-data) and have a fixed base.
         obstacles: the world's obstacles, added to the scene as MuJoCo geoms
-            at their poses of now: an :class:`~redik.Obstacle`, a list of
-            them, or a :class:`~redik.Collisions`, whose obstacles are taken.
+            at their poses of now: an ``redik.Obstacle``, a list of
+            them, or a ``redik.Collisions``, whose obstacles are taken.
             Spheres, boxes and capsules are MuJoCo shapes; a mesh becomes
             MuJoCo's convex hull of it, as ``Collisions(convex=True)`` takes it.
         control: ``"position"`` (servos in MuJoCo) or ``"torque"`` (PD plus
@@ -103,7 +103,7 @@ class MujocoArm:
         kp: the stiffness of each joint's servo, one for all or (nv,), in
             N m/rad (N/m for a prismatic joint), > 0.
         kd: its damping, one for all or (nv,), in N m s/rad, > 0.
-        payload: a mass at a frame (:class:`Payload`), simulated by MuJoCo and
+        payload: a mass at a frame (``Payload``), simulated by MuJoCo and
             included in the torque control's gravity compensation.
 
     Attributes:

@@ -1,6 +1,6 @@
-r"""The closed loop: redik's :class:`~redik.Controller` driving a :class:`~redik.sim.MujocoArm`.
+r"""The closed loop: redik's ``redik.Controller`` driving a ``redik.sim.MujocoArm``.
 
-At each control period :func:`run` reads the configuration q and the joint
+At each control period ``run`` reads the configuration q and the joint
 velocities from MuJoCo, calls ``Controller.update(q, t)``, and commands the
 servos to ``q_c = q (+) dq`` at the velocity ``qdot_c = dq / control_dt``,
 the step's resolved rate; then it steps the physics at its finer period
@@ -92,7 +92,7 @@ def run(
             Another period runs a controller tuned for one period at another (its
             feed-forward scales with its own dt).
         start_time: the time of the first update; default the start of the
-            trajectories' span (0 for callables), as :func:`redik.track` does.
+            trajectories' span (0 for callables), as ``redik.track`` does.
 
     Raises:
         InvalidInput: bad arguments, or a run that leaves a trajectory's span.

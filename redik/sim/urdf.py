@@ -1,17 +1,17 @@
 """The URDF of a redik robot, rewritten for MuJoCo's URDF compiler.
 
 MuJoCo compiles URDF directly, but it sees the whole file, while a
-:class:`~redik.Robot` may be cut to a chain (``tip=``, ``base=``) with
-every other joint locked. :func:`prepare` makes the two agree:
+``redik.Robot`` may be cut to a chain (``tip=``, ``base=``) with
+every other joint locked. ``prepare`` makes the two agree:
 
 - a joint that the robot locked becomes a ``fixed`` joint, placed where
   the robot holds it (the placement of its child link relative to its
   parent link, read from the robot's Pinocchio model), so that MuJoCo has
   exactly the robot's degrees of freedom;
 - the visual and collision elements are dropped: redik's viewer draws the
-  visuals, and :class:`~redik.sim.MujocoArm` gives MuJoCo the robot's own
+  visuals, and ``redik.sim.MujocoArm`` gives MuJoCo the robot's own
   collision geometry, the shapes and meshes that Pinocchio loaded and that
-  :class:`~redik.Collisions` measures;
+  ``redik.Collisions`` measures;
 - MuJoCo is told to keep every link a body of its own (``fusestatic="false"``),
   so that every link can be found by name, and to take each link's inertia
   from its ``<inertial>`` alone, as Pinocchio does.
