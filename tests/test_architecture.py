@@ -11,6 +11,8 @@ other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edg
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -166,3 +168,12 @@ def test_the_checker_sees_an_upward_edge() -> None:
     assert "redik.model.kinematics" in GRAPH["redik.tasks.base"]
     assert "redik.resolve._kernel" in GRAPH["redik.solvers.stack"]
     assert any(target.startswith("redik.solvers") for target in GRAPH["redik"])
+
+
+@pytest.mark.slow
+def test_import_redik_never_imports_the_optional_simulator() -> None:
+    """``redik.sim`` sits above the facade: ``import redik`` works, and stays light, without MuJoCo."""
+    code = "import sys, redik; print(sorted(m for m in ('mujoco', 'redik.sim') if m in sys.modules))"
+    finished = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert finished.returncode == 0, finished.stderr
+    assert finished.stdout.strip() == "[]"

@@ -7,6 +7,7 @@ they fail.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -237,6 +238,19 @@ def test_a_robot_without_a_urdf_or_on_a_free_flyer_is_refused(panda: redik.Robot
         MujocoArm(from_model)
     with pytest.raises(redik.InvalidInput, match="free-flyer"):
         MujocoArm(redik.load(PLANAR_4R, floating_base=True))
+
+
+def test_a_urdf_mujoco_cannot_simulate_is_refused_with_mujoco_s_reason(panda: redik.Robot) -> None:
+    bare = re.sub(r"<collision>.*?</collision>", "", ONE_LINK, flags=re.DOTALL)
+    massless = re.sub(r"<inertial>.*?</inertial>", "", bare, flags=re.DOTALL)
+    with pytest.raises(redik.URDFError, match=r"MuJoCo cannot compile it: .*mass and inertia of moving"):
+        MujocoArm(redik.load(massless))
+    with pytest.raises(redik.URDFError, match="joint 'turn' is planar"):
+        MujocoArm(redik.load(bare.replace('type="revolute"', 'type="planar"')))
+    # A robot whose model is the Panda's but whose urdf_path names the 4R: not its URDF.
+    mismatched = redik.Robot(panda.model, name="mismatched", urdf_path=str(PLANAR_4R))
+    with pytest.raises(redik.URDFError, match="is not in"):
+        MujocoArm(mismatched)
 
 
 ONE_LINK = """<robot name="one_link">

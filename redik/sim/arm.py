@@ -115,8 +115,16 @@ class MujocoArm:
         redik_names: the robot's joint of each MuJoCo joint: the inverse map.
         locked: the URDF joints that the robot locks, fixed in MuJoCo.
         skipped: the robot's collision geometries that MuJoCo has no shape
-            for, each with the reason (none for the arms of example-robot-data).
+            for, each with the reason (none on the Panda).
         obstacle_names: the obstacles' names, one per MuJoCo obstacle geom.
+
+    Raises:
+        InvalidInput: bad arguments, a robot without a URDF or on a
+            free-flyer, an obstacle MuJoCo has no shape for.
+        FrameNotFound: the payload's frame is not the robot's.
+        URDFError: the URDF is not the robot's, has a joint type redik.sim
+            cannot drive, or MuJoCo cannot compile it (MuJoCo's reason
+            included, such as a moving link without mass).
     """
 
     def __init__(
@@ -201,6 +209,7 @@ class MujocoArm:
         self._obstacle_geoms = np.array(
             [model.geom(f"obstacle:{name}").id for name in self.obstacle_names], dtype=np.int64
         )
+        self._obstacle_of = dict(zip(self._obstacle_geoms.tolist(), self.obstacle_names, strict=True))
 
     @property
     def q(self) -> np.ndarray:
@@ -273,9 +282,8 @@ class MujocoArm:
 
     def contacts(self) -> list[Contact]:
         """The contacts between the arm and the obstacles now, deeper than 0."""
-        model, data = self.model, self.data
+        model, data, obstacles = self.model, self.data, self._obstacle_of
         found = []
-        obstacles = dict(zip(self._obstacle_geoms.tolist(), self.obstacle_names, strict=True))
         for contact in data.contact[: data.ncon]:
             pair = (int(contact.geom[0]), int(contact.geom[1]))
             if contact.dist >= 0.0 or not any(g in obstacles for g in pair):
@@ -291,7 +299,7 @@ class MujocoArm:
         Negative when they overlap; ``limit`` when none is closer than
         ``limit``, or there is no obstacle.
         """
-        smallest = limit
+        smallest = limit = _checks.number(limit, "limit", positive=True)
         for obstacle in self._obstacle_geoms.tolist():
             for geom in self._moving_geoms.tolist():
                 distance = mujoco.mj_geomDistance(self.model, self.data, geom, obstacle, limit, None)

@@ -58,7 +58,9 @@ class Record:
     contacts: tuple[Contact, ...]
     """Every contact between a link and an obstacle at the end of a physics step."""
     control_dt: float
+    """The period of the updates, s."""
     physics_dt: float
+    """MuJoCo's time step, s."""
 
     def rms_error(self, level: int = 0) -> float:
         """Root mean square of one level's residual norm over the run."""

@@ -63,10 +63,6 @@ def source_text(robot: Robot) -> tuple[str, str]:
     """
     if robot.urdf_path is not None:
         path = Path(robot.urdf_path)
-        if path.suffix.lower() != ".urdf":
-            raise InvalidInput(
-                f"{robot.name!r} was loaded from {path.name}, not a URDF: MuJoCo's model is built from a URDF"
-            )
         return path.read_text(encoding="utf-8"), os.fspath(path)
     if robot.source is not None and robot.source.kind == "text":
         return robot.source.value, "<URDF text>"
@@ -77,11 +73,12 @@ def source_text(robot: Robot) -> tuple[str, str]:
 
 
 def prepare(robot: Robot) -> Prepared:
-    """The robot's URDF, its locked joints fixed and its collision meshes readable by MuJoCo.
+    """The robot's URDF with its locked joints fixed and no geometry, for MuJoCo's URDF compiler.
 
     Raises:
         InvalidInput: the robot has no URDF, or stands on a free-flyer.
-        URDFError: a moving joint of a type MuJoCo's arm cannot drive (floating, planar).
+        URDFError: the file is not a URDF or not the robot's, or a joint that
+            moves is of a type redik.sim cannot drive (floating, planar).
     """
     if any(joint.shortname() == "JointModelFreeFlyer" for joint in robot.model.joints):
         raise InvalidInput(
@@ -93,6 +90,8 @@ def prepare(robot: Robot) -> Prepared:
         root = ElementTree.fromstring(text)
     except ElementTree.ParseError as exc:
         raise URDFError(where, f"is not XML: {exc}") from exc
+    if root.tag != "robot":
+        raise URDFError(where, f"its root element is <{root.tag}>, not a URDF's <robot>")
     joints, locked = _lock(robot, root, where)
     for link in root.iter("link"):
         for geometry in [*link.findall("visual"), *link.findall("collision")]:
