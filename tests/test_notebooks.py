@@ -10,7 +10,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from conftest import ROOT
+from conftest import ROOT, require_mujoco
 from nbclient import NotebookClient
 
 # Processes, browsers or kernels started per test: `pytest -m "not slow"` leaves them out.
@@ -26,12 +26,16 @@ PAGES = {
     "06_mujoco.ipynb": ["panda_mujoco.html"],
 }
 """The viewer pages each notebook writes next to itself and links."""
+NEEDS_MUJOCO = {"06_mujoco.ipynb"}
+"""The notebooks of the ``[mujoco]`` extra: skipped without it, unless REDIK_REQUIRE_MUJOCO=1."""
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: Path(p).name)
 def test_notebook_executes(path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # Notebooks run small settings unless REDIK_FULL=1; they never wait for a browser. They run
     # in tmp_path, so that the pages they write stay out of the source tree.
+    if path.name in NEEDS_MUJOCO:
+        require_mujoco()
     monkeypatch.delenv("REDIK_FULL", raising=False)
     notebook = nbformat.read(path, as_version=4)
     client = NotebookClient(
