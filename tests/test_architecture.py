@@ -2,7 +2,7 @@
 
 The layers, bottom to top (see the README's layout):
 errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers ->
-ellipsoid | plotting -> the ``redik`` facade -> viewer -> experiments | benchmarks -> cli.
+ellipsoid | plotting -> the ``redik`` facade -> viewer | sim -> experiments | benchmarks -> cli.
 A module may import its own package and any lower layer; two packages of one layer never
 import each other (the model and the pure linear algebra of ``resolve`` know nothing of each
 other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
@@ -11,6 +11,8 @@ other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edg
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -34,6 +36,7 @@ LAYERS: dict[str, int] = {
     "redik.plotting": 5,
     "redik": 6,
     "redik.viewer": 7,
+    "redik.sim": 7,
     "redik.experiments": 8,
     "redik.benchmarks": 8,
     "redik.cli": 9,
@@ -165,3 +168,12 @@ def test_the_checker_sees_an_upward_edge() -> None:
     assert "redik.model.kinematics" in GRAPH["redik.tasks.base"]
     assert "redik.resolve._kernel" in GRAPH["redik.solvers.stack"]
     assert any(target.startswith("redik.solvers") for target in GRAPH["redik"])
+
+
+@pytest.mark.slow
+def test_import_redik_never_imports_the_optional_simulator() -> None:
+    """``redik.sim`` sits above the facade: ``import redik`` works, and stays light, without MuJoCo."""
+    code = "import sys, redik; print(sorted(m for m in ('mujoco', 'redik.sim') if m in sys.modules))"
+    finished = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert finished.returncode == 0, finished.stderr
+    assert finished.stdout.strip() == "[]"
