@@ -14,10 +14,7 @@ from numpy.typing import ArrayLike
 
 from ... import _checks
 from ...errors import InvalidInput
-
-# How far R^T R may be from I before a rotation is called non-rigid: far above
-# the rounding of a product of rotations, far below any real shear or scaling.
-_ORTHONORMAL = 1e-9
+from .meshes import checked_mesh, convex_hull, finite_vertices
 
 
 class Obstacle:
@@ -45,10 +42,15 @@ class Obstacle:
             raise InvalidInput(f"geometry must be a coal CollisionGeometry, got {type(geometry).__name__}")
         if name is not None and not isinstance(name, str):
             raise InvalidInput(f"name must be a string, got {name!r}")
-        self.geometry = geometry
-        """The coal shape, in the obstacle's frame."""
         self.name = name or _KINDS.get(type(geometry), type(geometry).__name__.lower())
         """The obstacle's name in errors and reports."""
+        # A mesh of the user's own passes the checks of a mesh file (see .meshes).
+        if isinstance(geometry, coal.BVHModelBase):
+            geometry = checked_mesh(geometry, f"obstacle {self.name!r}")
+        elif isinstance(geometry, coal.ConvexBase):
+            finite_vertices(np.asarray(geometry.points()), f"obstacle {self.name!r}")
+        self.geometry = geometry
+        """The coal shape, in the obstacle's frame (a mesh without its triangles of no area)."""
         self._pose = pin.SE3.Identity()
         self.pose = pose
 
@@ -91,8 +93,13 @@ class Obstacle:
                 hull are smooth and signed (a penetration depth inside), but
                 the hull fills the mesh's concavities: a shelf becomes a block.
                 Without it, distances are to the nearest triangle, which are
-                exact outside the mesh but not smooth across its edges.
+                exact outside the mesh but not smooth across its edges. A flat
+                mesh has no hull and keeps its triangles (see :mod:`.meshes`).
             name: its name in errors and reports (default: the file's stem).
+
+        Raises:
+            InvalidInput: the file is missing or unreadable, or its mesh has
+                a vertex that is not finite or no triangle with an area.
         """
         if not isinstance(path, (str, os.PathLike)):
             raise InvalidInput(f"path must be a mesh file path, got {path!r}")
@@ -110,8 +117,8 @@ class Obstacle:
             raise InvalidInput(f"coal cannot read the mesh file {os.fspath(where)!r}: {exc}") from exc
         if geometry.num_tris == 0:
             raise InvalidInput(f"mesh file {os.fspath(where)!r} holds no triangle")
-        if convex:
-            geometry = convex_hull(geometry)
+        label = f"mesh file {os.fspath(where)!r}"
+        geometry = convex_hull(geometry, label) if convex else checked_mesh(geometry, label)
         return cls(geometry, pin.SE3.Identity() if pose is None else pose, name or where.stem)
 
     @property
@@ -139,13 +146,6 @@ def labels(obstacles: Sequence[Obstacle]) -> list[str]:
     ]
 
 
-def convex_hull(mesh: coal.BVHModelBase) -> coal.ConvexBase:
-    """The convex hull of a triangle mesh, as a coal convex shape (built once, kept by the mesh)."""
-    if mesh.convex is None:
-        mesh.buildConvexHull(False, "Qt")
-    return mesh.convex
-
-
 def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:
     """A rigid placement from a ``pinocchio.SE3``, a (4, 4) homogeneous matrix or (``point``) a point (3,)."""
     if isinstance(pose, pin.SE3):
@@ -164,11 +164,5 @@ def rigid_pose(pose: object, name: str, *, point: bool = False) -> pin.SE3:
         else:
             raise InvalidInput(f"{name} must be {expected}, got shape {array.shape}")
     _checks.finite(translation, f"{name} (translation)")
-    _checks.finite(rotation, f"{name} (rotation)")
-    shear = float(np.abs(rotation.T @ rotation - np.eye(3)).max())
-    if shear > _ORTHONORMAL or np.linalg.det(rotation) < 0.0:
-        raise InvalidInput(
-            f"{name} is not rigid: its rotation must be orthonormal with determinant +1 "
-            f"(|R^T R - I| = {shear:.1e}, det R = {np.linalg.det(rotation):.3f})"
-        )
+    _checks.rotation(rotation, name)
     return pin.SE3(rotation, translation)
