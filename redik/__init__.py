@@ -8,14 +8,35 @@ projection, beside the gradient-projection and task-priority baselines.
 
 from typing import TYPE_CHECKING, Any
 
+# pinocchio loads the coal and Boost.Serialization libraries that the compiled core links, by the
+# names the core asks for; the core is then checked against the coal it finds (_check_compiled_core).
+import pinocchio as _pinocchio  # noqa: F401
+
 try:
-    from . import _native  # noqa: F401  (checked first, for the error below)
+    from . import _native
 except ImportError as _missing:
     raise ImportError(
-        f"redik's compiled kernels (redik._native) are missing from {__path__[0]}: this is the redik/ "
-        "folder of a source tree that was not built. Install it with `pip install -e .` from the clone, "
-        "or run from another folder after `pip install .`"
+        f"redik's compiled core (redik._native) cannot be imported from {__path__[0]}: {_missing}. In a "
+        "source tree that was not built, install it with `pip install -e .` from the clone, or run from "
+        "another folder after `pip install .`; after an upgrade of pin or coal, reinstall redik "
+        "(pip install --force-reinstall --no-deps redik) so that it is built against them"
     ) from _missing
+
+
+def _check_compiled_core() -> None:
+    """Refuse a compiled core built against another coal release than the one installed: it links coal."""
+    import coal
+
+    built, installed = _native.COAL_VERSION.split(".")[:2], coal.__version__.split(".")[:2]
+    if built != installed:
+        raise ImportError(
+            f"redik's compiled core was built against coal {_native.COAL_VERSION}, but coal {coal.__version__} "
+            "is installed: reinstall redik (pip install --force-reinstall --no-deps redik, or pip install -e . "
+            "in a clone) so that it is built against it"
+        )
+
+
+_check_compiled_core()
 
 from . import trajectory
 from .ellipsoid import Ellipsoid, secondary_ellipsoid
@@ -60,6 +81,7 @@ from .tasks import (
     ComTask,
     ContactTask,
     GravityTorqueTask,
+    JointCentringTask,
     JointLimitTask,
     ManipulabilityTask,
     PoseTask,
@@ -91,6 +113,7 @@ __all__ = [
     "IKBatchResult",
     "IKResult",
     "InvalidInput",
+    "JointCentringTask",
     "JointLimitTask",
     "Kinematics",
     "Limit",

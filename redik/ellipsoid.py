@@ -9,9 +9,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InvalidInput
-from .model.weighting import WeightingLike
 from .resolve import methods
-from .solvers.stack import Stack, stack_arguments
+from .solvers.forms import stack_arguments
+from .solvers.stack import Stack
+from .solvers.weighting import WeightingLike
 from .tasks.base import Task
 
 
@@ -67,8 +68,8 @@ def secondary_ellipsoid(
     kinematics = stack.robot.kinematics(q)
     primary_jacobian = tasks[0].evaluate(kinematics).jacobian
     secondary_jacobian = tasks[1].evaluate(kinematics).jacobian
-    matrix, weighted = stack.weighting.at(kinematics)
-    _, null, projector = methods.primary_decomposition(primary_jacobian, matrix, weighted, 0.0, stack.rtol)
+    matrix, _ = stack.weighting.at(kinematics)
+    _, null, projector = methods.primary_decomposition(primary_jacobian, matrix, 0.0, stack.rtol)
     tol = stack.rtol * np.linalg.norm(secondary_jacobian)
     axes, lengths = _principal_axes(secondary_jacobian @ projector, tol)
     full_axes, full_lengths = _principal_axes(secondary_jacobian, tol)

@@ -108,8 +108,7 @@ def pass_the_sphere(
     for target in targets(robot, steps):
         primary.target = target
         step = stack.step(q)
-        q = pin.integrate(robot.model, q, step.dq)
-        stack.project(q)
+        q = stack.integrate(q, step.dq)
         configurations.append(q.copy())
         distances = watch.pairs.signed_distances(robot.kinematics(q))
         rows.append(

@@ -285,10 +285,10 @@ def true_best_step(q: ArrayLike, method: Method = "best", *, on_target: bool = F
 
     def corrected(point: np.ndarray) -> np.ndarray:
         for _ in range(50):
-            increments, summary = corrector.iterate(point)
-            if summary[0, 0] <= 1e-12:
+            step = corrector.step(point)
+            if step.residual_norms[0] <= 1e-12:
                 break
-            point = pin.integrate(model, point, increments[0])
+            point = pin.integrate(model, point, step.dq)
         return point
 
     if on_target:

@@ -1,13 +1,22 @@
-"""The interface every limit implements: a box on the joint increment of one step, rows, and a guard."""
+"""The interface every limit implements: one protocol of four steps, each with a default.
+
+At every step the solvers ask each limit, in order, to narrow the box of joint
+increments (:meth:`Limit.bound`), for rows ``G dq >= h`` (:meth:`Limit.inequalities`),
+then, once the step is resolved, for the fraction of it that may be taken
+(:meth:`Limit.admit`); each new configuration is brought back within it
+(:meth:`Limit.project`). A limit overrides what it needs; the defaults do
+nothing. The built-in limits are compiled (``native/limits/``); a limit written
+in Python is called back from the compiled loop, and what it returns is checked.
+"""
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
+from .. import _checks, _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
@@ -28,19 +37,22 @@ Landing = Callable[[float], np.ndarray]
 """The configuration (nq,) that a fraction in [0, 1] of the step leads to, projected into the limits."""
 
 
-class Limit(ABC):
+class Limit:
     """A constraint on each step dq (nv,), resolved above every task.
 
-    A limit narrows the box ``lower <= dq <= upper`` that the step must stay
-    in; the solvers intersect the boxes of all their limits and saturate the
-    step at the result (:func:`redik.resolve.saturation.saturate`): a joint
-    that would leave the box is fixed at its bound and the other joints make
-    up for it, level by level, so that the primary keeps its priority.
+    :meth:`bound` narrows the box ``lower <= dq <= upper`` that the step must
+    stay in; the solvers intersect the boxes of all their limits and saturate
+    the step at the result (:mod:`redik.resolve.saturation`): a joint that
+    would leave the box is fixed at its bound and the other joints make up for
+    it, level by level, so that the primary keeps its priority. A limit that
+    is not a box gives linear :meth:`inequalities` instead, which the solvers
+    resolve above every task by an active set (:mod:`redik.resolve.active_set`),
+    and may :meth:`admit` only part of the resolved step.
 
-    A limit that is not a box gives linear :meth:`inequalities` instead,
-    which the solvers resolve above every task by an active set
-    (:mod:`redik.resolve.active_set`), and may :meth:`admit` only part of
-    the resolved step.
+    A subclass written in Python is called back at each step, with the GIL;
+    its answers are checked (a box left empty or NaN, rows of the wrong shape
+    or not finite, a fraction outside [0, 1] raise :class:`~redik.InvalidInput`
+    naming the limit).
     """
 
     def __init__(self, robot: Robot) -> None:
@@ -48,18 +60,15 @@ class Limit(ABC):
             raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
         self.robot = robot
 
-    @abstractmethod
-    def bound(
-        self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
-    ) -> None:
+    def bound(self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray) -> None:
         """Narrow the box ``lower <= dq <= upper`` (nv,) in place to what this limit allows at q.
 
-        ``previous`` (nv,) is the increment of the step before, when the
-        caller knows it (a rate limit on dq needs it), else ``None``.
+        ``previous`` (nv,) is the increment of the step before, zeros when
+        there is none (a run starts at rest). Default: the box as it is.
         """
 
     def inequalities(self, kinematics: Kinematics) -> Inequalities | None:
-        """The rows ``G dq >= h`` this limit puts on the step at q, or ``None`` for a box alone."""
+        """The rows ``G dq >= h`` this limit puts on the step at q, or ``None`` (the default) for none."""
         return None
 
     def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
@@ -70,8 +79,58 @@ class Limit(ABC):
         """
         return 1.0
 
-    def project(self, q: np.ndarray) -> None:  # noqa: B027 - most limits need no projection
-        """Bring a new configuration q (nq,) back within the limit, in place, after rounding."""
+    def project(self, q: np.ndarray) -> None:
+        """Bring a new configuration q (nq,) back within the limit, in place, after rounding. Default: none."""
+
+    def compiled(self) -> _native.limits.Limit:
+        """The limit as the compiled loop asks it: a callback to the four methods above."""
+        return _native.limits.PythonLimit(self.robot.native, repr(self), self, _Bridge)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.robot.name!r})"
+
+
+class NativeLimit(Limit):
+    """A built-in limit: every step of the protocol is its compiled twin's, :attr:`native`."""
+
+    native: _native.limits.Limit
+    """The compiled limit, set by each built-in limit's constructor."""
+
+    def bound(self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray) -> None:
+        """Narrow the box as the compiled limit does."""
+        self.native.bound(kinematics.native, lower, upper, _checks.vector(previous, self.robot.nv, "previous"))
+
+    def compiled(self) -> _native.limits.Limit:
+        """The compiled limit itself."""
+        return self.native
+
+
+class _Bridge:
+    """How the compiled loop asks a limit written in Python: on the kinematics pass it holds."""
+
+    @staticmethod
+    def bound(
+        limit: Limit, native: _native.model.Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray
+    ) -> None:
+        limit.bound(Kinematics.borrow(limit.robot, native), lower, upper, previous)
+
+    @staticmethod
+    def rows(limit: Limit, native: _native.model.Kinematics) -> tuple[np.ndarray, np.ndarray, list] | None:
+        rows = limit.inequalities(Kinematics.borrow(limit.robot, native))
+        if rows is None:
+            return None
+        if not isinstance(rows, tuple) or len(rows) != 3:
+            raise InvalidInput(
+                f"{limit!r}.inequalities must return None or Inequalities(matrix, lower, names), got {rows!r}"
+            )
+        matrix = _checks.real_array(rows[0], f"{limit!r}.inequalities matrix", "a (r, nv) array")
+        lower = _checks.real_array(rows[1], f"{limit!r}.inequalities lower", "an (r,) array")
+        return np.atleast_2d(matrix).astype(float), lower.reshape(-1).astype(float), [tuple(n) for n in rows[2]]
+
+    @staticmethod
+    def admit(limit: Limit, native: _native.model.Kinematics, dq: np.ndarray, landing: Landing) -> object:
+        return limit.admit(Kinematics.borrow(limit.robot, native), dq, landing)
+
+    @staticmethod
+    def project(limit: Limit, q: np.ndarray) -> None:
+        limit.project(q)

@@ -1,8 +1,8 @@
 """Robots: a Pinocchio model cut to the serial chain between a base and a tip.
 
 :func:`redik.load` (:mod:`redik.model.loading`) builds them. A :class:`Robot`
-may be used from many threads at once: each thread computes in Pinocchio data
-of its own (:class:`Workspace`). It pickles as where it came from (:class:`Source`),
+may be used from many threads at once: each thread computes in a kinematics
+pass of its own (:class:`Workspace`). It pickles as where it came from (:class:`Source`),
 and is loaded again on unpickling (see :mod:`redik.model.loading`).
 """
 
@@ -19,15 +19,12 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import FrameNotFound, InvalidInput
 from .validation import MAX_DOF
 
 if TYPE_CHECKING:
     from .kinematics import Kinematics
-
-# Pinocchio stores "no limit" as the largest double; anything this big is unbounded.
-_UNBOUNDED = 1e300
 
 
 @dataclass(frozen=True)
@@ -49,33 +46,21 @@ class Source:
 
 
 class Workspace(threading.local):
-    """One thread's scratch space for a robot: Pinocchio data and solver state no other thread touches.
+    """One thread's scratch space for a robot: a compiled kinematics pass and solver state no other thread touches.
 
     Being a ``threading.local``, each thread that reads an attribute gets its
     own, built on its first access.
 
     Attributes:
-        data: what :class:`~redik.model.kinematics.Kinematics` fills.
-        stamp: which Kinematics ``data`` holds (see there).
+        kinematics: the compiled pass (``redik._native.model.Kinematics``) that
+            :class:`~redik.model.kinematics.Kinematics` computes in; its ``stamp``
+            says which configuration it holds.
         cache: what solvers build for this robot and keep (the stacks of :func:`redik.step`).
     """
 
-    def __init__(self, model: pin.Model) -> None:
-        self._model = model
-        self.data = model.createData()
-        self.stamp = 0
+    def __init__(self, native: _native.model.Robot) -> None:
+        self.kinematics = _native.model.Kinematics(native)
         self.cache: dict[object, Any] = {}
-        self._dynamics: pin.Data | None = None
-
-    @property
-    def dynamics(self) -> pin.Data:
-        """Data for gravity and inertia, so that they never overwrite the Jacobians in ``data``.
-
-        Built on first use: a Data of nv joints holds 64 nv^3 bytes.
-        """
-        if self._dynamics is None:
-            self._dynamics = self._model.createData()
-        return self._dynamics
 
 
 # Every Robot of this process by token, so that unpickling a robot that is alive here returns it.
@@ -87,7 +72,8 @@ class Robot:
 
     Attributes:
         model: the Pinocchio model; joints outside the chain are locked.
-        workspace: the Pinocchio data that :class:`~redik.model.kinematics.Kinematics`
+        native: the model as the compiled core holds it.
+        workspace: the kinematics pass that :class:`~redik.model.kinematics.Kinematics`
             fills, one per thread (:class:`Workspace`).
         visual_model, collision_model: Pinocchio geometry, or ``None``.
         name: the example-robot-data name, the URDF file stem or the ``<robot name>``.
@@ -96,7 +82,7 @@ class Robot:
         package_dirs: directories that resolve ``package://`` mesh paths.
         source: where the robot came from, to load it again (``None`` for a
             Robot built from a model: it then pickles its model and geometry).
-        lower, upper: joint position limits (nq,); ``-inf``/``inf`` where a
+        lower, upper: joint position limits (nq,), read-only; ``-inf``/``inf`` where a
             coordinate is unbounded (continuous joints, free-flyer rotations).
         limit_index: (nv,) for each tangent coordinate, the q coordinate whose
             limits bound it, ``-1`` where it is unbounded (see :mod:`redik.limits`).
@@ -132,10 +118,12 @@ class Robot:
                     f"{label} must be a pinocchio.GeometryModel or None, got {type(geometry).__name__}"
                 )
         self.model = model
+        self.native = compiled_model(model, name)
+        """The model as the compiled core holds it (``redik._native.model.Robot``)."""
         # Plain ints: reading them through the binding costs more than a step's arithmetic.
         self._nq = int(model.nq)
         self._nv = int(model.nv)
-        self.workspace = Workspace(model)
+        self.workspace = Workspace(self.native)
         self.visual_model = visual_model
         self.collision_model = collision_model
         self.name = name
@@ -144,9 +132,10 @@ class Robot:
         self.urdf_path = urdf_path
         self.package_dirs = tuple(package_dirs)
         self.source = source
-        self.lower, self.upper = _position_limits(model)
-        self.limit_index = _limit_index(model, self.lower, self.upper)
-        self.periodic = _periodic_mask(model, self.lower, self.upper)
+        self.lower = _read_only(self.native.lower)
+        self.upper = _read_only(self.native.upper)
+        self.limit_index = _read_only(self.native.limit_index.astype(np.int64))
+        self.periodic = _read_only(self.native.periodic)
         self.mimic_joints = tuple(model.names[int(j)] for j in model.mimicking_joints)
         self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
         self._token = token or uuid.uuid4().hex
@@ -187,11 +176,6 @@ class Robot:
     def token(self) -> str:
         """What identifies this robot in its pickles: unpickled where it lives, they return it."""
         return self._token
-
-    @property
-    def data(self) -> pin.Data:
-        """The calling thread's Pinocchio data, filled by :class:`~redik.model.kinematics.Kinematics`."""
-        return self.workspace.data
 
     @property
     def nq(self) -> int:
@@ -235,7 +219,7 @@ class Robot:
         """
         q = _checks.vector(q, self.nq, name, copy=copy)
         # Only (cos, sin) pairs and quaternions have a norm to check, where nq != nv.
-        if self._nq != self._nv and not pin.isNormalized(self.model, q, 1e-6):
+        if self._nq != self._nv and not self.native.normalized(q, 1e-6):
             raise InvalidInput(
                 f"{name} is not a valid configuration: the (cos, sin) pair of a "
                 "continuous joint or the quaternion of a free-flyer must have unit norm"
@@ -244,7 +228,7 @@ class Robot:
 
     def neutral(self) -> np.ndarray:
         """The neutral configuration (zero angles, identity rotations), shape (nq,)."""
-        return np.array(pin.neutral(self.model))
+        return self.native.neutral()
 
     def random_configuration(self, rng: np.random.Generator | int | None = None) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits, shape (nq,).
@@ -255,7 +239,7 @@ class Robot:
         """
         generator = _checks.generator(rng)
         tangent = generator.uniform(-np.pi, np.pi, self.nv)
-        q = np.array(pin.integrate(self.model, pin.neutral(self.model), tangent))
+        q = self.native.integrate(self.native.neutral(), tangent)
         bounded = self._bounded
         q[bounded] = generator.uniform(self.lower[bounded], self.upper[bounded])
         return q
@@ -264,13 +248,13 @@ class Robot:
         """The configuration q (+) dq reached by moving along dq (nv,) for unit time."""
         q = self.configuration(q)
         dq = _checks.vector(dq, self.nv, "dq")
-        return np.array(pin.integrate(self.model, q, dq))
+        return self.native.integrate(q, dq)
 
     def difference(self, q0: ArrayLike, q1: ArrayLike) -> np.ndarray:
         """The tangent vector q1 (-) q0, shape (nv,)."""
         q0 = self.configuration(q0, "q0")
         q1 = self.configuration(q1, "q1")
-        return np.array(pin.difference(self.model, q0, q1))
+        return self.native.difference(q0, q1)
 
     def within_limits(self, q: ArrayLike, tol: float = 0.0) -> bool:
         """Whether q respects every position limit, with slack ``tol``."""
@@ -370,58 +354,42 @@ def live(token: str) -> Robot | None:
     return _LIVE.get(token)
 
 
-def _position_limits(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
-    lower = np.array(model.lowerPositionLimit, dtype=float)
-    upper = np.array(model.upperPositionLimit, dtype=float)
-    for joint in model.joints[1:]:
-        if joint.nq != joint.nv:
-            # (cos, sin) pairs and quaternions: their stored limits only bound
-            # the representation, not the motion.
-            start = joint.idx_q
-            lower[start : start + joint.nq] = -np.inf
-            upper[start : start + joint.nq] = np.inf
-    lower[lower <= -_UNBOUNDED] = -np.inf
-    upper[upper >= _UNBOUNDED] = np.inf
-    return lower, upper
+def compiled_model(model: pin.Model, name: str) -> _native.model.Robot:
+    """The compiled core's copy of a model: rebuilt from ``model.saveToString()``, checked to place every frame alike.
 
+    The text crosses from the Pinocchio that Python imports to the one compiled
+    into redik; the two agree on its format when they are of one release, and
+    the check (every frame's placement at a random configuration, to 1e-12 m)
+    refuses a model that they would read otherwise.
 
-def _limit_index(model: pin.Model, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """For each tangent coordinate, the q coordinate whose limits bound it, or -1.
-
-    Returns an integer array (nv,). Entry ``v`` is ``-1`` when the joint has no
-    position limit on that coordinate (continuous and free-flyer joints, or an
-    infinite limit), so the step along it is unbounded.
+    Raises:
+        InvalidInput: the compiled core reads the model otherwise than Pinocchio.
     """
-    index = np.full(model.nv, -1, dtype=np.int64)
-    for joint in model.joints[1:]:
-        if joint.nq != joint.nv:
-            continue
-        for offset in range(joint.nv):
-            coordinate = joint.idx_q + offset
-            if np.isfinite(lower[coordinate]) or np.isfinite(upper[coordinate]):
-                index[joint.idx_v + offset] = coordinate
-    return index
+    native = _native.model.Robot(model.saveToString())
+    q = pin.randomConfiguration(model, *_finite_box(model))
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    kinematics = _native.model.Kinematics(native)
+    kinematics.compute(q)
+    for index, placement in enumerate(data.oMf):
+        if not np.allclose(kinematics.placement(index), placement.homogeneous, rtol=0.0, atol=1e-12):
+            raise InvalidInput(
+                f"redik's compiled core (Pinocchio {_native.PINOCCHIO_VERSION}) reads the model of {name!r} "
+                f"otherwise than the Pinocchio {pin.__version__} that Python imports (frame "
+                f"{model.frames[index].name!r}): reinstall redik against it (pip install --force-reinstall "
+                "--no-deps --no-binary redik redik, or pip install -e . in a clone)"
+            )
+    return native
 
 
-_REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+def _finite_box(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
+    """Position limits where pin.randomConfiguration can draw: the stored ones, within +-pi."""
+    return np.clip(model.lowerPositionLimit, -np.pi, np.pi), np.clip(model.upperPositionLimit, -np.pi, np.pi)
 
 
-def _periodic_mask(model: pin.Model, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Which q coordinates (nq,) are revolute joints whose range spans a full turn or more.
-
-    Such a joint reaches every angle, and the forward kinematics does not
-    change when it turns by 2 pi: its limits constrain the representation of
-    the angle, not the arm's motion. :func:`redik.limits.position.wrap` exploits this.
-    A joint that another mimics is not periodic: the mimic turns by 2 pi times
-    its multiplier, which moves it unless the multiplier is a whole number.
-    """
-    mask = np.zeros(model.nq, dtype=np.bool_)
-    directing = {int(j) for j in model.mimicked_joints}
-    for joint in model.joints[1:]:
-        if joint.shortname() in _REVOLUTE and joint.id not in directing:
-            i = joint.idx_q
-            mask[i] = bool(upper[i] - lower[i] >= 2.0 * np.pi)
-    return mask
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
 
 
 # When a link and a joint share a name (common in URDFs), the name means the link.

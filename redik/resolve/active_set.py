@@ -16,10 +16,14 @@ active set does this with the null-space methods unchanged:
    the rounding of its terms); a joint or a row, once
    added, stays, so this takes at most ``nv + r`` rounds.
 4. Where the box and the rows conflict (a violated row whose free joints
-   are all saturated), shorten the whole step to the largest fraction that
-   meets every row: the zero step meets rows with ``h <= 0`` and any box
-   around 0, so the rows win over the saturated task motion. (SNS's task
-   scaling, kept for this case only.)
+   are all saturated), shorten the step towards the point ``p0`` of the box
+   nearest to no motion (0 itself when the box holds it): the largest
+   fraction s with ``p0 + s (dq - p0)`` meeting every row stays within the box.
+   Where ``p0`` violates a row too (an acceleration bound that keeps a joint
+   moving towards an obstacle, say), shorten towards no motion instead, which
+   meets every row with ``h <= 0``: the rows win over the box, and the step
+   says so in :attr:`redik.Step.relaxed`. (SNS's task scaling, kept for this
+   case only; :attr:`redik.Step.scale` gives the fraction.)
 
 Under the active rows :math:`G_a`, with the weighting A,
 
@@ -47,31 +51,4 @@ QP would release; each step starts afresh.
 
 from __future__ import annotations
 
-import numpy as np
-
-from .. import _native
-
-
-def constrain(
-    jacobians: np.ndarray,
-    wanted: np.ndarray,
-    dims: np.ndarray,
-    method: int,
-    weighting: np.ndarray,
-    weighted: bool,
-    damping: float,
-    rtol: float,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    rows: np.ndarray,
-    bounds: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, np.ndarray, np.ndarray]:
-    """:func:`~redik.resolve.saturation.saturate` with the rows ``rows @ dq >= bounds`` (r, n) kept too.
-
-    The module documentation gives the algorithm. Returns what
-    :func:`~redik.resolve.methods.resolve` returns, then the saturated joints
-    (n,) and the active rows (r,), as 0/1 integers.
-    """
-    return _native.constrain(
-        jacobians, wanted, dims, method, weighting, weighted, damping, rtol, lower, upper, rows, bounds
-    )
+__all__: list[str] = []

@@ -7,7 +7,8 @@ from .ik_batch import IKBatchResult, ik_batch
 from .options import Options
 from .runs import LineSearch
 from .solve import History, Result, solve
-from .stack import Stack, Step, step
+from .stack import Stack
+from .step import Step, step
 from .track import Controller, TrackResult, track
 
 __all__ = [

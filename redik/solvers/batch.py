@@ -1,18 +1,17 @@
-"""Many solves at once: seeds or targets stacked, their decompositions run in parallel.
+"""Many solves at once: seeds or targets, their runs shared out over threads.
 
 :func:`solve_batch` runs :func:`~redik.solve` for B problems that share their
 tasks and differ by the seed q0 and, optionally, by the primary's target.
-Every problem is the same run as in :func:`~redik.solve`
-(:mod:`redik.solvers.runs`); each round evaluates the tasks of every problem
-into stacked buffers (B, L, n), then resolves them all with one compiled call
-whose loop runs on every core, so each result is bit for bit the one the single
-path returns. With limits that give rows (:class:`~redik.Collisions`), whose
-number differs from problem to problem, the problems run one after the other.
+Every problem is the same compiled run as in :func:`~redik.solve`
+(:mod:`redik.solvers.runs`); one compiled call shares the problems out over the
+cores, each thread stepping them in a kinematics pass of its own without the
+GIL, so each result is bit for bit the one the single path returns. A stack
+holding a task or a limit written in Python runs its problems on one thread,
+since each of its steps calls back into Python.
 
-The task evaluations are Python calls into Pinocchio, which holds the GIL;
-``workers=N`` splits the batch over N processes so that they run on N cores
-too. The processes start on first use (a second or two: they import redik)
-and are kept for later batches.
+``workers=N`` splits the batch over N processes instead, and ``executor`` over
+any :class:`concurrent.futures.Executor` (a cluster's); the processes start on
+first use (a second or two: they import redik) and are kept for later batches.
 """
 
 from __future__ import annotations
@@ -32,13 +31,17 @@ from numpy.typing import ArrayLike
 from .. import _checks
 from ..errors import InvalidInput, RedikError
 from ..model.robot import Robot
-from ..resolve._kernel import set_threads
+from .. import _native
 from ..resolve.methods import Method
 from ..tasks.base import Task
+from .forms import stack_arguments
 from .options import OptionKeywords, Options
-from .runs import drive_many
-from .solve import StepControl, control_of, corrector_for, make_run
-from .stack import Stack, stack_arguments
+from .runs import run_settings
+from .solve import StepControl, control_of
+from .stack import Stack
+
+set_threads = _native.solvers.set_threads
+"""Run batches on at most ``threads`` threads (0, the default: one per core)."""
 
 if TYPE_CHECKING:
     from concurrent.futures import Executor, ProcessPoolExecutor
@@ -115,14 +118,15 @@ def solve_batch(
         chunks = workers if executor is None else max(1, min(seeds.shape[0], 2 * (os.cpu_count() or 1)))
         settings = (stack.options, max_iter, tol, step_control)
         return _in_chunks(tasks, seeds, target_list, settings, chunks, executor)
-    runs = [make_run(stack, control, seed, max_iter, tol, None) for seed in seeds]
-
-    primaries = None
+    primaries = []
     if target_list is not None:
-        primaries = [copy.copy(tasks[0]) for _ in target_list]
-        for task, target in zip(primaries, target_list, strict=True):
+        for target in target_list:
+            task = copy.copy(tasks[0])
             task.target = target  # type: ignore[attr-defined]
-    outcomes = drive_many(stack, corrector_for(stack, control), runs, primaries)
+            primaries.append(task.compiled())
+    outcomes = _native.solvers.run_batch(
+        stack.native, list(seeds), run_settings(max_iter, tol, control, record=False), primaries
+    )
     return BatchResult(
         np.array([outcome.q for outcome in outcomes]),
         np.array([outcome.converged for outcome in outcomes]),

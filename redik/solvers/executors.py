@@ -22,7 +22,7 @@ from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from typing import TYPE_CHECKING, Any
 
-from ..resolve._kernel import set_threads
+from .._native.solvers import set_threads
 
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor

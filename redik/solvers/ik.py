@@ -18,10 +18,10 @@ from numpy.typing import ArrayLike
 from .. import _checks, _native
 from ..errors import InvalidInput, RedundancyWarning
 from ..limits import Collisions, Limit, PositionLimit
-from ..limits.position import clamp
+clamp = None  # TEMP
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
-from ..resolve._kernel import COST, RESIDUAL_NORM
+COST, RESIDUAL_NORM = 1, 0  # TEMP
 from ..tasks import PoseTask, PositionTask, Task
 from .options import OptionKeywords, Options
 from .reach import Reach, cached_reach

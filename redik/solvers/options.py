@@ -19,7 +19,7 @@ import numpy as np
 from .. import _checks
 from ..errors import InvalidInput
 from ..limits import Limit
-from ..model.weighting import WeightingLike
+from .weighting import WeightingLike
 from ..resolve.methods import RTOL, Method, method_code
 
 if TYPE_CHECKING:

@@ -9,14 +9,14 @@ from typing import TYPE_CHECKING, Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput
-from ..resolve._kernel import COST, RESIDUAL_NORM, STATIONARITY
 from ..resolve.methods import Method
 from ..tasks.base import Task
+from .forms import stack_arguments
 from .options import OptionKeywords, Options
-from .runs import LineSearch, Outcome, Reply, Run, drive, drive_many, fixed_run, integrator, line_search_run
-from .stack import Stack, stack_arguments
+from .runs import LineSearch, run_settings
+from .stack import Stack
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -39,6 +39,11 @@ class History:
     """(r + 1,) norm of the step resolved at each iterate (before a line search shortens it)."""
     level_stationarity: np.ndarray
     """(r + 1, k - 1) each lower level's projected gradient (:attr:`redik.Step.stationarity`)."""
+
+    @classmethod
+    def of(cls, outcome: _native.solvers.Outcome) -> History:
+        """The history a compiled run recorded."""
+        return cls(*outcome.history)
 
     @property
     def cost(self) -> np.ndarray:
@@ -74,31 +79,6 @@ class Result:
     """Kinematics evaluations, the line search's trials and corrections included."""
 
 
-class _Recorder:
-    """The rows of a :class:`History`, one per iterate."""
-
-    def __init__(self) -> None:
-        self.rows: list[tuple[np.ndarray, float, np.ndarray, float, np.ndarray]] = []
-
-    def __call__(self, q: np.ndarray, reply: Reply) -> None:
-        summary = reply.summary
-        self.rows.append(
-            (
-                q,
-                summary[RESIDUAL_NORM, 0],
-                summary[COST, 1:].copy(),
-                reply.step_norm,
-                summary[STATIONARITY, 1:].copy(),
-            )
-        )
-
-    def history(self) -> History:
-        q, primary, costs, steps, stationarity = zip(*self.rows, strict=True)
-        return History(
-            np.array(q), np.array(primary), np.array(costs), np.array(steps), np.array(stationarity)
-        )
-
-
 def control_of(value: object) -> LineSearch | None:
     """The line search of ``step_control`` (None for fixed gains); refuses anything else."""
     if value == "fixed" and isinstance(value, str):
@@ -108,29 +88,6 @@ def control_of(value: object) -> LineSearch | None:
     if isinstance(value, LineSearch):
         return value
     raise InvalidInput(f"step_control must be 'fixed', 'line_search' or a redik.LineSearch, got {value!r}")
-
-
-def corrector_for(stack: Stack, control: LineSearch | None) -> Stack | None:
-    """The primary alone at kp = 1 (Gauss-Newton), under the same options: a line search's corrector."""
-    if control is None or len(stack.tasks) == 1:
-        return None
-    return Stack(stack.tasks[:1], stack.options.replace(kp=1.0, ks=1.0))
-
-
-def make_run(
-    stack: Stack,
-    control: LineSearch | None,
-    q0: np.ndarray,
-    max_iter: int,
-    tol: float,
-    record: _Recorder | None,
-) -> Run:
-    """The run of one problem: fixed gains, or the line search when there is a secondary to search on."""
-    integrate = integrator(stack)
-    if control is None or len(stack.tasks) == 1:
-        return fixed_run(integrate, q0, max_iter, tol, record)
-    rows = slice(stack.tasks[0].dim, stack.tasks[0].dim + stack.tasks[1].dim)
-    return line_search_run(integrate, q0, max_iter, tol, rows, stack.tasks[1].weight, control, record)
 
 
 @overload
@@ -191,7 +148,7 @@ def solve(
     target never converges, and the result still holds the (finite) last
     iterate. With limits every step is saturated at them (see
     :class:`~redik.Stack`), so that with position limits every iterate after
-    q0 lies within them.
+    q0 lies within them. The whole run is one compiled call.
 
     ``starts`` > 1 runs as many seeds, q0 and ``starts - 1`` configurations
     drawn uniformly within the limits from ``rng``, together (as
@@ -206,21 +163,19 @@ def solve(
     tol = _checks.number(tol, "tol", positive=True)
     starts = _checks.count(starts, "starts", minimum=1)
     control = control_of(step_control)
-    corrector = corrector_for(stack, control)
     q = robot.configuration(q0, "q0")
     if starts > 1:
         generator = _checks.generator(rng)
         seeds = [q, *(robot.random_configuration(generator) for _ in range(starts - 1))]
-        runs = [make_run(stack, control, seed, max_iter, tol, None) for seed in seeds]
-        q = seeds[best_of(drive_many(stack, corrector, runs), tol)]
-    record = _Recorder()
-    outcome = drive(stack, corrector, make_run(stack, control, q, max_iter, tol, record))
+        outcomes = _native.solvers.run_batch(stack.native, seeds, run_settings(max_iter, tol, control, record=False))
+        q = seeds[best_of(outcomes, tol)]
+    outcome = stack.native.run(q, run_settings(max_iter, tol, control, record=True))
     return Result(
-        outcome.q, outcome.converged, outcome.iterations, record.history(), stack.method, outcome.evaluations
+        outcome.q, outcome.converged, outcome.iterations, History.of(outcome), stack.method, outcome.evaluations
     )
 
 
-def best_of(outcomes: Sequence[Outcome], tol: float) -> int:
+def best_of(outcomes: Sequence[_native.solvers.Outcome], tol: float) -> int:
     """The index of the best outcome: the primary met within tol (converged first), then the lowest cost."""
     met = [b for b, outcome in enumerate(outcomes) if outcome.primary <= tol]
     if not met:

@@ -33,7 +33,8 @@ from ..model.robot import Robot
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from ..trajectory import Trajectory, TrajectoryLike
-from .stack import Stack, Step
+from .stack import Stack
+from .step import Step
 
 
 class _Followed(Task):

@@ -4,7 +4,7 @@ from .base import Task, TaskValue
 from .clearance import ClearanceTask
 from .com import ComTask
 from .contact import ContactTask
-from .joint_limits import JointLimitTask
+from .joint_centring import JointCentringTask, JointLimitTask
 from .manipulability import ManipulabilityTask
 from .pose import PoseTask
 from .position import PositionTask
@@ -17,6 +17,7 @@ __all__ = [
     "ComTask",
     "ContactTask",
     "GravityTorqueTask",
+    "JointCentringTask",
     "JointLimitTask",
     "ManipulabilityTask",
     "PoseTask",

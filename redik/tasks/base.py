@@ -1,4 +1,13 @@
-"""The task interface: a residual and its Jacobian at a configuration."""
+"""The task interface: a residual and its Jacobian at a configuration.
+
+A task is one class here and, for the built-in ones, one class of the compiled
+core (``native/tasks/``): :class:`NativeTask` holds it, and the compiled loop
+evaluates it with no Python in between. Any other :class:`Task` subclass, one
+a user writes in Python, works everywhere a built-in one does: the compiled
+loop calls its :meth:`~Task.write` back, with the GIL, on the kinematics pass
+it already holds (the documented slower path; a stack holding one runs its
+batches on one thread).
+"""
 
 from __future__ import annotations
 
@@ -9,7 +18,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
@@ -104,8 +113,67 @@ class Task(ABC):
         residual = self.evaluate(kinematics).residual
         return 0.5 * float(residual @ (self._weight * residual))
 
+    def compiled(self) -> _native.tasks.Task:
+        """The task as the compiled loop evaluates it: a callback to :meth:`write` and :meth:`residual_rate`."""
+        return _native.tasks.PythonTask(self.robot.native, self.dim, repr(self), self, _Bridge)
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}(dim={self.dim})"
+
+
+class NativeTask(Task):
+    """A built-in task: its residual, Jacobian and rate come from its compiled twin, :attr:`native`.
+
+    Each built-in task keeps its settings in Python attributes and builds its
+    compiled twin from them (:meth:`_compile`), so that a copy or an unpickled
+    task gets a twin of its own. A subclass that overrides :meth:`write` is
+    evaluated through that override instead, as any task written in Python is.
+    """
+
+    native: _native.tasks.Task
+    """The compiled task."""
+
+    def _compile(self) -> _native.tasks.Task:
+        """The compiled twin of the task's settings."""
+        raise NotImplementedError
+
+    def __copy__(self) -> NativeTask:
+        copy = type(self).__new__(type(self), self.robot)
+        copy.__dict__.update(self.__dict__)
+        copy.native = copy._compile()
+        return copy
+
+    def __getstate__(self) -> dict[str, object]:
+        state = dict(self.__dict__)
+        del state["native"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self.native = self._compile()
+
+    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        """Write r(q) and dr/dq, from the compiled task."""
+        self.native.write(kinematics.native, residual, jacobian)
+
+    def compiled(self) -> _native.tasks.Task:
+        """The compiled task itself, unless a subclass overrides :meth:`write`."""
+        if type(self).write is NativeTask.write:
+            return self.native
+        return super().compiled()
+
+
+class _Bridge:
+    """How the compiled loop calls a task written in Python: on the kinematics pass it holds."""
+
+    @staticmethod
+    def write(task: Task, native: _native.model.Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+        task.write(Kinematics.borrow(task.robot, native), residual, jacobian)
+
+    @staticmethod
+    def rate(task: Task, native: _native.model.Kinematics, velocity: np.ndarray) -> np.ndarray:
+        rate = task.residual_rate(Kinematics.borrow(task.robot, native), velocity)
+        return _checks.vector(rate, task.dim, f"{task!r}.residual_rate")
 
 
 def refuse_mimics(robot: Robot, task: str, needs: str) -> None:

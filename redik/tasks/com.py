@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInput
-from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .position import PointTask
 
@@ -43,15 +41,7 @@ class ComTask(PointTask):
                 f"a ComTask needs a robot with mass, but {robot.name!r} weighs {mass} kg "
                 "(its URDF gives its links no <inertial> mass)"
             )
-        super().__init__(robot, target, axes, weight)
-
-    def point(self, kinematics: Kinematics) -> np.ndarray:
-        """The centre of mass."""
-        return kinematics.com()
-
-    def point_jacobian(self, kinematics: Kinematics) -> np.ndarray:
-        """Pinocchio's centre-of-mass Jacobian (3, nv)."""
-        return kinematics.com_jacobian()
+        super().__init__(robot, -1, target, axes, weight)
 
     def __repr__(self) -> str:
         return f"ComTask(axes={self.axes!r}, target={self._target.tolist()})"

@@ -2,22 +2,21 @@ r"""Yoshikawa's manipulability of a frame, as a scalar criterion to maximise."""
 
 from __future__ import annotations
 
-import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task, refuse_mimics
+from .base import NativeTask, refuse_mimics
 
-_ROWS = {"full": slice(0, 6), "linear": slice(0, 3), "angular": slice(3, 6)}
+_ROWS = {"full": (0, 6), "linear": (0, 3), "angular": (3, 3)}
 
 #: Added to w in s = 1 / (w + EPSILON): s stays finite at a singular configuration.
-EPSILON = 1e-12
+EPSILON: float = _native.tasks.ManipulabilityTask.EPSILON
 
 
-class ManipulabilityTask(Task):
+class ManipulabilityTask(NativeTask):
     r"""``s(q) = 1 / (w(q) + eps)``, with the manipulability ``w = sqrt(det(J J^T))`` of a frame.
 
     ``J`` holds the chosen rows of the frame Jacobian: ``"full"`` (6), or the
@@ -46,8 +45,8 @@ class ManipulabilityTask(Task):
               = \Big\langle \frac{\partial J}{\partial q_k},\, C \Big\rangle_F,
               \qquad C = w\, (J^+)^T = U \,\mathrm{diag}\Big(\prod_{j \ne i} \sigma_j\Big) V^T,
 
-    from the SVD ``J = U diag(sigma) V^T``. The last form is finite at a
-    singularity, where ``(J J^T)^-1`` is not. ``dJ/dq_k`` comes from
+    from the SVD ``J = U diag(sigma) V^T`` (Eigen's). The last form is finite
+    at a singularity, where ``(J J^T)^-1`` is not. ``dJ/dq_k`` comes from
     Pinocchio's kinematic Hessian (:meth:`Kinematics.jacobian_derivative`),
     and ``ds/dq = -(dw/dq) / (w + eps)^2``.
     """
@@ -61,36 +60,16 @@ class ManipulabilityTask(Task):
         if not isinstance(rows, str) or rows not in _ROWS:
             raise InvalidInput(f"rows must be 'full', 'linear' or 'angular', got {rows!r}")
         self.rows = rows
-        self._rows = _ROWS[rows]
         super().__init__(robot, 1, weight)
+        self.native = self._compile()
+
+    def _compile(self) -> _native.tasks.Task:
+        first, count = _ROWS[self.rows]
+        return _native.tasks.ManipulabilityTask(self.robot.native, self.frame_id, first, count, repr(self))
 
     def manipulability(self, kinematics: Kinematics) -> float:
         """The manipulability w at the configuration of ``kinematics``."""
-        jacobian = kinematics.jacobian(self.frame_id)[self._rows]
-        return float(np.prod(np.linalg.svd(jacobian, compute_uv=False)))
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """s = 1 / (w + eps); ds/dq = -<dJ/dq_k, C>_F / (w + eps)^2."""
-        frame_jacobian = kinematics.jacobian(self.frame_id)[self._rows]
-        left, values, right = np.linalg.svd(frame_jacobian, full_matrices=False)
-        cofactor = left @ (_products_of_others(values)[:, None] * right)
-        derivative = kinematics.jacobian_derivative(self.frame_id)[:, :, self._rows]
-        gradient = _contract(derivative, cofactor)
-        denominator = float(np.prod(values)) + EPSILON
-        residual[0] = 1.0 / denominator
-        jacobian[0] = -gradient / (denominator * denominator)
+        return float(self.native.manipulability(kinematics.native))
 
     def __repr__(self) -> str:
         return f"ManipulabilityTask(frame={self.frame!r}, rows={self.rows!r})"
-
-
-def _products_of_others(values: np.ndarray) -> np.ndarray:
-    """``out[i] = prod_{j != i} values[j]``, without dividing (some values may be 0)."""
-    before = np.concatenate(([1.0], np.cumprod(values[:-1])))
-    after = np.concatenate((np.cumprod(values[::-1][:-1])[::-1], [1.0]))
-    return before * after
-
-
-def _contract(derivative: np.ndarray, cofactor: np.ndarray) -> np.ndarray:
-    """``out[k] = sum_{i, a} derivative[k, i, a] cofactor[a, i]``: <dJ/dq_k, C>_F."""
-    return _native.manipulability_contract(derivative, cofactor)

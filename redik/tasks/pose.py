@@ -8,19 +8,21 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..model.kinematics import Kinematics
-from ..model.lie import checked_placement, pose_error, pose_residual_rate
+from ..model.lie import checked_placement
 from ..model.robot import Robot
-from .base import Task
+from .base import NativeTask
 
 
-class PoseTask(Task):
+class PoseTask(NativeTask):
     r"""``r(q) = log6(T^{-1} M(q))``: the twist from the target T to the frame M.
 
     The residual (linear, angular) is expressed in the frame itself. Its
     Jacobian is ``Jlog6(T^{-1} M) J_local(q)``, exact, since
     d(T^{-1} M) = T^{-1} M [v_local]. It vanishes exactly when M = T.
+    The compiled task is ``native/tasks/pose.cpp``, on Pinocchio's ``log6``
+    and ``Jlog6`` (:mod:`redik.model.lie`).
     """
 
     def __init__(
@@ -29,26 +31,21 @@ class PoseTask(Task):
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         super().__init__(robot, 6, weight)
-        self.target = target
+        self._target, _ = checked_placement(target)
+        self.native = self._compile()
+
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.PoseTask(self.robot.native, self.frame_id, -1, self._target.homogeneous, repr(self))
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement in the world."""
-        return self._target
+        """The target placement in the world (a copy: assign a new one to move it)."""
+        return self._target.copy()
 
     @target.setter
     def target(self, value: pin.SE3) -> None:
-        self._target, self._target_inverse = checked_placement(value)
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """r = log6(T^-1 M); J = Jlog6(T^-1 M) J_local (compiled, :mod:`redik.lie`)."""
-        pose_error(
-            self._target_inverse,
-            kinematics.placement(self.frame_id).homogeneous,
-            kinematics.jacobian(self.frame_id),
-            residual,
-            jacobian,
-        )
+        self._target, _ = checked_placement(value)
+        self.native.target = self._target.homogeneous
 
     def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
         """How fast the residual changes (6,) when the target moves at ``velocity`` (6,).
@@ -59,14 +56,7 @@ class PoseTask(Task):
         frame's axes, so the rate is the target's motion seen from the frame,
         through ``Jlog6`` (:func:`redik.model.lie.pose_residual_rate`).
         """
-        rate = np.empty(6)
-        pose_residual_rate(
-            self._target_inverse,
-            kinematics.placement(self.frame_id).homogeneous,
-            _checks.vector(velocity, 6, "velocity", copy=False),
-            rate,
-        )
-        return rate
+        return self.native.rate(kinematics.native, _checks.vector(velocity, 6, "velocity", copy=False))
 
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""

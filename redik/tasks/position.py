@@ -2,54 +2,45 @@
 
 from __future__ import annotations
 
-from abc import abstractmethod
-
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
-from ..model.kinematics import Kinematics
+from .. import _checks, _native
 from ..model.robot import Robot
-from .base import Task
+from .base import NativeTask
 
 
-class PointTask(Task):
+class PointTask(NativeTask):
     """``r(q) = p(q)[axes] - target`` for a point p(q) of the world: the form of every position task.
 
-    A subclass says which point (:meth:`point`) and its Jacobian
-    (:meth:`point_jacobian`); the axes, the target and its feed-forward rate
-    are the same for all.
+    The point is a frame's origin (``frame`` >= 0) or the robot's centre of
+    mass (``frame = -1``); the axes, the target and its feed-forward rate are
+    the same for all. The compiled task is ``native/tasks/point.cpp``.
     """
 
-    def __init__(self, robot: Robot, target: ArrayLike, axes: str, weight: ArrayLike | None) -> None:
+    def __init__(self, robot: Robot, frame: int, target: ArrayLike, axes: str, weight: ArrayLike | None) -> None:
         self.axes = axes
-        self._rows = _checks.axis_indices(axes)
-        super().__init__(robot, len(self._rows), weight)
-        self.target = target
+        rows = _checks.axis_indices(axes)
+        super().__init__(robot, len(rows), weight)
+        self._point = frame
+        self._rows = list(rows)
+        self._target = _checks.vector(target, self.dim, "target")
+        self.native = self._compile()
 
-    @abstractmethod
-    def point(self, kinematics: Kinematics) -> np.ndarray:
-        """The point p(q) (3,), in world coordinates."""
-
-    @abstractmethod
-    def point_jacobian(self, kinematics: Kinematics) -> np.ndarray:
-        """Its Jacobian d p / d q (at least 3 rows, the first three those of p; nv columns)."""
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.PointTask(self.robot.native, self._point, self._rows, self._target, repr(self))
 
     @property
     def target(self) -> np.ndarray:
         """Target coordinates along ``axes``, shape (dim,)."""
-        return self._target
+        return self._target.copy()
 
     @target.setter
     def target(self, value: ArrayLike) -> None:
         self._target = _checks.vector(value, self.dim, "target")
+        self.native.target = self._target
 
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """r = p[axes] - target; J = those rows of the point's Jacobian."""
-        np.subtract(self.point(kinematics)[self._rows], self._target, out=residual)
-        jacobian[:] = self.point_jacobian(kinematics)[self._rows]
-
-    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
+    def residual_rate(self, kinematics: object, velocity: ArrayLike) -> np.ndarray:
         """``-velocity`` (dim,), the target's velocity along ``axes``: r = p - target falls as it moves."""
         return -_checks.vector(velocity, self.dim, "velocity", copy=False)
 
@@ -72,15 +63,7 @@ class PositionTask(PointTask):
     ) -> None:
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
-        super().__init__(robot, target, axes, weight)
-
-    def point(self, kinematics: Kinematics) -> np.ndarray:
-        """The frame's origin."""
-        return kinematics.placement(self.frame_id).translation
-
-    def point_jacobian(self, kinematics: Kinematics) -> np.ndarray:
-        """The world-aligned frame Jacobian (6, nv), linear rows first."""
-        return kinematics.jacobian(self.frame_id)
+        super().__init__(robot, self.frame_id, target, axes, weight)
 
     def __repr__(self) -> str:
         return f"PositionTask(frame={self.frame!r}, axes={self.axes!r}, target={self._target.tolist()})"

@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from ..model.kinematics import Kinematics
+from .. import _native
 from ..model.robot import Robot
-from .base import Task
+from .base import NativeTask
 
 
-class PostureTask(Task):
+class PostureTask(NativeTask):
     """``s(q) = q (-) q_ref``: the tangent vector from a reference configuration.
 
     Uses Pinocchio's ``difference`` and its exact derivative, so continuous
@@ -20,20 +19,18 @@ class PostureTask(Task):
 
     def __init__(self, robot: Robot, q_ref: ArrayLike, weight: ArrayLike | None = None) -> None:
         super().__init__(robot, robot.nv, weight)
-        self.q_ref = q_ref
+        self._q_ref = self.robot.configuration(q_ref, "q_ref")
+        self.native = self._compile()
+
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.PostureTask(self.robot.native, self._q_ref, repr(self))
 
     @property
     def q_ref(self) -> np.ndarray:
         """The reference configuration, shape (nq,)."""
-        return self._q_ref
+        return self._q_ref.copy()
 
     @q_ref.setter
     def q_ref(self, value: ArrayLike) -> None:
         self._q_ref = self.robot.configuration(value, "q_ref")
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """r = q (-) q_ref; J = d(q (-) q_ref)/dq."""
-        model = self.robot.model
-        q = kinematics.q
-        residual[:] = pin.difference(model, self._q_ref, q)
-        jacobian[:] = pin.dDifference(model, self._q_ref, q, pin.ArgumentPosition.ARG1)
+        self.native.reference = self._q_ref

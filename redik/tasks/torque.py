@@ -7,12 +7,11 @@ from numpy.typing import ArrayLike
 
 from .. import _checks, _native
 from ..errors import InvalidInput
-from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task, refuse_mimics
+from .base import NativeTask, refuse_mimics
 
 
-class StaticTorqueTask(Task):
+class StaticTorqueTask(NativeTask):
     r"""``s(q) = tau(q) = J(q)^T w``: joint torques of a load held at a frame.
 
     ``force`` is a 3-force ``f`` or a 6-wrench ``(f, m)``, fixed in the world
@@ -22,7 +21,7 @@ class StaticTorqueTask(Task):
 
     .. math:: \frac{\partial \tau_i}{\partial q_k} = w^T \frac{\partial J_{:,i}}{\partial q_k},
 
-    taken analytically from Pinocchio's kinematic Hessian.
+    taken analytically from Pinocchio's kinematic Hessian (``native/tasks/dynamics.cpp``).
     """
 
     def __init__(
@@ -32,57 +31,55 @@ class StaticTorqueTask(Task):
         self.frame_id = robot.frame_id(frame)
         self.frame = robot.model.frames[self.frame_id].name
         super().__init__(robot, robot.nv, weight)
-        self.force = force
+        self._wrench = _wrench(force)
+        self.native = self._compile()
+
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.StaticTorqueTask(self.robot.native, self.frame_id, self._wrench, repr(self))
 
     @property
     def force(self) -> np.ndarray:
         """The world wrench (f, m) at the frame origin, shape (6,)."""
-        return self._wrench
+        return self._wrench.copy()
 
     @force.setter
     def force(self, value: ArrayLike) -> None:
-        expected = "a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz)"
-        array = _checks.real_array(value, "force", expected)
-        if array.shape not in ((3,), (6,)):
-            raise InvalidInput(f"force must be {expected}, got {value!r}")
-        _checks.finite(array, "force")
-        wrench = np.zeros(6)
-        wrench[: array.size] = array
-        self._wrench = wrench
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """tau = J^T w; d tau / dq from the kinematic Hessian contracted with w."""
-        _contract(
-            kinematics.jacobian(self.frame_id),
-            kinematics.jacobian_derivative(self.frame_id),
-            self._wrench,
-            residual,
-            jacobian,
-        )
+        self._wrench = _wrench(value)
+        self.native.wrench = self._wrench
 
     def __repr__(self) -> str:
         return f"StaticTorqueTask(frame={self.frame!r}, force={self._wrench.tolist()})"
 
 
-class GravityTorqueTask(Task):
+def _wrench(value: ArrayLike) -> np.ndarray:
+    expected = "a 3-force (fx, fy, fz) or a 6-wrench (fx, fy, fz, mx, my, mz)"
+    array = _checks.real_array(value, "force", expected)
+    if array.shape not in ((3,), (6,)):
+        raise InvalidInput(f"force must be {expected}, got {value!r}")
+    _checks.finite(array, "force")
+    wrench = np.zeros(6)
+    wrench[: array.size] = array
+    return wrench
+
+
+class GravityTorqueTask(NativeTask):
     """``s(q) = g(q)``: the joint torques that hold the robot against gravity.
 
     On a floating base the six rows of the free-flyer are left out (``dim =
     nv - 6``): they are the net weight and moment on the base, which the
     contacts carry and no motor can change. What is left are the torques of
     the joints with the base held still, the usual proxy of a standing
-    robot's effort.
+    robot's effort. Pinocchio's gravity and its derivatives, compiled.
     """
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
         refuse_mimics(robot, "GravityTorqueTask", "the derivatives of gravity")
-        self._rows = actuated_rows(robot)
+        self._rows = actuated_rows(robot).tolist()
         super().__init__(robot, len(self._rows), weight)
+        self.native = self._compile()
 
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """g(q) and d g / d q from Pinocchio's gravity derivatives, actuated rows."""
-        residual[:] = kinematics.gravity()[self._rows]
-        jacobian[:] = kinematics.gravity_jacobian()[self._rows]
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.GravityTorqueTask(self.robot.native, self._rows, repr(self))
 
 
 def actuated_rows(robot: Robot) -> np.ndarray:
@@ -92,10 +89,3 @@ def actuated_rows(robot: Robot) -> np.ndarray:
         if joint.shortname() == "JointModelFreeFlyer":
             floating[joint.idx_v : joint.idx_v + joint.nv] = True
     return np.flatnonzero(~floating)
-
-
-def _contract(
-    jacobian: np.ndarray, derivative: np.ndarray, wrench: np.ndarray, torque: np.ndarray, out: np.ndarray
-) -> None:
-    """``torque = J^T w`` and ``out[i, k] = w . dJ[:, i]/dq_k``, from ``derivative[k, i, :]``."""
-    _native.torque_contract(jacobian, derivative, wrench, torque, out)

@@ -18,7 +18,7 @@ from .. import _checks
 from ..ellipsoid import Ellipsoid, secondary_ellipsoid
 from ..errors import InvalidInput
 from ..model.robot import Robot
-from ..model.weighting import WeightingLike
+from ..solvers.weighting import WeightingLike
 from ..resolve.methods import Method
 from ..solvers.solve import Result, solve
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask

@@ -2,7 +2,8 @@
 
 ``weighting=None`` is A = I; ``"inertia"`` is A = M(q), the joint-space
 inertia from Pinocchio's CRBA at every configuration (the most common choice,
-after Khatib); an (nv, nv) symmetric positive definite array is a constant A.
+after Khatib), which the compiled stack computes at each step; an (nv, nv)
+symmetric positive definite array is a constant A.
 """
 
 from __future__ import annotations
@@ -12,25 +13,31 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput
-from .kinematics import Kinematics
-from .robot import Robot
+from ..model.kinematics import Kinematics
+from ..model.robot import Robot
 
 WeightingLike = Literal["inertia"] | ArrayLike | None
 
 _NONE = np.zeros((0, 0))
+_KINDS = {
+    "identity": _native.solvers.Weighting.IDENTITY,
+    "inertia": _native.solvers.Weighting.INERTIA,
+    "matrix": _native.solvers.Weighting.MATRIX,
+}
 
 
 class Weighting:
-    """A resolved weighting: :meth:`at` gives the matrix at a configuration."""
+    """A resolved weighting: its kind, the constant matrix of a ``"matrix"`` one, and :meth:`at` a configuration."""
 
-    __slots__ = ("_matrix", "kind")
+    __slots__ = ("kind", "matrix")
 
     def __init__(self, weighting: WeightingLike, robot: Robot) -> None:
+        self.matrix = _NONE
+        """The constant A (nv, nv) of a ``"matrix"`` weighting, else (0, 0)."""
         if weighting is None:
             self.kind = "identity"
-            self._matrix = _NONE
         elif isinstance(weighting, str):
             if weighting != "inertia":
                 raise InvalidInput(
@@ -38,11 +45,15 @@ class Weighting:
                     f"positive definite array, got {weighting!r}"
                 )
             self.kind = "inertia"
-            self._matrix = _NONE
             _check_masses(robot)
         else:
             self.kind = "matrix"
-            self._matrix = _checks.spd_matrix(weighting, robot.nv, "weighting")
+            self.matrix = _checks.spd_matrix(weighting, robot.nv, "weighting")
+
+    @property
+    def native(self) -> _native.solvers.Weighting:
+        """The kind as the compiled stack knows it."""
+        return _KINDS[self.kind]
 
     def at(self, kinematics: Kinematics) -> tuple[np.ndarray, bool]:
         """The matrix A at this configuration and whether it differs from I."""
@@ -50,15 +61,12 @@ class Weighting:
             return _NONE, False
         if self.kind == "inertia":
             return kinematics.mass_matrix(), True
-        return self._matrix, True
+        return self.matrix, True
 
 
 def _check_masses(robot: Robot) -> None:
     """Refuse inertia weighting when M(q) is singular: links without mass, say."""
-    import pinocchio as pin
-
-    mass = np.triu(pin.crba(robot.model, robot.workspace.dynamics, robot.neutral()))
-    mass = mass + np.triu(mass, 1).T
+    mass = robot.kinematics(robot.neutral()).mass_matrix()
     try:
         np.linalg.cholesky(mass)
     except np.linalg.LinAlgError as exc:

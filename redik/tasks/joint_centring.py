@@ -1,17 +1,19 @@
-"""Joint-limit avoidance: the distance of every bounded joint from the middle of its range."""
+"""Joint centring: the distance of every bounded joint from the middle of its range."""
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _native
 from ..errors import InvalidInput
-from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .base import NativeTask
 
 
-class JointLimitTask(Task):
+class JointCentringTask(NativeTask):
     r"""``s_i(q) = (q_i - a_i) / (q_i^max - q_i^min)``: each bounded joint's offset from mid-range.
 
     One coordinate per joint with two finite limits (continuous joints have
@@ -24,9 +26,10 @@ class JointLimitTask(Task):
 
     which for W = I is ``n/2`` times the classic criterion of Liégeois (1977),
     ``H(q) = (1/n) sum_i ((q_i - a_i)/(q_i^max - q_i^min))^2``: minimising it
-    keeps every joint away from both of its limits, weighted by its range.
-    The Jacobian is constant: ``1 / (q_i^max - q_i^min)`` at the joint's
-    tangent coordinate.
+    keeps every joint away from both of its limits, weighted by its range. It
+    is a criterion, not a limit: :class:`~redik.PositionLimit` is what keeps
+    the joints within their ranges. The Jacobian is constant:
+    ``1 / (q_i^max - q_i^min)`` at the joint's tangent coordinate.
     """
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
@@ -38,15 +41,36 @@ class JointLimitTask(Task):
                 f"{robot.name!r} has no joint with two finite, distinct position limits to stay away from"
             )
         super().__init__(robot, int(tangent.size), weight)
-        self._coordinates = index[tangent]
+        self._coordinates, self._tangent = index[tangent], tangent
         lower, upper = robot.lower[self._coordinates], robot.upper[self._coordinates]
         self.middle = 0.5 * (lower + upper)
         """(dim,) the middle a_i of each bounded joint's range."""
         self._inverse_range = 1.0 / (upper - lower)
-        self._jacobian = np.zeros((self.dim, robot.nv))
-        self._jacobian[np.arange(self.dim), tangent] = self._inverse_range
+        self.native = self._compile()
 
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """s = (q - a) / range on the bounded joints; J is constant."""
-        np.multiply(kinematics.q[self._coordinates] - self.middle, self._inverse_range, out=residual)
-        jacobian[:] = self._jacobian
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.JointCentringTask(
+            self.robot.native,
+            self._coordinates.tolist(),
+            self._tangent.tolist(),
+            self.middle,
+            self._inverse_range,
+            repr(self),
+        )
+
+
+class JointLimitTask(JointCentringTask):
+    """The former name of :class:`JointCentringTask`, kept for the programs that use it.
+
+    .. deprecated:: 0.2
+        It named a criterion after the limits it keeps away from; use
+        :class:`JointCentringTask`.
+    """
+
+    def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
+        warnings.warn(
+            "JointLimitTask is now JointCentringTask (it centres the joints; PositionLimit limits them)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        super().__init__(robot, weight)

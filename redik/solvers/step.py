@@ -1,0 +1,216 @@
+"""One step: :func:`step`, and its record :class:`Step` (the increment, its levels, the limits that acted)."""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, overload
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import _native
+from ..tasks.base import Task
+from .forms import stack_arguments
+from .options import OptionKeywords, Options
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from .stack import Stack
+
+
+class Step:
+    """One step of a :class:`~redik.Stack`, copied out of the compiled core's result.
+
+    The named parts are views of one array of increments, made on access.
+    """
+
+    __slots__ = (
+        "_costs",
+        "_increments",
+        "_nullities",
+        "_ranks",
+        "_residual_norms",
+        "_saturated",
+        "_stationarity",
+        "active",
+        "relaxed",
+        "scale",
+    )
+
+    def __init__(self, result: _native.solvers.StepResult) -> None:
+        self._increments = result.increments
+        self._residual_norms = result.residual_norms
+        self._costs = result.costs
+        self._ranks = result.ranks
+        self._nullities = result.nullities
+        self._stationarity = result.stationarity
+        self._saturated = result.saturated
+        self.active: tuple[tuple[str, str], ...] = tuple(result.active)
+        """The inequality rows that the step met as equalities, by the names of their two bodies.
+
+        For :class:`~redik.Collisions`, the pairs held at their velocity
+        damper's bound (:mod:`redik.resolve.active_set`); empty without such
+        limits, or when no row was reached."""
+        self.relaxed: tuple[str, ...] = tuple(result.relaxed)
+        """The bounds that the limits could not hold at this step, by name (empty: all held).
+
+        A joint that started outside its position limits (it moves back at the
+        pace the other limits allow), an acceleration bound that the position
+        or speed limits overrule, a box that collision rows overrule
+        (:mod:`redik.resolve.active_set`)."""
+        self.scale: float = float(result.scale)
+        """The fraction of the resolved step that the limits admitted (1: all of it; see
+        :meth:`redik.limits.Limit.admit` and :mod:`redik.resolve.active_set`); every increment
+        here is already shortened by it."""
+
+    @property
+    def dq(self) -> np.ndarray:
+        """(nv,) the whole increment, dq_primary + dq_secondary."""
+        return self._increments[0]
+
+    @property
+    def levels(self) -> np.ndarray:
+        """(k, nv) the increment of each level, primary first."""
+        return self._increments[1:]
+
+    @property
+    def dq_primary(self) -> np.ndarray:
+        """(nv,) the particular solution J_PA^+ dp."""
+        return self._increments[1]
+
+    @property
+    def dq_secondary(self) -> np.ndarray:
+        """(nv,) everything the lower levels add, all in the null space of J_P."""
+        return self._increments[2:].sum(axis=0)
+
+    @property
+    def redundancy(self) -> int:
+        """D = nv - rank(J_P), the degree of redundancy left by the primary, eq. (13)."""
+        return int(self._nullities[0])
+
+    @property
+    def ranks(self) -> tuple[int, ...]:
+        """Numerical rank of each level's Jacobian in the null space of the levels above."""
+        return tuple(int(rank) for rank in self._ranks)
+
+    @property
+    def residual_norms(self) -> np.ndarray:
+        """(k,) each level's residual norm ``|r|`` at the step's configuration."""
+        return self._residual_norms
+
+    @property
+    def costs(self) -> np.ndarray:
+        """(k,) each level's cost ``1/2 r^T W r`` at the step's configuration."""
+        return self._costs
+
+    @property
+    def stationarity(self) -> np.ndarray:
+        """(k,) each level's projected gradient norm ``|Z^T J^T W s|`` (:mod:`redik.resolve.kernel`).
+
+        Zero for a lower level that has reached a stationary point of its cost
+        on what the levels above leave free; for the primary, ``|J_P^T W r_P|``.
+        """
+        return self._stationarity
+
+    @property
+    def saturated(self) -> np.ndarray:
+        """(nv,) bool: the joints that the saturation fixed at a bound of dq (all False without limits).
+
+        A saturated joint's increment is its bound, and it is not redundancy:
+        :attr:`redundancy` does not count it.
+        """
+        return self._saturated
+
+    def __repr__(self) -> str:
+        return (
+            f"Step(dq={self.dq.tolist()}, redundancy={self.redundancy}, ranks={self.ranks}, "
+            f"saturated={np.flatnonzero(self._saturated).tolist()}, active={list(self.active)}, "
+            f"scale={self.scale}, relaxed={list(self.relaxed)})"
+        )
+
+
+_CACHE_SIZE = 32
+
+
+def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: OptionKeywords) -> Stack:
+    """A :class:`~redik.Stack` of these tasks and options, reused by later calls with the same.
+
+    :func:`step` is often called in a loop with the same tasks; building the
+    Stack (validation and the compiled stack) costs more than the step itself.
+    Stacks are kept per robot and per thread (in the robot's
+    :class:`~redik.model.robot.Workspace`: they go with the robot), keyed by
+    the identity of the tasks and of ``options`` and by the keyword arguments
+    with the types of their values, down into lists (so that ``kp=True`` or
+    ``ks=[True]`` never finds the Stack of ``kp=1`` or ``ks=[1]``, and is
+    refused). They never go stale: tasks are read at every step (targets
+    included) and their weights are read-only. Options that cannot be keyed
+    (a weighting array, say) get a new Stack. The 32 most recently built
+    stacks of a robot and thread are kept.
+    """
+    from .stack import Stack
+
+    try:
+        key = (*tasks, options, *((name, *_typed(value)) for name, value in keywords.items()))
+        cache: OrderedDict[tuple[object, ...], Stack] = tasks[0].robot.workspace.cache.setdefault(
+            cached_stack, OrderedDict()
+        )
+        stack = cache.get(key)
+    except TypeError:  # an unhashable option: a weighting array, say
+        return Stack(tasks, options, **keywords)
+    if stack is None:
+        stack = cache[key] = Stack(tasks, options, **keywords)
+        if len(cache) > _CACHE_SIZE:
+            cache.popitem(last=False)
+    return stack
+
+
+def _typed(value: object) -> tuple[object, object]:
+    """``value`` with its type, and the types of its items for a list or tuple: a cache key."""
+    if isinstance(value, (list, tuple)):
+        return type(value), tuple(_typed(item) for item in value)
+    return type(value), value
+
+
+@overload
+def step(
+    primary: Task,
+    secondary: Task | None = None,
+    q: ArrayLike | None = None,
+    *,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
+) -> Step: ...
+@overload
+def step(
+    primary: Sequence[Task],
+    secondary: ArrayLike,
+    /,
+    *,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
+) -> Step: ...
+def step(
+    primary: Task | Sequence[Task],
+    secondary: Task | ArrayLike | None = None,
+    q: ArrayLike | None = None,
+    *,
+    options: Options | None = None,
+    **keywords: Unpack[OptionKeywords],
+) -> Step:
+    """One joint increment that meets the primary and serves the secondary.
+
+    ``step(P, S, q)`` or, for a priority stack, ``step([T1, T2, ...], q)``.
+
+    Args:
+        primary: the primary task, or the whole stack highest first.
+        secondary: the secondary task (``None`` for none).
+        q: the configuration (nq,).
+        options: a :class:`~redik.Options`; the keyword arguments (``method``,
+            ``kp``, ``ks``, ``weighting``, ``damping``, ``rtol``, ``limits``)
+            build one, or change the given one.
+        **keywords: fields of :class:`~redik.Options`.
+    """
+    tasks, q = stack_arguments(primary, secondary, q)
+    return cached_stack(tasks, options, keywords).step(q)
