@@ -40,10 +40,13 @@ set(ROOMS
   native/model/robot.cpp native/model/kinematics.cpp native/model/dynamics.cpp native/model/lie.cpp native/model/bind.cpp
   native/resolve/linalg.cpp native/resolve/methods.cpp native/resolve/constrain.cpp
   native/resolve/resolution.cpp native/resolve/bind.cpp
-  native/tasks/task.cpp native/tasks/point.cpp native/tasks/pose.cpp native/tasks/dynamics.cpp
+  native/collision/world.cpp native/collision/shapes.cpp native/collision/bind.cpp
+  native/tasks/task.cpp native/tasks/clearance.cpp native/tasks/point.cpp native/tasks/pose.cpp native/tasks/dynamics.cpp
   native/tasks/joints.cpp native/tasks/bind.cpp
-  native/limits/limit.cpp native/limits/joints.cpp native/limits/bind.cpp
-  native/solvers/stack.cpp native/solvers/runs.cpp native/solvers/batch.cpp native/solvers/bind.cpp)
+  native/limits/limit.cpp native/limits/joints.cpp native/limits/collisions.cpp native/limits/bind.cpp
+  native/solvers/stack.cpp native/solvers/runs.cpp native/solvers/batch.cpp native/solvers/bind.cpp
+  native/solvers/reach.cpp native/solvers/bind_ik.cpp
+  native/solvers/trajectory.cpp native/solvers/controller.cpp native/solvers/bind_track.cpp)
 nanobind_add_module(_native NOMINSIZE native/module.cpp ${ROOMS})
 target_include_directories(_native SYSTEM PRIVATE
   "${EIGEN_INCLUDE}" "${PINOCCHIO_PREFIX}/include" "${COAL_PREFIX}/include" "${BOOST_PREFIX}/include")
@@ -53,6 +56,10 @@ target_compile_definitions(_native PRIVATE
   BOOST_FUSION_INVOKE_MAX_ARITY=12)
 # Plain IEEE arithmetic in the written order: no FMA contraction, no fast-math, so that a step is the
 # same to the bit on every machine and compiler.
+# What coal's CMake config sets (coalTargets.cmake), so that its classes have the layout libcoal has.
+target_compile_definitions(_native PRIVATE
+  COAL_BACKWARD_COMPATIBILITY_WITH_HPP_FCL COAL_HAS_OCTOMAP COAL_HAVE_OCTOMAP
+  OCTOMAP_MAJOR_VERSION=1 OCTOMAP_MINOR_VERSION=10 OCTOMAP_PATCH_VERSION=0)
 target_compile_options(_native PRIVATE -O2 -ffp-contract=off)
 find_library(BOOST_SERIALIZATION boost_serialization PATHS "${BOOST_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
 find_library(COAL coal PATHS "${COAL_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)

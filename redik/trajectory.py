@@ -15,9 +15,8 @@ the time scaling.
 
 from __future__ import annotations
 
-import bisect
 import math
-from abc import ABC, abstractmethod
+from abc import ABC
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple, TypeAlias
 
@@ -25,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import _checks
+from . import _checks, _native
 from .errors import InvalidInput
 from .model.lie import checked_placement
 
@@ -43,7 +42,15 @@ class Sample(NamedTuple):
 
 
 class Trajectory(ABC):
-    """A target moving in time over the span ``[start, end]`` of :attr:`span`."""
+    """A target moving in time over the span ``[start, end]`` of :attr:`span`.
+
+    The trajectories of this module are compiled (``native/solvers/trajectory.cpp``):
+    a :class:`~redik.Controller` samples them with no Python in its update. Any
+    other callable ``t -> (target, velocity)`` works too, called back at each update.
+    """
+
+    native: _native.solvers.Trajectory
+    """The compiled trajectory."""
 
     def __init__(self, start: float, end: float) -> None:
         self._start = _checks.number(start, "start_time")
@@ -70,9 +77,10 @@ class Trajectory(ABC):
             )
         return self.sample(time)
 
-    @abstractmethod
     def sample(self, time: float) -> Sample:
-        """The target and its velocity at a time within the span, unchecked."""
+        """The target and its velocity at a time within the span, from the compiled trajectory."""
+        placed, target, velocity = self.native.sample(time)
+        return Sample(pin.SE3(target) if placed else target.reshape(-1), velocity)
 
 
 TrajectoryLike: TypeAlias = "Trajectory | Callable[[float], tuple[Any, ArrayLike]]"
@@ -120,30 +128,17 @@ class Waypoints(Trajectory):
             raise InvalidInput(f"times must be strictly increasing, got {times.tolist()}")
         self.times = times.tolist()
         super().__init__(self.times[0], self.times[-1])
-        # Per segment: the displacement, a vector or the twist log6(A^-1 B).
-        self._steps = [
-            pin.log6(a.actInv(b)).vector if self._placements else b - a
-            for a, b in zip(self.points[:-1], self.points[1:], strict=True)
-        ]
+        self.native = self._compile(linear=False)
+
+    def _compile(self, *, linear: bool) -> _native.solvers.Trajectory:
+        if self._placements:
+            return _native.solvers.Waypoints.placements([p.homogeneous for p in self.points], self.times, linear)
+        return _native.solvers.Waypoints(self.points, self.times, linear)
 
     @staticmethod
     def scaling(tau: float) -> tuple[float, float]:
         """Minimum-jerk ``s(tau)`` and ``ds/dtau`` on [0, 1]."""
         return tau**3 * (10.0 + tau * (-15.0 + 6.0 * tau)), 30.0 * tau**2 * (1.0 - tau) ** 2
-
-    def sample(self, time: float) -> Sample:
-        """The interpolated point or placement and its velocity at ``time``."""
-        segment = min(max(bisect.bisect_right(self.times, time) - 1, 0), len(self._steps) - 1)
-        duration = self.times[segment + 1] - self.times[segment]
-        s, rate = self.scaling((time - self.times[segment]) / duration)
-        rate /= duration
-        start, step = self.points[segment], self._steps[segment]
-        if not self._placements:
-            return Sample(start + s * step, rate * step)
-        placement = start * pin.exp6(pin.Motion(s * step))
-        rotation = placement.rotation
-        # The body twist rate * step, turned to world axes.
-        return Sample(placement, rate * np.concatenate([rotation @ step[:3], rotation @ step[3:]]))
 
 
 class Linear(Waypoints):
@@ -165,6 +160,7 @@ class Linear(Waypoints):
         duration = _checks.number(duration, "duration", positive=True)
         start_time = _checks.number(start_time, "start_time")
         super().__init__([start, end], [start_time, start_time + duration])
+        self.native = self._compile(linear=True)
 
     @staticmethod
     def scaling(tau: float) -> tuple[float, float]:
@@ -226,20 +222,7 @@ class Circle(Trajectory):
         if orientation is not None:
             rotation = _checks.matrix(orientation, (3, 3), "orientation")
             self.orientation = checked_placement(pin.SE3(rotation, np.zeros(3)), "orientation")[0].rotation
-        self._angular_rate = 2.0 * math.pi / self.period
-        # Plain floats: on 3-vectors, numpy's per-call cost is most of a control period's budget.
-        self._floats = (self.center.tolist(), *self.axes.tolist())
-        self._rest = (0.0, 0.0, 0.0) if self.orientation is not None else ()
-
-    def sample(self, time: float) -> Sample:
-        """The point (or placement) at ``time`` and its velocity, (3,) (or (6,) with zero rotation)."""
-        theta = self.phase + self._angular_rate * (time - self._start)
-        cosine, sine = math.cos(theta), math.sin(theta)
-        (cx, cy, cz), (ux, uy, uz), (vx, vy, vz) = self._floats
-        a, b = self.radius * cosine, self.radius * sine
-        point = np.array((cx + a * ux + b * vx, cy + a * uy + b * vy, cz + a * uz + b * vz))
-        a, b = self._angular_rate * a, self._angular_rate * b
-        velocity = np.array((a * vx - b * ux, a * vy - b * uy, a * vz - b * uz, *self._rest))
-        if self.orientation is None:
-            return Sample(point, velocity)
-        return Sample(pin.SE3(self.orientation, point), velocity)
+        timing = (self.phase, start_time, end)
+        self.native = _native.solvers.Circle.until(
+            self.center, self.radius, self.period, self.axes, timing, self.orientation
+        )

@@ -38,5 +38,7 @@ void bind_tasks(nb::module_& m);
 void bind_limits(nb::module_& m);
 void bind_collision(nb::module_& m);
 void bind_solvers(nb::module_& m);
+void bind_ik(nb::module_& m);
+void bind_track(nb::module_& m);
 
 }  // namespace redik

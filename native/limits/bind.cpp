@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../core/bind.hpp"
+#include "collisions.hpp"
 #include "joints.hpp"
 #include "python.hpp"
 
@@ -86,10 +87,61 @@ void PythonLimit::project(const Vector&, VectorRef q) const {
 void bind_limits(nb::module_& m) {
     nb::class_<Limit>(m, "Limit", "A compiled limit: a box, rows and a guard on each step.")
         .def_prop_ro("name", &Limit::name)
-        .def_prop_ro("compiled", &Limit::compiled);
+        .def_prop_ro("compiled", &Limit::compiled)
+        .def("bound", [](const Limit& limit, Kinematics& kinematics, NumPy<double> lower, NumPy<double> upper,
+                         const Vector& previous) {
+            const Index nv = kinematics.robot().nv();
+            require(lower.ndim() == 1 && upper.ndim() == 1 && static_cast<Index>(lower.shape(0)) == nv &&
+                        static_cast<Index>(upper.shape(0)) == nv && previous.size() == nv,
+                    "lower, upper and previous must be (nv,)");
+            auto low = lower.view<double, nb::ndim<1>>();
+            auto high = upper.view<double, nb::ndim<1>>();
+            Box box{Vector(nv), Vector(nv)};
+            for (Index v = 0; v < nv; ++v) {
+                box.lower[v] = low(v);
+                box.upper[v] = high(v);
+            }
+            Report report;
+            limit.bound(kinematics, previous, box, report);
+            for (Index v = 0; v < nv; ++v) {
+                low(v) = box.lower[v];
+                high(v) = box.upper[v];
+            }
+            return report.relaxed;
+        }, "kinematics"_a, "lower"_a, "upper"_a, "previous"_a,
+             "Narrow the box lower <= dq <= upper (nv,) in place; returns what it could not hold.")
+        .def("rows", [](const Limit& limit, Kinematics& kinematics) {
+            RowsBuilder rows;
+            rows.clear(kinematics.robot().nv());
+            const std::unique_ptr<LimitState> state = limit.state();
+            limit.rows(kinematics, rows, state.get());
+            return nb::make_tuple(rows.rows.matrix, rows.rows.bounds, rows.names);
+        }, "kinematics"_a, "The rows (G (r, nv), h (r,), names) that the limit puts on a step at the pass's q.")
+        .def("admit", [](const Limit& limit, Kinematics& kinematics, const Vector& dq, nb::object landing) {
+            require(dq.size() == kinematics.robot().nv(), "dq must be (nv,)");
+            const std::unique_ptr<LimitState> state = limit.state();
+            Vector reached;
+            const Landing lands = [&](double fraction) -> const Vector& {
+                reached = nb::cast<Vector>(landing(fraction));
+                return reached;
+            };
+            return limit.admit(kinematics, dq, lands, state.get());
+        }, "kinematics"_a, "dq"_a, "landing"_a,
+             "The fraction of the step dq at the pass's q that the limit admits; landing(f) is where f of it leads.")
+        .def("check_start", [](const Limit& limit, Kinematics& kinematics) {
+            const std::unique_ptr<LimitState> state = limit.state();
+            limit.check_start(kinematics, state.get());
+        }, "kinematics"_a, "Raise if a run may not start at the pass's q.");
     nb::class_<PositionLimit, Limit>(m, "PositionLimit", "robot.lower <= q (+) dq <= robot.upper.")
-        .def(nb::new_([](std::shared_ptr<const Robot> robot) { return std::make_shared<PositionLimit>(robot); }),
-             "robot"_a);
+        .def(nb::new_([](std::shared_ptr<const Robot> robot, bool wrap) {
+            return std::make_shared<PositionLimit>(robot, wrap);
+        }), "robot"_a, "wrap"_a = false, "wrap: full-turn revolute joints wrapped by whole turns, not bounded.");
+    m.def("wrap", [](const Robot& robot, const Vector& q) {
+        require(q.size() == robot.nq(), "q must be (nq,)");
+        Vector out = q;
+        wrap(out, robot);
+        return out;
+    }, "robot"_a, "q"_a, "q brought within the limits: by whole turns where periodic, else by clipping.");
     nb::class_<VelocityLimit, Limit>(m, "VelocityLimit", "|dq| <= v dt, and |dq - previous| <= a dt^2.")
         .def(nb::new_([](std::shared_ptr<const Robot> robot, double dt, const Vector& velocity, const Vector& acceleration) {
             return std::make_shared<VelocityLimit>(robot, dt, velocity, acceleration);
@@ -97,6 +149,12 @@ void bind_limits(nb::module_& m) {
         .def_prop_ro("dt", &VelocityLimit::dt)
         .def_prop_ro("velocity", &VelocityLimit::velocity)
         .def_prop_ro("acceleration", &VelocityLimit::acceleration);
+    nb::class_<CollisionLimit, Limit>(m, "Collisions", "The velocity damper on every pair of a collision World.")
+        .def(nb::new_([](std::shared_ptr<const World> world, double margin, double influence, double xi,
+                         bool allow_start_in_collision) {
+            return std::make_shared<CollisionLimit>(world, margin, influence, xi, allow_start_in_collision);
+        }), "world"_a, "margin"_a, "influence"_a, "xi"_a, "allow_start_in_collision"_a)
+        .def_prop_ro_static("HALVINGS", [](nb::handle) { return CollisionLimit::HALVINGS; });
     nb::class_<PythonLimit, Limit>(m, "PythonLimit", "A limit written in Python, called back with the GIL.")
         .def(nb::new_([](std::shared_ptr<const Robot> robot, std::string name, nb::object owner, nb::object bridge) {
             auto callbacks = std::make_shared<PythonLimit::Callbacks>();

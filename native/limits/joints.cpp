@@ -4,14 +4,29 @@
 
 namespace redik {
 
-PositionLimit::PositionLimit(std::shared_ptr<const Robot> robot) : Limit("position limits"), robot_(std::move(robot)) {}
+PositionLimit::PositionLimit(std::shared_ptr<const Robot> robot, bool wrap)
+    : Limit("position limits"), robot_(std::move(robot)), wrap_(wrap) {}
+
+void wrap(VectorRef q, const Robot& robot) {
+    const double turn = 2.0 * M_PI;
+    for (Index i = 0; i < q.size(); ++i) {
+        const double lower = robot.lower()[i], upper = robot.upper()[i];
+        if (robot.periodic()[i]) {
+            if (q[i] > upper)
+                q[i] -= turn * std::ceil((q[i] - upper) / turn);
+            else if (q[i] < lower)
+                q[i] += turn * std::ceil((lower - q[i]) / turn);
+        }
+        q[i] = std::min(std::max(q[i], lower), upper);
+    }
+}
 
 void PositionLimit::bound(Kinematics& kinematics, const Vector& previous, Box& box, Report& report) const {
     const Robot& robot = *robot_;
     const Vector& q = kinematics.q();
     for (Index v = 0; v < robot.nv(); ++v) {
         const Index i = robot.limit_index()[v];
-        if (i < 0) continue;
+        if (i < 0 || (wrap_ && robot.periodic()[i])) continue;
         double low = robot.lower()[i] - q[i], high = robot.upper()[i] - q[i];
         if (low > 0.0 || high < 0.0) {
             // Outside its range (a start there): it may stay or move back, at the other limits' pace.
@@ -27,6 +42,10 @@ void PositionLimit::bound(Kinematics& kinematics, const Vector& previous, Box& b
 
 void PositionLimit::project(const Vector& from, VectorRef q) const {
     const Robot& robot = *robot_;
+    if (wrap_) {
+        wrap(q, robot);
+        return;
+    }
     for (Index i = 0; i < q.size(); ++i) {
         const double lower = std::min(robot.lower()[i], from[i]), upper = std::max(robot.upper()[i], from[i]);
         q[i] = std::min(std::max(q[i], lower), upper);

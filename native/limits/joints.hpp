@@ -10,15 +10,21 @@ namespace redik {
 // robot.lower <= q (+) dq <= robot.upper, for the bounded coordinates (robot.limit_index).
 class PositionLimit final : public Limit {
   public:
-    explicit PositionLimit(std::shared_ptr<const Robot> robot);
+    // With `wrap`, the revolute joints whose range spans a full turn are not bounded but brought back into
+    // their range by whole turns, which moves no frame (the reach phase of IK).
+    PositionLimit(std::shared_ptr<const Robot> robot, bool wrap);
     // lower - q <= dq <= upper - q; a joint outside its range may stay or move back, not further out.
     void bound(Kinematics& kinematics, const Vector& previous, Box& box, Report& report) const override;
-    // Clip into the limits, widened to where a joint outside them started.
+    // Clip into the limits, widened to where a joint outside them started; wrap the full-turn joints.
     void project(const Vector& from, VectorRef q) const override;
 
   private:
     std::shared_ptr<const Robot> robot_;
+    bool wrap_;
 };
+
+// Bring q within [lower, upper] in place: by whole turns where periodic, else by clipping.
+void wrap(VectorRef q, const Robot& robot);
 
 // |dq| <= v dt, and |dq - previous| <= a dt^2 with accelerations.
 class VelocityLimit final : public Limit {

@@ -19,6 +19,7 @@ void Limit::rows(Kinematics&, RowsBuilder&, LimitState*) const {}
 double Limit::admit(Kinematics&, const Vector&, const Landing&, LimitState*) const { return 1.0; }
 void Limit::project(const Vector&, VectorRef) const {}
 void Limit::check_start(Kinematics&, LimitState*) const {}
+bool Limit::clear(Kinematics&, LimitState*) const { return true; }
 
 bool narrow(Box& box, Index v, double low, double high) {
     const double lower = box.lower[v], upper = box.upper[v];

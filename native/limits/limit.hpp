@@ -58,6 +58,8 @@ class Limit {
     virtual void project(const Vector& from, VectorRef q) const;
     // Check that a run may start at q (a start closer than a collision margin, say); throws.
     virtual void check_start(Kinematics& kinematics, LimitState* state) const;
+    // Whether q keeps the limit, so that a run may start there (the reach phase's restarts draw until one does).
+    virtual bool clear(Kinematics& kinematics, LimitState* state) const;
     virtual std::unique_ptr<LimitState> state() const { return nullptr; }
     // Whether it may run on several threads at once, without the GIL.
     virtual bool compiled() const { return true; }

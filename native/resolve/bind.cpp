@@ -1,4 +1,5 @@
 // redik._native.resolve: the linear algebra of a step, and its one door, resolve().
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/tuple.h>
 
 #include "../core/bind.hpp"
@@ -18,7 +19,7 @@ Resolution make_resolution(const std::vector<Index>& dims, const Vector& weights
 }
 
 Resolved resolve_checked(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals,
-                         const Box* box, const Rows* rows, const Vector* feedforward) {
+                         const Box* box, const Rows* rows, const std::optional<Vector>& feedforward) {
     const Index rows_count = s.rows(), nv = jacobians.cols();
     require(jacobians.rows() == rows_count && residuals.size() == rows_count,
             "jacobians (L, nv) and residuals (L,) must have L = sum(dims) rows");
@@ -29,7 +30,7 @@ Resolved resolve_checked(const Resolution& s, const ConstMatrixRef& jacobians, c
     Resolved out;
     {
         nb::gil_scoped_release release;
-        resolve(s, jacobians, residuals, box, rows, feedforward, out);
+        resolve(s, jacobians, residuals, box, rows, feedforward ? &*feedforward : nullptr, out);
     }
     return out;
 }
@@ -111,32 +112,44 @@ void bind_resolve(nb::module_& m) {
     }, "a"_a, "b"_a, "a x = b for a symmetric positive definite; NaN where a is not numerically so.");
     m.def("null_projector", [](const ConstMatrixRef& null, const ConstMatrixRef& weighting) {
         return null_projector(null, weighting, weighting.size() > 0);
-    }, "null"_a, "weighting"_a, "N_PA of eq. (12) from an orthonormal null basis (n, D); weighting (0, 0) is A = I.");
+    }, "null"_a, "weighting"_a, "The null-space projector N_PA of eq. (12), from an orthonormal basis null (n, D) of the null space of "
+          "J_P. Without weighting ((0, 0): A = I) N = Z Z^T; with A (n, n) it is the oblique projector "
+          "N_PA = I - J_PA^+ J_P = Z (Z^T A Z)^-1 Z^T A: same range, kernel A^-1 range(J_P^T).");
     m.def("weighted_pseudoinverse", [](const ConstMatrixRef& jacobian, const ConstVectorRef& wanted,
                                        const ConstMatrixRef& weighting, double damping, double tol) {
         LeastSquares out = weighted_pseudoinverse(jacobian, wanted, weighting, weighting.size() > 0, damping, tol);
         return nb::make_tuple(out.x, out.null, out.rank);
     }, "jacobian"_a, "wanted"_a, "weighting"_a, "damping"_a, "tol"_a,
-          "dq_P = J_PA^+ dp (eqs. (3), (9)), with the null basis of J_P and its rank.");
+          "The primary increment dq_P = J_PA^+ dp of eqs. (3) and (9): jacobian (m, n) is J_P, wanted (m,) dp. "
+          "Returns dq_P (n,), an orthonormal basis Z (n, D) of the null space of J_P and its rank. The weighted "
+          "solution is the A-shortest increment with the image of the minimum-norm one: that one minus its "
+          "A-projection on the null space, dq_P = (I - N_PA) J_P^+ dp.");
     m.def("best_projection", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& null,
                                 const ConstVectorRef& wanted, double damping, double tol) {
         LeastSquares out = best_projection(jacobian, null, wanted, damping, tol);
         return nb::make_tuple(out.x, out.null, out.rank);
     }, "jacobian"_a, "null"_a, "wanted"_a, "damping"_a, "tol"_a,
-          "Best projection, eqs. (24), (25), (29): Z (J_S Z)^+ wanted, with the null basis left and the rank.");
+          "Best projection of a wanted increment into the null space, eqs. (24), (25) and (29): jacobian (l, n) is "
+          "J_S, null (n, D) an orthonormal basis of the null space of the levels above, wanted (l,) is "
+          "ds - ds_P. Returns dq_N = Z (J_S Z)^+ wanted (n,), the basis Z' of what is left of the null space "
+          "for the levels below, and rank(J_S Z).");
     m.def("gradient_projection", &gradient_projection, "jacobian"_a, "projector"_a, "wanted"_a, "damping"_a, "tol"_a,
-          "Gradient projection, eq. (28): N_PA J_S^+ ds.");
+          "Gradient projection, eq. (28): dq_N = N_PA J_S^+ ds, jacobian (l, n) J_S, projector (n, n) N_PA, "
+          "wanted (l,) ds: mapped to joint space first and projected afterwards.");
     m.def("task_priority", &task_priority, "jacobian"_a, "projector"_a, "wanted"_a, "damping"_a, "tol"_a,
-          "Task priority, eq. (16): N_PA (J_S N_PA)^+ wanted, wanted = ds - J_S dq_P.");
+          "Task priority, eq. (16), computed literally: dq_N = N_PA (J_S N_PA)^+ wanted, jacobian (l, n) J_S, "
+          "projector (n, n) N_PA, wanted (l,) ds - J_S dq_P.");
     m.def("reduce_null", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol) {
         LeastSquares out = reduce_null(jacobian, null, tol);
         return nb::make_tuple(out.null, out.rank);
-    }, "jacobian"_a, "null"_a, "tol"_a, "A basis of {Z x : J Z x = 0} and rank(J Z).");
+    }, "jacobian"_a, "null"_a, "tol"_a, "The null space left below a level: a basis of {Z x : J Z x = 0} and rank(J Z), what best_projection "
+          "returns beside its increment, for the two methods that do not factor J Z themselves.");
     m.def("primary_decomposition", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& weighting,
                                       double damping, double rtol) {
         Decomposition d = primary_decomposition(jacobian, weighting, weighting.size() > 0, damping, rtol);
         return nb::make_tuple(d.pseudoinverse, d.null, d.projector);
-    }, "jacobian"_a, "weighting"_a, "damping"_a, "rtol"_a, "J_PA^+ (n, m), a null basis Z (n, D) and N_PA (n, n).");
+    }, "jacobian"_a, "weighting"_a, "damping"_a, "rtol"_a, "J_PA^+ (n, m), an orthonormal null basis Z (n, D) and N_PA (n, n) of a primary Jacobian: the three "
+          "matrices the paper builds on, column by column from weighted_pseudoinverse; for analysis, not the step.");
     m.def("most_critical", [](const ConstVectorRef& total, const Mask& saturated, const Box& box) {
         require(saturated.size() == total.size() && box.lower.size() == total.size(), "total, saturated, box (n,)");
         const Critical c = most_critical(total, saturated, box);

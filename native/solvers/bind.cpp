@@ -1,53 +1,15 @@
 // redik._native.solvers: a stack stepped at a configuration, runs of one problem, batches of many.
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/tuple.h>
 
-#include <mutex>
-
 #include "../core/bind.hpp"
 #include "batch.hpp"
+#include "shared.hpp"
 
 namespace redik {
 
 namespace {
-
-// A stack as Python holds it: its definition, and one workspace that callers take turns in.
-class Stack {
-  public:
-    explicit Stack(std::shared_ptr<const Definition> definition)
-        : definition_(std::move(definition)), workspace_(definition_) {}
-    const std::shared_ptr<const Definition>& definition() const { return definition_; }
-
-    StepResult step(const Vector& q, const Vector* previous, const Vector* feedforward) {
-        const Index nq = definition_->robot->nq(), nv = definition_->robot->nv();
-        require(q.size() == nq, "q must be (nq,)");
-        require(!previous || previous->size() == nv, "previous must be (nv,)");
-        require(!feedforward || feedforward->size() == definition_->resolution.rows(), "feedforward must be (L,)");
-        const Vector rest = previous ? *previous : Vector::Zero(nv);
-        nb::gil_scoped_release release;
-        std::lock_guard<std::mutex> turn(mutex_);
-        return workspace_.step(q, rest, feedforward);
-    }
-
-    Outcome run(const Vector& q0, const RunSettings& settings) {
-        require(q0.size() == definition_->robot->nq(), "q0 must be (nq,)");
-        nb::gil_scoped_release release;
-        std::lock_guard<std::mutex> turn(mutex_);
-        return redik::run(workspace_, q0, settings);
-    }
-
-    void check_start(const Vector& q) {
-        require(q.size() == definition_->robot->nq(), "q must be (nq,)");
-        nb::gil_scoped_release release;
-        std::lock_guard<std::mutex> turn(mutex_);
-        workspace_.check_start(q);
-    }
-
-  private:
-    std::shared_ptr<const Definition> definition_;
-    Workspace workspace_;
-    std::mutex mutex_;
-};
 
 Matrix rows_of(const std::vector<Vector>& rows, Index width) {
     Matrix out(static_cast<Index>(rows.size()), width);
@@ -114,33 +76,38 @@ void bind_solvers(nb::module_& m) {
                                   rows_of(h.stationarity, lower));
         }, "(q (r + 1, nq), primary (r + 1,), level costs (r + 1, k - 1), step (r + 1,), stationarity).");
 
-    nb::class_<Stack>(m, "Stack", "A priority stack, stepped by one caller at a time.")
+    nb::class_<SharedStack>(m, "Stack", "A priority stack, stepped by one caller at a time.")
         .def(nb::new_([](std::shared_ptr<const Robot> robot, std::vector<TaskPtr> tasks, const Resolution& resolution,
                          Weighting weighting, const Matrix& matrix, std::vector<LimitPtr> limits) {
             auto definition = std::make_shared<Definition>();
             *definition = {std::move(robot), std::move(tasks), resolution, weighting, matrix, std::move(limits)};
             definition->check();
-            return std::make_shared<Stack>(definition);
+            return std::make_shared<SharedStack>(definition);
         }), "robot"_a, "tasks"_a, "resolution"_a, "weighting"_a, "matrix"_a, "limits"_a)
-        .def_prop_ro("compiled", [](const Stack& s) { return s.definition()->compiled(); },
+        .def_prop_ro("compiled", [](const SharedStack& s) { return s.definition()->compiled(); },
                      "Whether every task and limit is compiled (no Python in a step).")
-        .def("step", &Stack::step, "q"_a, "previous"_a = nb::none(), "feedforward"_a = nb::none(),
+        .def("step", &SharedStack::step, "q"_a, "previous"_a = nb::none(), "feedforward"_a = nb::none(),
              "The step at q; previous (nv,) the last increment (None: at rest); feedforward (L,) a tracking term.")
-        .def("run", &Stack::run, "q0"_a, "settings"_a, "One problem from q0 to its end.")
-        .def("check_start", &Stack::check_start, "q"_a, "Raise if a run may not start at q (collision margins).")
-        .def("with_primary", [](const Stack& s, TaskPtr primary) {
-            return std::make_shared<Stack>(s.definition()->with_primary(std::move(primary)));
+        .def("run", &SharedStack::run, "q0"_a, "settings"_a, "One problem from q0 to its end.")
+        .def("integrate", &SharedStack::integrate, "q"_a, "dq"_a, "q (+) dq, brought back within every limit.")
+        .def("check_start", &SharedStack::check_start, "q"_a, "Raise if a run may not start at q (collision margins).")
+        .def("with_primary", [](const SharedStack& s, TaskPtr primary) {
+            return std::make_shared<SharedStack>(s.definition()->with_primary(std::move(primary)));
         }, "primary"_a, "The same stack with another primary task.");
 
-    m.def("run_batch", [](const std::vector<std::shared_ptr<Stack>>& stacks, const std::vector<Vector>& starts,
-                          const RunSettings& settings) {
+    m.def("run_batch", [](const SharedStack& stack, const std::vector<Vector>& starts, const RunSettings& settings,
+                          const std::vector<TaskPtr>& primaries) {
+        const auto& definition = stack.definition();
+        require(primaries.empty() || primaries.size() == starts.size(), "one primary per problem, or none");
+        for (const Vector& start : starts) require(start.size() == definition->robot->nq(), "starts (n, nq)");
         std::vector<std::shared_ptr<const Definition>> definitions;
-        for (const auto& stack : stacks) definitions.push_back(stack->definition());
-        for (const Vector& start : starts) require(start.size() == definitions[0]->robot->nq(), "starts (n, nq)");
+        for (const TaskPtr& primary : primaries) definitions.push_back(definition->with_primary(primary));
+        if (definitions.empty()) definitions.push_back(definition);
         nb::gil_scoped_release release;
         return run_batch(definitions, starts, settings);
-    }, "stacks"_a, "starts"_a, "settings"_a,
-          "run() of every problem, shared out over threads: one stack for all, or one per problem.");
+    }, "stack"_a, "starts"_a, "settings"_a, "primaries"_a = std::vector<TaskPtr>(),
+          "run() of every problem from its start, shared out over threads; primaries (one per problem, "
+          "optional) stand in for the stack's primary task.");
     m.def("set_threads", &set_threads, "threads"_a, "Run batches on at most this many threads (0: one per core).");
     m.def("thread_count", &thread_count, "How many threads a batch runs on.");
 }

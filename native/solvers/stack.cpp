@@ -94,29 +94,62 @@ void Workspace::not_finite(const Vector& q) const {
 }
 
 const StepResult& Workspace::step(const Vector& q, const Vector& previous, const Vector* feedforward) {
-    return resolve_at(q, previous, feedforward, resolution_);
+    prepare_with(q, previous, resolution_);
+    return resolve_with(feedforward, resolution_);
 }
 
 const StepResult& Workspace::correct(const Vector& q) {
-    return resolve_at(q, Vector::Zero(definition_->robot->nv()), nullptr, corrector_);
+    prepare_with(q, Vector::Zero(definition_->robot->nv()), corrector_);
+    return resolve_with(nullptr, corrector_);
 }
 
-const StepResult& Workspace::resolve_at(const Vector& q, const Vector& previous, const Vector* feedforward,
-                                        Resolution& resolution) {
+const StepResult& Workspace::values(const Vector& q) {
+    evaluate(q, resolution_.levels());
+    prepared_ = nullptr;
+    return result_;
+}
+
+const StepResult& Workspace::prepare(const Vector& q, const Vector& previous) {
+    prepare_with(q, previous, resolution_);
+    return result_;
+}
+
+const StepResult& Workspace::resolve_prepared(const Vector* feedforward, double damping) {
+    require(prepared_ != nullptr, "resolve_prepared() follows prepare()");
+    const double stack_damping = prepared_->damping;
+    prepared_->damping = damping;
+    try {
+        resolve_with(feedforward, *prepared_);
+    } catch (...) {
+        prepared_->damping = stack_damping;
+        throw;
+    }
+    prepared_->damping = stack_damping;
+    return result_;
+}
+
+void Workspace::prepare_with(const Vector& q, const Vector& previous, Resolution& resolution) {
     const Definition& d = *definition_;
     const Index nv = d.robot->nv();
+    q_ = q;
     evaluate(q, resolution.levels());
     if (d.weighting == Weighting::INERTIA) resolution.weighting = kinematics_.mass_matrix();
     if (d.weighting == Weighting::MATRIX) resolution.weighting = d.matrix;
     report_.relaxed.clear();
     rows_.clear(nv);
-    const bool limited = !d.limits.empty();
-    if (limited) {
+    if (!d.limits.empty()) {
         box_.lower.setConstant(nv, -std::numeric_limits<double>::infinity());
         box_.upper.setConstant(nv, std::numeric_limits<double>::infinity());
         for (const LimitPtr& limit : d.limits) limit->bound(kinematics_, previous, box_, report_);
         for (size_t k = 0; k < d.limits.size(); ++k) d.limits[k]->rows(kinematics_, rows_, states_[k].get());
     }
+    prepared_ = &resolution;
+}
+
+const StepResult& Workspace::resolve_with(const Vector* feedforward, Resolution& resolution) {
+    const Definition& d = *definition_;
+    const bool limited = !d.limits.empty();
+    const Vector& q = q_;
     Resolved& resolved = result_.resolved;
     resolve(resolution, result_.jacobians, result_.residuals, limited ? &box_ : nullptr,
             rows_.rows.count() > 0 ? &rows_.rows : nullptr, feedforward, resolved);
@@ -158,6 +191,17 @@ void Workspace::check_start(const Vector& q) {
     kinematics_.compute(q);
     for (size_t k = 0; k < definition_->limits.size(); ++k)
         definition_->limits[k]->check_start(kinematics_, states_[k].get());
+}
+
+}  // namespace redik
+
+namespace redik {
+
+bool Workspace::clear(const Vector& q) {
+    kinematics_.compute(q);
+    for (size_t k = 0; k < definition_->limits.size(); ++k)
+        if (!definition_->limits[k]->clear(kinematics_, states_[k].get())) return false;
+    return true;
 }
 
 }  // namespace redik

@@ -52,19 +52,28 @@ class Workspace {
 
     // The step at q, `previous` the last increment (zero: at rest), `feedforward` (L) a tracking law's term.
     const StepResult& step(const Vector& q, const Vector& previous, const Vector* feedforward = nullptr);
+    // The tasks' residuals and Jacobians at q, nothing else.
+    const StepResult& values(const Vector& q);
+    // A step in two halves, for a loop that evaluates a configuration before it knows how to step from it:
+    // the kinematics, the tasks and the limits' box and rows at q, then their resolution, with another
+    // damping than the stack's if given (the Levenberg-Marquardt trials of the reach phase).
+    const StepResult& prepare(const Vector& q, const Vector& previous);
+    const StepResult& resolve_prepared(const Vector* feedforward, double damping);
     // The primary alone, resolved at gain 1 (a Gauss-Newton step on it), without limits: a line search's corrector.
     const StepResult& correct(const Vector& q);
     // q (+) dq, brought back within every limit (rounding only).
     Vector integrate(const Vector& q, const Vector& dq);
     // Check that a run may start at q (collision margins); throws CollisionError.
     void check_start(const Vector& q);
+    // Whether q keeps every limit (every collision pair at its margin).
+    bool clear(const Vector& q);
     Kinematics& kinematics() { return kinematics_; }
     const StepResult& last() const { return result_; }
 
   private:
     void evaluate(const Vector& q, Index levels);
-    const StepResult& resolve_at(const Vector& q, const Vector& previous, const Vector* feedforward,
-                                 Resolution& resolution);
+    void prepare_with(const Vector& q, const Vector& previous, Resolution& resolution);
+    const StepResult& resolve_with(const Vector* feedforward, Resolution& resolution);
     [[noreturn]] void not_finite(const Vector& q) const;
 
     std::shared_ptr<const Definition> definition_;
@@ -75,7 +84,8 @@ class Workspace {
     Box box_;
     RowsBuilder rows_;
     Report report_;
-    Vector landing_;
+    Vector landing_, q_;
+    Resolution* prepared_ = nullptr;  // the resolution that prepare() readied, resolve_prepared() uses
 };
 
 }  // namespace redik

@@ -3,6 +3,7 @@
 
 #include "../core/bind.hpp"
 #include "../model/lie.hpp"
+#include "clearance.hpp"
 #include "dynamics.hpp"
 #include "joints.hpp"
 #include "point.hpp"
@@ -160,6 +161,11 @@ void bind_tasks(nb::module_& m) {
         }), "robot"_a, "frame"_a, "first"_a, "count"_a, "name"_a)
         .def("manipulability", &ManipulabilityTask::manipulability, "kinematics"_a)
         .def_prop_ro_static("EPSILON", [](nb::handle) { return ManipulabilityTask::EPSILON; });
+
+    nb::class_<ClearanceTask, Task>(m, "ClearanceTask", "s = sum_k ((d_i - d_k) / d_i)^2 over the near pairs.")
+        .def(nb::new_([](std::shared_ptr<const World> world, double influence, std::string name) {
+            return std::make_shared<ClearanceTask>(world, influence, std::move(name));
+        }), "world"_a, "influence"_a, "name"_a);
 
     nb::class_<PythonTask, Task>(m, "PythonTask", "A task written in Python, called back with the GIL.")
         .def(nb::new_([](std::shared_ptr<const Robot> robot, Index dim, std::string name, nb::object owner,

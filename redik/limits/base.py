@@ -100,6 +100,15 @@ class NativeLimit(Limit):
         """Narrow the box as the compiled limit does."""
         self.native.bound(kinematics.native, lower, upper, _checks.vector(previous, self.robot.nv, "previous"))
 
+    def inequalities(self, kinematics: Kinematics) -> Inequalities | None:
+        """The compiled limit's rows at q, or ``None`` for none."""
+        matrix, lower, names = self.native.rows(kinematics.native)
+        return Inequalities(matrix, lower, [tuple(name) for name in names]) if len(lower) else None
+
+    def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
+        """The fraction of dq that the compiled limit admits."""
+        return float(self.native.admit(kinematics.native, _checks.vector(dq, self.robot.nv, "dq"), landing))
+
     def compiled(self) -> _native.limits.Limit:
         """The compiled limit itself."""
         return self.native

@@ -50,6 +50,18 @@ decision of the guarantee (a pair whose :math:`\ell - d_s` the motion bound
 ``L @ |dq|`` reaches), coal measures the pair at q too. Elsewhere the bound
 decides as d would: the pair is certified, since ``L @ |dq| < ℓ - d_s <= d - d_s``.
 So the rows, the errors and every step are those of a full coal pass.
+
+**coal's tolerance.** GJK and EPA stop when the distance is known to
+:data:`~redik.model.collision.distances.TOLERANCE` (1e-12) relative to it, and
+the guarantee holds for the distances coal returns. They are the true ones to
+that tolerance for strictly convex shapes and polytopes alike, with one
+exception measured: near-parallel capsules, where coal's distance can be
+larger than the true one by up to 7.2e-7 m. The margin is therefore certain
+to a micron; choose it a micron larger than the clearance that must hold.
+
+The limit is compiled (``native/limits/collisions.cpp``), on the compiled
+pairs of :class:`~redik.model.collision.CollisionPairs`; each run measures in
+a state of its own, so a limit may be shared by threads.
 """
 
 from __future__ import annotations
@@ -60,29 +72,30 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
-from .. import _checks
-from ..errors import CollisionError, InvalidInput
+from .. import _checks, _native
+from ..errors import InvalidInput
 from ..model.collision import CollisionPairs, Obstacle
 from ..model.collision.pairs import LinkPairs
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Inequalities, Landing, Limit
+from .base import NativeLimit
 
 #: How many times :meth:`Collisions.admit` halves a step that coal finds too close, before taking none.
-HALVINGS = 12
+HALVINGS: int = _native.limits.Collisions.HALVINGS
 
 
-class Collisions(Limit):
+class Collisions(NativeLimit):
     r"""Keep every pair of bodies at least ``margin`` apart: the velocity damper, as rows on each step.
 
     The pairs are the robot's with the obstacles and, with
     ``self_collisions``, its own self-collision pairs
-    (:class:`~redik.model.collision.CollisionPairs`). :meth:`inequalities`
+    (:class:`~redik.model.collision.CollisionPairs`). At each step the limit
     gives the linear rows ``G dq >= h`` of the velocity damper (module
-    documentation) for the pairs within the influence distance. They are not
-    a box on dq, so :meth:`bound` leaves the box as it is: the solvers
-    resolve the rows above every task (:mod:`redik.resolve.active_set`), then
-    :meth:`admit` shortens the step where the guarantee needs it.
+    documentation) for the pairs within the influence distance, which the
+    solvers resolve above every task (:mod:`redik.resolve.active_set`), then
+    shortens the step where the guarantee needs it. A step from a
+    configuration with a pair closer than the margin raises
+    :class:`~redik.CollisionError`, unless ``allow_start_in_collision``.
 
     Args:
         robot: the robot.
@@ -98,8 +111,8 @@ class Collisions(Limit):
             most halves the gap to the margin per step.
         self_collisions: ``True`` (default) for the robot's self-collision
             pairs, ``False`` for none, or a list of link pairs.
-        allow_start_in_collision: let :meth:`check_start` accept a start
-            with a pair closer than the margin (the damper then pushes it out).
+        allow_start_in_collision: accept a start with a pair closer than the
+            margin (the damper then pushes it out).
         srdf: an SRDF whose disabled pairs to drop (default: the one
             example-robot-data ships for the robot, if any).
         convex: replace the robot's meshes by their convex hulls (see
@@ -145,87 +158,9 @@ class Collisions(Limit):
             robot, obstacles, self_collisions=self_collisions, srdf=srdf, convex=convex, geometry=geometry
         )
         """The pairs of bodies kept apart."""
-        # The configuration whose distances ``pairs.kernel`` holds (:meth:`_measure`).
-        self._known: Kinematics | None = None
-
-    def bound(
-        self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
-    ) -> None:
-        """Leave the box as it is: this limit's constraints are the rows of :meth:`inequalities`."""
-
-    def inequalities(self, kinematics: Kinematics) -> Inequalities:
-        r"""The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
-
-        :math:`G_k = \partial d_k / \partial q` and
-        :math:`h_k = -\xi (d_k - d_s) / (d_i - d_s)` (module documentation).
-        The rows follow the order of ``pairs.names``. Raises
-        :class:`~redik.CollisionError` if a pair is closer than the margin,
-        unless ``allow_start_in_collision`` (see :meth:`check_start`).
-        """
-        with self.pairs.lock:
-            self._measure(kinematics)
-            near, matrix, lower = self.pairs.kernel.damper(
-                kinematics.joint_jacobians(), self.margin, self.influence, self.xi
-            )
-        names = self.pairs.names
-        return Inequalities(matrix, lower, [names[i] for i in near.tolist()])
-
-    def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
-        """The fraction of dq that keeps every pair at the margin: the module's bound, then coal's check.
-
-        A pair whose distance cannot fall by its gap to the margin over the
-        step (``motion_bounds @ |dq|`` below it) keeps the margin whatever
-        coal would say, so only the others are measured.
-
-        Returns 1, a fraction ``2^-k`` of the bounded step, or 0 (no step)
-        after ``HALVINGS`` halvings that all failed.
-        """
-        with self.pairs.lock:
-            return self._admit(kinematics, dq, landing)
-
-    def _admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
-        pairs, kernel = self.pairs, self.pairs.kernel
-        if self._known is not kinematics:
-            self._measure(kinematics)
-        # Pairs known by a bound only, which the bound may not certify: coal decides (module documentation).
-        if kernel.uncertified(dq, self.margin):
-            if pairs.placed is not kinematics:
-                pairs.place(kinematics)
-            pairs.run()
-            pairs.check(kernel.absorb())
-        # Pairs beyond d_i shorten the step until none can cover its gap; coal checks those not certified.
-        fraction, unsure = kernel.motion_fraction(self.margin, self.influence)
-        for _ in range(HALVINGS + 1):
-            if not unsure:
-                return fraction
-            pairs.place_at(landing(fraction))
-            pairs.run()
-            keeps, failed = kernel.landed()
-            pairs.check(failed)
-            if keeps:
-                return fraction
-            fraction *= 0.5
-        return 0.0
-
-    def _measure(self, kinematics: Kinematics) -> None:
-        """Every pair's distance at q into ``pairs.kernel``: coal's where the bounds could be within d_i.
-
-        The others keep their bound, which is at least d_i. Checks the start
-        (:meth:`check_distances`): a pair closer than the margin is within
-        d_i, so coal measured it.
-        """
-        pairs = self.pairs
-        pairs.place(kinematics)
-        # With the pairs that may be within d_i, those that the last step's motion bound did not
-        # certify: a step is usually like the one before, and admit would measure them in a pass
-        # of their own. Measuring a pair only adds what coal knows; no decision changes.
-        pairs.kernel.cull(self.influence, self.margin)
-        pairs.run()
-        failed, inside = pairs.kernel.know(self.margin)
-        pairs.check(failed)
-        if inside:
-            self.check_distances(pairs.kernel.distance)
-        self._known = kinematics
+        self.native = _native.limits.Collisions(
+            self.pairs.world, self.margin, self.influence, self.xi, allow_start_in_collision
+        )
 
     def check_start(self, kinematics: Kinematics) -> None:
         """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.
@@ -241,21 +176,7 @@ class Collisions(Limit):
         """:meth:`check_start` on the distances (pairs,) that :meth:`CollisionPairs.signed_distances` gave."""
         if self.allow_start_in_collision:
             return
-        inside = np.flatnonzero(distance < self.margin)
-        if inside.size == 0:
-            return
-        closest = int(inside[np.argmin(distance[inside])])
-        pair = self.pairs.names[closest]
-        gap = float(distance[closest])
-        millimetres = abs(gap) * 1e3
-        state = f"overlap by {millimetres:.1f} mm" if gap < 0.0 else f"are {millimetres:.1f} mm apart"
-        raise CollisionError(
-            f"the start is in collision: {pair[0]!r} and {pair[1]!r} {state}, closer than the margin "
-            f"of {self.margin * 1e3:.1f} mm ({inside.size} pair(s) are). Start elsewhere, lower "
-            "margin=, or pass allow_start_in_collision=True to be pushed out",
-            pair,
-            gap,
-        )
+        self.pairs.world.check(self.margin, np.asarray(distance, dtype=float))
 
     def __repr__(self) -> str:
         return (

@@ -9,34 +9,26 @@ import secrets
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks, _native
+from .. import _checks
 from ..errors import InvalidInput, RedundancyWarning
-from ..limits import Collisions, Limit, PositionLimit
-clamp = None  # TEMP
+from ..limits import Limit, PositionLimit
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
-COST, RESIDUAL_NORM = 1, 0  # TEMP
 from ..tasks import PoseTask, PositionTask, Task
 from .options import OptionKeywords, Options
-from .reach import Reach, cached_reach
+from .reach import cached_reach
 from .solve import History, Result
 from .stack import Stack
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
 
-# Secondary phase: trust radius on max |dq_i|, and the corrector's iteration budget.
-_RADIUS_START = 0.25
-_RADIUS_MAX = 1.0
-_CORRECTOR_ITER = 10
-# Relative change of every secondary cost below which the walk has converged.
-_COST_RTOL = 1e-10
 # What the secondary walk resolves its steps with when no option is given.
 _DEFAULT_OPTIONS = Options().replace(limits=True)
 
@@ -60,74 +52,6 @@ class IKResult(Result):
     """|p(q) - p_target| at the returned q, in metres."""
     rotation_error: float | None
     """Rotation angle between the frame and the target at q, in radians (None for a point)."""
-
-
-class Goal(NamedTuple):
-    """A checked IK target, as given and as :class:`~redik.solvers.reach.Reach` reads it."""
-
-    target: pin.SE3 | np.ndarray
-    """The pose, or the point (3,)."""
-    values: np.ndarray
-    """``T^{-1}`` flattened (16,) for a pose, the point (3,) for a point."""
-
-
-class _Clearance:
-    """The margins of the :class:`~redik.Collisions` limits, checked by coal at every iterate of ik.
-
-    A configuration keeps them when each pair is at least at its *floor*:
-    the margin, or its distance at the iterate before if that was already
-    closer (a start allowed in collision must not get deeper). The compiled
-    reach phase calls :meth:`begin` at the start of each attempt, :meth:`keeps`
-    on each trial that lowers the residual, and :meth:`clear` on each restart
-    it draws (:meth:`compiled`).
-    """
-
-    def __init__(self, robot: Robot, limits: Sequence[Limit]) -> None:
-        self.robot = robot
-        self.limits = [limit for limit in limits if isinstance(limit, Collisions)]
-        self._floors: list[np.ndarray] = []
-
-    def __bool__(self) -> bool:
-        return bool(self.limits)
-
-    def begin(self, q: np.ndarray) -> None:
-        """Take the floors at q, the start of an attempt (after its start check)."""
-        kinematics = self.robot.kinematics(q)
-        self._floors = []
-        for limit in self.limits:
-            distance = limit.pairs.signed_distances(kinematics)
-            limit.check_distances(distance)
-            self._floors.append(np.minimum(distance, limit.margin))
-
-    def keeps(self, q: np.ndarray) -> bool:
-        """Whether q keeps every pair at its floor; if it does, the floors move to q."""
-        floors = self._at_least(q, self._floors)
-        if floors is None:
-            return False
-        self._floors = floors
-        return True
-
-    def clear(self, q: np.ndarray) -> bool:
-        """Whether q keeps every pair at the margin."""
-        margins = [np.full(len(limit.pairs), limit.margin) for limit in self.limits]
-        return self._at_least(q, margins) is not None
-
-    def compiled(self) -> _native.PythonClearance | None:
-        """The checks as the compiled reach phase calls them, or None without collision limits."""
-        if not self.limits:
-            return None
-        return _native.PythonClearance(self.begin, self.keeps, self.clear, self.robot.nq)
-
-    def _at_least(self, q: np.ndarray, floors: list[np.ndarray]) -> list[np.ndarray] | None:
-        """The floors at q if every pair of q is at least at ``floors``, else None."""
-        kinematics = self.robot.kinematics(q)
-        new = []
-        for limit, floor in zip(self.limits, floors, strict=True):
-            distance = limit.pairs.signed_distances(kinematics)
-            if not (distance >= floor).all():
-                return None
-            new.append(np.minimum(distance, limit.margin))
-        return new
 
 
 def ik(
@@ -182,19 +106,22 @@ def ik(
     frame. Every iterate, the first included (q0 is clipped, or wrapped), lies
     within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
 
-    **Obstacles.** With :class:`~redik.Collisions` among the limits, a trial
-    that lowers E is accepted only if it keeps every pair at the margin (or,
-    for a start allowed in collision, no closer than before), measured by coal;
-    restarts draw until a configuration clears every margin (at most 100
-    draws), and a start closer than the margin raises
-    :class:`~redik.CollisionError` unless allowed. These checks call Python, so
-    they cost what coal's distances cost at every trial.
+    **Limits, as in** :func:`~redik.solve`. Every trial step is the step that
+    the compiled stack of the primary alone takes under the limits, at the
+    trial's damping: ``limits=`` means in ``ik`` what it means in ``solve``. A
+    :class:`~redik.VelocityLimit` bounds every trial step; with
+    :class:`~redik.Collisions` among the limits, each trial is resolved under
+    the velocity damper's rows and shortened by its guarantee, so that every
+    iterate keeps every pair at the margin (or, for a start allowed in
+    collision, no closer than before), as coal measures it; restarts draw until
+    a configuration clears every margin (at most 100 draws), and a start closer
+    than the margin raises :class:`~redik.CollisionError` unless allowed.
 
     **Secondary** (only once the primary has converged). A predictor-corrector
     walk on the configurations that meet the primary: the predictor is the step
     of the stack ``[primary, *secondary]`` by the chosen ``method`` (best
     projection by default, eq. (29)), saturated at the limits
-    (:func:`redik.resolve.saturation.saturate`) and capped by a trust radius on its largest
+    (:mod:`redik.resolve.saturation`) and capped by a trust radius on its largest
     joint increment; the corrector is the reach phase, without restarts, from the
     predicted point. A step is accepted only if the corrected point meets the
     primary within ``tol`` and lowers the secondary costs (lexicographically,
@@ -241,21 +168,22 @@ def ik(
             every degree of freedom (a 6-D pose on a 6-joint arm); it is skipped.
     """
     _check_robot(robot)
-    reach = cached_reach(robot, frame, tol)
+    tol = _checks.number(tol, "tol", positive=True)
     goal = goal_of(target)
     lower_levels = _secondary_tasks(robot, secondary)
     # Options are built only when asked for: building them costs a tenth of a solve.
     if options is None and not keywords:
-        walk_options = _DEFAULT_OPTIONS
+        walk_options, extra = _DEFAULT_OPTIONS, ()
     else:
         user_options = Options.build(options, keywords)
         user_limits = () if isinstance(user_options.limits, bool) else user_options.limits
-        others = (limit for limit in user_limits if not isinstance(limit, PositionLimit))
-        walk_options = user_options.replace(limits=(PositionLimit(robot), *others))
-    clearance = _Clearance(robot, () if isinstance(walk_options.limits, bool) else walk_options.limits)
+        extra = tuple(limit for limit in user_limits if not isinstance(limit, PositionLimit))
+        walk_options = user_options.replace(limits=(PositionLimit(robot), *extra))
+    reach = cached_reach(robot, frame, tol, isinstance(goal, pin.SE3), extra)
+    reach.aim(goal)
     max_iter, restarts = counts(max_iter, restarts)
     start = _middle(robot) if q0 is None else robot.configuration(q0, "q0", copy=False)
-    solved = reach.solve(start, goal.values, max_iter, restarts, restart_seed(rng), clearance.compiled())
+    solved = reach.solve(start, max_iter, restarts, restart_seed(rng))
     q, converged, iterations = solved.q, solved.converged, solved.iterations
     position_error, rotation_error = solved.position_error, solved.rotation_error
     qs, norms = solved.iterates, solved.norms
@@ -275,15 +203,14 @@ def ik(
                     stacklevel=2,
                 )
             else:
-                stack = Stack([primary, *lower_levels], walk_options)
-                walk = _serve(reach, goal, stack, clearance, solved.q, max_iter)
+                walk = reach.serve(Stack([primary, *lower_levels], walk_options), solved.q, max_iter)
                 iterations += walk.steps
                 q, converged = walk.q, walk.converged
-                position_error, rotation_error = reach.errors(q, goal.values)
-                if walk.rows:
-                    qs = np.vstack([qs, *[row[0] for row in walk.rows]])
-                    norms = np.concatenate([norms, [row[1] for row in walk.rows]])
-                    costs = np.vstack([costs, *[row[2] for row in walk.rows]])
+                position_error, rotation_error = reach.errors(q)
+                if len(walk.iterates):
+                    qs = np.vstack([qs, walk.iterates])
+                    norms = np.concatenate([norms, walk.norms])
+                    costs = np.vstack([costs, walk.costs])
     return IKResult(
         q=q,
         converged=converged,
@@ -295,24 +222,22 @@ def ik(
         success=solved.converged,
         restarts=solved.restarts,
         position_error=position_error,
-        rotation_error=rotation_error if isinstance(goal.target, pin.SE3) else None,
+        rotation_error=rotation_error if isinstance(goal, pin.SE3) else None,
     )
 
 
-def goal_of(target: pin.SE3 | ArrayLike) -> Goal:
-    """Check the target of an IK problem: a proper pose, or a finite point."""
+def goal_of(target: pin.SE3 | ArrayLike) -> pin.SE3 | np.ndarray:
+    """Check the target of an IK problem: a proper pose, or a finite point (3,)."""
     if isinstance(target, pin.SE3):
-        inverse = np.empty((4, 4))
-        if not rigid_inverse(target.homogeneous, inverse):
+        if rigid_inverse(target.homogeneous) is None:
             raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
-        return Goal(target, inverse.reshape(16))
+        return target
     if np.shape(target) != (3,):
         raise InvalidInput(
             f"target must be a pinocchio.SE3 pose or a 3-D point (x, y, z), got {type(target).__name__} "
             f"of shape {np.shape(target)}"
         )
-    point = _checks.vector(target, 3, "target")
-    return Goal(point, point)
+    return _checks.vector(target, 3, "target")
 
 
 def counts(max_iter: int, restarts: int) -> tuple[int, int]:
@@ -345,69 +270,11 @@ def _check_robot(robot: object) -> None:
         raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
 
 
-@dataclass(frozen=True)
-class _Walk:
-    q: np.ndarray
-    steps: int
-    converged: bool
-    rows: list[tuple[np.ndarray, float, np.ndarray]]
-
-
-def _serve(
-    reach: Reach, goal: Goal, stack: Stack, clearance: _Clearance, q: np.ndarray, max_iter: int
-) -> _Walk:
-    """The secondary phase: at most ``max_iter`` predictor-corrector steps, the primary within tol."""
-    robot = stack.robot
-    tol = reach.tol
-    increments, summary = stack.iterate(q)
-    direction = increments[0].copy()
-    costs = summary[COST, 1:].copy()
-    radius = _RADIUS_START
-    rows: list[tuple[np.ndarray, float, np.ndarray]] = []
-    steps = 0
-    for _ in range(max_iter):
-        largest = float(np.abs(direction).max())
-        if largest <= tol or radius <= tol:
-            return _Walk(q, steps, True, rows)
-        candidate = pin.integrate(robot.model, q, min(1.0, radius / largest) * direction)
-        clamp(candidate, robot.lower, robot.upper)
-        if clearance and not clearance.clear(candidate):
-            steps += 1
-            radius /= 4.0
-            continue
-        corrected = reach.descend(candidate, goal.values, _CORRECTOR_ITER, clearance.compiled())
-        steps += 1 + corrected.steps
-        if corrected.converged:
-            increments, summary = stack.iterate(corrected.q)
-            new_costs = summary[COST, 1:]
-            if _lower(new_costs, costs):
-                settled = bool(np.all(np.abs(new_costs - costs) <= _COST_RTOL * np.abs(costs)))
-                q, direction, costs = corrected.q, increments[0].copy(), new_costs.copy()
-                rows.append((q, float(summary[RESIDUAL_NORM, 0]), costs))
-                if settled:
-                    return _Walk(q, steps, True, rows)
-                radius = min(2.0 * radius, _RADIUS_MAX)
-                continue
-        radius /= 4.0
-    return _Walk(q, steps, False, rows)
-
-
-def _lower(new: np.ndarray, old: np.ndarray) -> bool:
-    """Whether the ``new`` level costs are lexicographically lower: the first that changes falls."""
-    for candidate, reference in zip(new, old, strict=True):
-        margin = 1e-12 * max(1.0, abs(reference))
-        if candidate < reference - margin:
-            return True
-        if candidate > reference + margin:
-            return False
-    return False
-
-
-def _primary_task(robot: Robot, frame_id: int, goal: Goal) -> PoseTask | PositionTask:
+def _primary_task(robot: Robot, frame_id: int, goal: pin.SE3 | np.ndarray) -> PoseTask | PositionTask:
     """The reach phase's residual as a task, for the secondary walk's stack."""
-    if isinstance(goal.target, pin.SE3):
-        return PoseTask(robot, frame_id, goal.target)
-    return PositionTask(robot, frame_id, goal.target)
+    if isinstance(goal, pin.SE3):
+        return PoseTask(robot, frame_id, goal)
+    return PositionTask(robot, frame_id, goal)
 
 
 def _secondary_tasks(robot: Robot, secondary: Task | Sequence[Task] | None) -> list[Task]:

@@ -89,7 +89,7 @@ def ik_batch(
     * ``workers=1`` and no ``executor``: in this process. For a robot of
       revolute and prismatic joints (every arm of :mod:`redik.zoo`) the solves
       share out over the compiled kernels' threads (one per core, or what
-      :func:`redik.resolve._kernel.set_threads` allows) without the GIL; other
+      :func:`redik.solvers.batch.set_threads` allows) without the GIL; other
       robots call Pinocchio through Python, one target after another.
     * ``workers=N`` (``0``: one per core): the targets are split into N work
       units, solved in N processes of this machine (started on first use and
@@ -123,8 +123,9 @@ def ik_batch(
         RedikError: a worker process died.
     """
     _check_robot(robot)
-    reach = cached_reach(robot, frame, tol)
+    tol = _checks.number(tol, "tol", positive=True)
     values, pose = _targets(targets)
+    reach = cached_reach(robot, frame, tol, pose)
     count = values.shape[0]
     starts = _starts(robot, q0, count)
     max_iter, restarts = counts(max_iter, restarts)
@@ -134,9 +135,9 @@ def ik_batch(
         raise InvalidInput(
             f"executor must be a concurrent.futures.Executor (with submit), got {type(executor).__name__}"
         )
-    problem = _Problem(reach.frame_id, reach.tol, max_iter, restarts)
+    problem = _Problem(reach.frame_id, reach.tol, max_iter, restarts, pose)
     if executor is None and workers == 1:
-        solved = reach.solve_batch(starts, values, max_iter, restarts, seeds)
+        solved = reach.solve_batch(starts, values, seeds, (max_iter, restarts))
     else:
         # As solve_batch does: on an executor, two work units per core of this machine.
         units = workers if executor is None else max(1, min(count, 2 * (os.cpu_count() or 1)))
@@ -159,14 +160,16 @@ class _Problem:
     tol: float
     max_iter: int
     restarts: int
+    pose: bool
 
 
 def solve_unit(
     robot: Robot, problem: _Problem, values: np.ndarray, starts: np.ndarray, seeds: np.ndarray
 ) -> Solutions:
     """One work unit of :func:`ik_batch`, where an executor runs it: its rows, on one thread."""
-    reach = cached_reach(robot, problem.frame_id, problem.tol)
-    return reach.solve_batch(starts, values, problem.max_iter, problem.restarts, seeds, threads=1)
+    reach = cached_reach(robot, problem.frame_id, problem.tol, problem.pose)
+    # A work unit is one core's already: it spawns no threads of its own.
+    return reach.solve_batch(starts, values, seeds, (problem.max_iter, problem.restarts), threads=1)
 
 
 def _in_units(
@@ -211,7 +214,7 @@ def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
 
 
 def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
-    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 16) or (n, 3), and whether poses."""
+    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 4, 4) or (n, 3), and whether poses."""
     if isinstance(targets, pin.SE3):
         raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
     items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else []
@@ -235,11 +238,10 @@ def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
                 f"targets[{bottom[0]}] is no homogeneous transform: its last row is {last}, not [0, 0, 0, 1]"
             )
         homogeneous = array
-    values = np.empty((homogeneous.shape[0], 16))
     for index, placement in enumerate(homogeneous):
-        if not rigid_inverse(placement, values[index].reshape(4, 4)):
+        if rigid_inverse(placement) is None:
             raise InvalidInput(f"targets[{index}] must be a finite SE3 with a proper rotation matrix")
-    return values, True
+    return np.ascontiguousarray(homogeneous, dtype=float), True
 
 
 def _as_array(targets: object) -> np.ndarray:

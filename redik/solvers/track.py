@@ -12,7 +12,11 @@ pose, the target's twist seen from the frame through ``Jlog6``
 (:meth:`redik.Task.residual_rate`). The primary is met through the weighted
 pseudoinverse, the lower levels through the chosen method, exactly as in a
 step of :class:`~redik.Stack`, whose options (method, gains, weighting,
-limits) the controller keeps.
+limits) the controller keeps. The feed-forward term is an input of the
+compiled step (:mod:`redik.resolve.kernel`), and each update is one compiled
+call (``native/solvers/controller.cpp``): the trajectories of
+:mod:`redik.trajectory` are sampled there too, a callable written in Python is
+called back.
 """
 
 from __future__ import annotations
@@ -25,85 +29,14 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput
 from ..limits import VelocityLimit
-from ..model.kinematics import Kinematics
-from ..model.robot import Robot
 from ..resolve.methods import Method
 from ..tasks.base import Task
 from ..trajectory import Trajectory, TrajectoryLike
 from .stack import Stack
 from .step import Step
-
-
-class _Followed(Task):
-    """A task whose target follows a trajectory, with the feed-forward folded into its residual.
-
-    The stack asks the primary for ``-gain r`` and a lower level for
-    ``-gain W r``. Run at gain 1, this task hands over ``kp r + dt dr/dt``
-    (primary) or ``ks r + W^{-1} dt dr/dt`` (lower level), so that the
-    stack resolves the tracking law of the module documentation; the task's
-    own residual is kept in :attr:`residual_now` for the error and the cost.
-    """
-
-    def __init__(
-        self, robot: Robot, task: Task, trajectory: TrajectoryLike, gain: float, dt: float, primary: bool
-    ) -> None:
-        super().__init__(robot, task.dim, task.weight)
-        self.task = task
-        self.trajectory = trajectory
-        self.gain = gain
-        self._rate_scale = dt if primary else dt / task.weight
-        self.residual_now = np.full(task.dim, np.nan)
-        """(dim,) the task's residual at the last configuration written."""
-        self.norm_now = math.nan
-        """Its norm |r|."""
-        self.cost_now = math.nan
-        """Its cost 1/2 r^T W r."""
-        weights = task.weight
-        # A scalar weight, where all are equal (the usual case), turns the cost into one product.
-        self._cost_weight = float(weights[0]) if np.all(weights == weights[0]) else weights
-        self._velocity: object = None
-        self._time = math.nan
-
-    def follow(self, time: float) -> None:
-        """Move the task's target to where the trajectory is at ``time``."""
-        sample = self.trajectory(time)
-        if not isinstance(sample, (tuple, list)) or len(sample) != 2:
-            raise InvalidInput(
-                f"the trajectory of {self.task!r} must return (target, velocity), got {sample!r} at t={time}"
-            )
-        try:
-            self.task.target = sample[0]  # type: ignore[attr-defined]
-        except InvalidInput as exc:
-            raise InvalidInput(f"the trajectory of {self.task!r} at t={time}: {exc}") from exc
-        self._velocity = sample[1]
-        self._time = time
-
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """The task's Jacobian, and its residual turned into the tracking law's."""
-        task = self.task
-        task.write(kinematics, residual, jacobian)
-        self.residual_now[:] = residual
-        square = float(residual @ residual)
-        self.norm_now = math.sqrt(square)
-        weight = self._cost_weight
-        self.cost_now = 0.5 * (
-            weight * square if type(weight) is float else float(residual @ (weight * residual))
-        )
-        try:
-            rate = task.residual_rate(kinematics, self._velocity)  # type: ignore[arg-type]
-        except InvalidInput as exc:
-            raise InvalidInput(f"the trajectory of {task!r} at t={self._time}: {exc}") from exc
-        if self.gain != 1.0:
-            residual *= self.gain
-        rate *= self._rate_scale
-        residual += rate
-
-    def __repr__(self) -> str:
-        return f"followed {self.task!r}"
-
 
 class Controller:
     """Resolved-rate tracking at a fixed period: one :class:`~redik.Step` per :meth:`update`.
@@ -112,7 +45,9 @@ class Controller:
     ``step = controller.update(q, t)`` and command ``step.dq / dt`` (or move
     to ``q (+) step.dq``). :func:`track` runs that loop. Each update sets the
     ``target`` of every followed task to the trajectory's, and hands the
-    previous update's increment to the limits (an acceleration limit reads it).
+    previous update's increment to the limits (an acceleration limit reads
+    it; the first update, and the first after :meth:`reset`, start at rest).
+    A Controller may be shared by threads: their updates take turns.
 
     Args:
         stack: the tasks and options (method, gains, weighting, limits).
@@ -143,36 +78,32 @@ class Controller:
                     f"the stack's VelocityLimit has dt={limit.dt} but the controller runs at dt={self.dt}: "
                     "give both the same control period"
                 )
+        self.stack = stack
+        """The stack that resolves each update."""
         self.robot = stack.robot
-        tasks = list(stack.tasks)
-        gains = [float(gain) for gain in stack.gains]
-        self._followed: list[tuple[int, _Followed]] = []
-        for level, source in sorted(_by_level(stack, trajectory).items()):
-            task = tasks[level]
+        self.method: Method = stack.method
+        self._followed = sorted(_by_level(stack, trajectory).items())
+        for level, _ in self._followed:
+            task = stack.tasks[level]
             if type(task).residual_rate is Task.residual_rate:
                 raise InvalidInput(f"{task!r} (level {level}) has no target that a trajectory can move")
-            followed = _Followed(self.robot, task, source, gains[level], self.dt, level == 0)
-            self._followed.append((level, followed))
-            tasks[level] = followed
-            gains[level] = 1.0
-        options = stack.options.replace(kp=gains[0], ks=tuple(gains[1:])) if self._followed else stack.options
-        self.stack = Stack(tasks, options)
-        """The stack that resolves each update: the given one, followed tasks wrapped."""
-        self.method: Method = stack.method
-        self._previous: np.ndarray | None = None
+        self.native = _native.solvers.Controller(
+            stack.native, self.dt, [(level, _compiled(source, stack.tasks[level])) for level, source in self._followed]
+        )
+        """The compiled controller."""
         self._last: Step | None = None
 
     @property
     def span(self) -> tuple[float, float]:
         """The times all the trajectories cover, ``(-inf, inf)`` if none says."""
-        spans = [f.trajectory.span for _, f in self._followed if isinstance(f.trajectory, Trajectory)]
+        spans = [source.span for _, source in self._followed if isinstance(source, Trajectory)]
         if not spans:
             return -math.inf, math.inf
         return max(start for start, _ in spans), min(end for _, end in spans)
 
     def reset(self) -> None:
         """Forget the previous step, which an acceleration limit reads: the next update starts at rest."""
-        self._previous = None
+        self.native.reset()
 
     def update(self, q: ArrayLike, t: float) -> Step:
         """The step to take at configuration q (nq,) and time t, targets moved to where they are at t.
@@ -186,17 +117,8 @@ class Controller:
                 or a trajectory that returns a bad target or velocity.
             NumericalError: the step is not finite.
         """
-        time = _checks.number(t, "t")
-        for _, followed in self._followed:
-            followed.follow(time)
-        step = self.stack.step(q, self._previous)  # which checks q
-        # The stack saw the tracking law's residuals: report the tasks' own.
-        norms, costs = step.residual_norms, step.costs
-        for level, followed in self._followed:
-            norms[level] = followed.norm_now
-            costs[level] = followed.cost_now
+        step = Step(self.native.update(self.robot.configuration(q, copy=False), _checks.number(t, "t")))
         self._last = step
-        self._previous = step.dq
         return step
 
     @property
@@ -217,6 +139,40 @@ class Controller:
             return np.full(len(self.stack.tasks), np.nan)
         return np.array(getattr(self._last, name))
 
+
+def _compiled(source: TrajectoryLike, task: Task) -> _native.solvers.Trajectory:
+    """A trajectory as the compiled controller samples it: its own, or a callback to a callable."""
+    if isinstance(source, Trajectory) and type(source).sample is Trajectory.sample:
+        return source.native
+    start, end = source.span if isinstance(source, Trajectory) else (-math.inf, math.inf)
+    bridge = _Bridge(task)
+    bridge.source = source
+    return _native.solvers.PythonTrajectory(bridge, _Bridge.sample, start, end)
+
+
+class _Bridge:
+    """How the compiled controller calls a trajectory written in Python, its answer checked for the task."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.source: TrajectoryLike | None = None
+
+    @staticmethod
+    def sample(bridge: _Bridge, time: float) -> tuple[bool, np.ndarray, np.ndarray]:
+        task, source = bridge.task, bridge.source
+        assert source is not None
+        sample = source(time)
+        if not isinstance(sample, (tuple, list)) or len(sample) != 2:
+            raise InvalidInput(f"the trajectory of {task!r} must return (target, velocity), got {sample!r} at t={time}")
+        target, velocity = sample
+        try:
+            task.target = target  # type: ignore[attr-defined]
+            checked = _checks.vector(velocity, 6 if isinstance(target, pin.SE3) else task.dim, "velocity")
+        except InvalidInput as exc:
+            raise InvalidInput(f"the trajectory of {task!r} at t={time}: {exc}") from exc
+        if isinstance(target, pin.SE3):
+            return True, target.homogeneous, checked
+        return False, np.asarray(task.target, dtype=float).reshape(-1, 1), checked
 
 def _by_level(stack: Stack, trajectory: object) -> dict[int, TrajectoryLike]:
     if trajectory is None:
@@ -320,13 +276,14 @@ def track(
             raise InvalidInput("give a duration: the trajectory does not say when it ends")
         duration = last - start
     duration = _checks.number(duration, "duration", positive=True)
-    if not duration / controller.dt <= MAX_UPDATES:
-        raise InvalidInput(
-            f"duration={duration} at dt={controller.dt} makes {duration / controller.dt:.3g} updates; track "
-            f"records at most {MAX_UPDATES:,} (call Controller.update in a loop of your own for more)"
-        )
     # The tolerance keeps a duration that is a whole number of periods from losing its last one to rounding.
-    steps = math.floor(duration / controller.dt + 1e-9)
+    updates = duration / controller.dt + 1e-9
+    if updates > MAX_UPDATES:
+        raise InvalidInput(
+            f"duration={duration} at dt={controller.dt} is {updates:.3g} updates, more than the "
+            f"{MAX_UPDATES:,} that one track() runs: use a longer period, or a shorter duration"
+        )
+    steps = math.floor(updates)
     if steps < 1:
         raise InvalidInput(f"duration={duration} is shorter than one period dt={controller.dt}")
     times = start + controller.dt * np.arange(steps)
@@ -335,22 +292,7 @@ def track(
             f"updates from t={start} to t={times[-1]} leave the span [{first}, {last}] of the trajectories"
         )
     q = robot.configuration(q0, "q0")
-    levels = len(controller.stack.tasks)
-    configurations = np.empty((steps + 1, robot.nq))
-    increments = np.empty((steps, robot.nv))
-    errors = np.empty((steps, levels))
-    costs = np.empty((steps, levels))
-    saturated = np.empty((steps, robot.nv), dtype=np.bool_)
-    configurations[0] = q
-    for index, time in enumerate(times.tolist()):
-        step = controller.update(q, time)
-        errors[index] = step.residual_norms
-        costs[index] = step.costs
-        saturated[index] = step.saturated
-        increments[index] = step.dq
-        q = pin.integrate(robot.model, q, step.dq)
-        controller.stack.project(q)
-        configurations[index + 1] = q
+    configurations, increments, errors, costs, saturated = controller.native.track(q, start, steps)
     return TrackResult(
         times, configurations, increments, errors, costs, saturated, controller.method, controller.dt
     )

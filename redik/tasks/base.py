@@ -137,13 +137,17 @@ class NativeTask(Task):
         """The compiled twin of the task's settings."""
         raise NotImplementedError
 
+    def _sync(self) -> None:
+        """Read back into Python attributes what the compiled task may have changed: a target a controller moved."""
+
     def __copy__(self) -> NativeTask:
         copy = type(self).__new__(type(self), self.robot)
         copy.__dict__.update(self.__dict__)
-        copy.native = copy._compile()
+        copy.native = self.native.clone()
         return copy
 
     def __getstate__(self) -> dict[str, object]:
+        self._sync()
         state = dict(self.__dict__)
         del state["native"]
         return state

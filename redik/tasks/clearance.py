@@ -5,19 +5,17 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..model.collision import CollisionPairs, Obstacle
 from ..model.collision.pairs import LinkPairs
-from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import Task
+from .base import NativeTask
 
 
-class ClearanceTask(Task):
+class ClearanceTask(NativeTask):
     r"""``s(q) = sum_k ((d_i - d_k) / d_i)^2`` over the pairs closer than the influence distance d_i.
 
     The sum runs over the robot's pairs with the obstacles (and its
@@ -74,13 +72,10 @@ class ClearanceTask(Task):
         )
         """The pairs of bodies whose distances enter s."""
         super().__init__(robot, 1, weight)
+        self.native = self._compile()
 
-    def write(self, kinematics: Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
-        """s = sum_k g_k^2 with g_k = (d_i - d_k) / d_i over the near pairs; ds/dq = -(2/d_i) g^T dd/dq."""
-        near = self.pairs.distances(kinematics, self.influence)
-        gap = (self.influence - near.distance) / self.influence
-        residual[0] = gap @ gap
-        np.matmul((-2.0 / self.influence) * gap, near.gradient, out=jacobian[0])
+    def _compile(self) -> _native.tasks.Task:
+        return _native.tasks.ClearanceTask(self.pairs.world, self.influence, repr(self))
 
     def __repr__(self) -> str:
         return f"ClearanceTask(pairs={len(self.pairs)}, influence={self.influence})"

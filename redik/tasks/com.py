@@ -44,4 +44,5 @@ class ComTask(PointTask):
         super().__init__(robot, -1, target, axes, weight)
 
     def __repr__(self) -> str:
-        return f"ComTask(axes={self.axes!r}, target={self._target.tolist()})"
+        target = self.target if hasattr(self, "native") else self._target
+        return f"ComTask(axes={self.axes!r}, target={target.tolist()})"

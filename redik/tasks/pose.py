@@ -34,13 +34,16 @@ class PoseTask(NativeTask):
         self._target, _ = checked_placement(target)
         self.native = self._compile()
 
+    def _sync(self) -> None:
+        self._target = self.target
+
     def _compile(self) -> _native.tasks.Task:
         return _native.tasks.PoseTask(self.robot.native, self.frame_id, -1, self._target.homogeneous, repr(self))
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement in the world (a copy: assign a new one to move it)."""
-        return self._target.copy()
+        """The target placement in the world: where a :class:`~redik.Controller` last moved it (a copy: assign a new one to move it)."""
+        return pin.SE3(self.native.target)
 
     @target.setter
     def target(self, value: pin.SE3) -> None:
@@ -61,8 +64,9 @@ class PoseTask(NativeTask):
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""
         placement = kinematics.placement(self.frame_id)
-        offset = placement.translation - self._target.translation
-        rotation = pin.log3(self._target.rotation.T @ placement.rotation)
+        target = self.target
+        offset = placement.translation - target.translation
+        rotation = pin.log3(target.rotation.T @ placement.rotation)
         return math.sqrt(offset @ offset), math.sqrt(rotation @ rotation)
 
     def __repr__(self) -> str:

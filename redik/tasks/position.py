@@ -30,10 +30,13 @@ class PointTask(NativeTask):
     def _compile(self) -> _native.tasks.Task:
         return _native.tasks.PointTask(self.robot.native, self._point, self._rows, self._target, repr(self))
 
+    def _sync(self) -> None:
+        self._target = self.target
+
     @property
     def target(self) -> np.ndarray:
-        """Target coordinates along ``axes``, shape (dim,)."""
-        return self._target.copy()
+        """Target coordinates along ``axes``, shape (dim,): where a :class:`~redik.Controller` last moved it."""
+        return np.array(self.native.target)
 
     @target.setter
     def target(self, value: ArrayLike) -> None:
@@ -66,4 +69,5 @@ class PositionTask(PointTask):
         super().__init__(robot, self.frame_id, target, axes, weight)
 
     def __repr__(self) -> str:
-        return f"PositionTask(frame={self.frame!r}, axes={self.axes!r}, target={self._target.tolist()})"
+        target = self.target if hasattr(self, "native") else self._target
+        return f"PositionTask(frame={self.frame!r}, axes={self.axes!r}, target={target.tolist()})"

@@ -45,6 +45,9 @@ class RelativePoseTask(NativeTask):
         self._target, _ = checked_placement(target)
         self.native = self._compile()
 
+    def _sync(self) -> None:
+        self._target = self.target
+
     def _compile(self) -> _native.tasks.Task:
         return _native.tasks.PoseTask(
             self.robot.native, self.frame_b_id, self.frame_a_id, self._target.homogeneous, repr(self)
@@ -52,8 +55,8 @@ class RelativePoseTask(NativeTask):
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement of frame b in frame a (a copy: assign a new one to move it)."""
-        return self._target.copy()
+        """The target placement of frame b in frame a: where a :class:`~redik.Controller` last moved it (a copy: assign a new one to move it)."""
+        return pin.SE3(self.native.target)
 
     @target.setter
     def target(self, value: pin.SE3) -> None:

@@ -41,9 +41,9 @@ than w, with the same coal distances; and for a pair it leaves out,
 directions only make the bound tighter or looser, never wrong.
 
 A body whose shape is unbounded (a half-space, a plane) gets an infinite
-radius: its pairs are always measured. The bounds are computed in C++
-(``native/bounds.hpp``), from the placements that Pinocchio writes
-(:mod:`.views`).
+radius: its pairs are always measured. The capsules are found here, once per
+body; the bounds are computed at every configuration in C++
+(``native/collision/bounds.hpp``).
 """
 
 from __future__ import annotations
@@ -52,8 +52,10 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-SLACK = 1e-9
-"""m, taken off every bound: above coal's tolerance and the rounding of the bound (see the module)."""
+from ... import _native
+
+SLACK: float = _native.collision.SLACK
+"""1e-9 m, taken off every bound: above coal's tolerance and the rounding of the bound (see the module)."""
 
 
 def bounding_capsule(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:

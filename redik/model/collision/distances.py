@@ -20,6 +20,11 @@ joints that move the body. The formula holds wherever the witness points are
 unique, which is everywhere for a strictly convex body (a sphere, a capsule)
 and almost everywhere for polytopes (boxes, convex hulls): d has a kink
 where two faces turn parallel.
+
+coal measures the pairs through its C++ API, in the compiled core
+(``native/collision/``): each body's coal shape is built there from what
+:func:`shape_of` describes of the Python one, so that no memory of coal's is
+read from Python.
 """
 
 from __future__ import annotations
@@ -29,17 +34,17 @@ import threading
 from collections.abc import Sequence
 from typing import NamedTuple
 
+import coal
 import numpy as np
 import pinocchio as pin
 
 from ... import _checks, _native
-from ...errors import InvalidInput, NumericalError
+from ...errors import InvalidInput
 from ..kinematics import Kinematics
 from ..robot import Robot
-from .bounds import SLACK, bounding_shapes
+from .bounds import bounding_shapes
 from .obstacle import Obstacle, labels
 from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
-from .views import DISTANCE, geometry_views
 
 #: GJK and EPA stop when the distance is known to this, relative to it. With
 #: coal's default (1e-6) the witness points, hence the gradients, can be off by
@@ -48,7 +53,7 @@ from .views import DISTANCE, geometry_views
 #: Tighter is not safe: at 1e-14, GJK fails on about one pair in ten thousand
 #: (Panda, UR5, Kinova at random configurations), returning 0 or -DBL_MAX for
 #: bodies decimetres apart; at 1e-12 none did in 77,600.
-TOLERANCE = 1e-12
+TOLERANCE: float = _native.collision.TOLERANCE
 
 
 class Distances(NamedTuple):
@@ -96,8 +101,11 @@ class CollisionPairs:
     Attributes:
         names: (first, second) for each pair: link names, or an obstacle's
             name (followed by its index in ``obstacles`` when two share it).
-        model, data: the Pinocchio ``GeometryModel`` (the robot's objects,
-            then one per obstacle) and its ``GeometryData``.
+        model: the Pinocchio ``GeometryModel`` of the bodies (the robot's
+            objects, then one per obstacle).
+        world: the compiled pairs (``redik._native.collision.World``), which
+            the :class:`~redik.Collisions` limit and the
+            :class:`~redik.ClearanceTask` step with.
     """
 
     def __init__(
@@ -129,84 +137,43 @@ class CollisionPairs:
             raise InvalidInput(
                 f"{robot.name!r} has no collision geometry on a moving link to keep away from the obstacles"
             )
-        self._obstacle_ids = []
+        robot_objects = model.ngeoms
         for label, obstacle in zip(labels(self.obstacles), self.obstacles, strict=True):
-            index = model.addGeometryObject(
-                pin.GeometryObject(label, 0, 0, obstacle._pose, obstacle.geometry)
-            )
-            self._obstacle_ids.append(index)
+            index = model.addGeometryObject(pin.GeometryObject(label, 0, 0, obstacle.pose, obstacle.geometry))
             links.append(label)
             pairs.extend((link, index) for link in moving)
         for first, second in pairs:
             model.addCollisionPair(pin.CollisionPair(first, second))
         self.model = model
-        self.data = model.createData()
-        for request in self.data.distanceRequests:
-            request.gjk_tolerance = TOLERANCE
-            request.epa_tolerance = TOLERANCE
         self.names = [(links[first], links[second]) for first, second in pairs]
-        geometries = np.array(pairs, dtype=np.int64).reshape(-1, 2)
-        joints = np.array(
-            [[model.geometryObjects[g].parentJoint for g in pair] for pair in pairs], dtype=np.int64
-        ).reshape(-1, 2)
-        supports = _supports(robot.model)
+        supports = robot.native.supports
         self.motion_bounds = _motion_bounds(robot.model, model, pairs, supports)
         """(pairs, nv) Lipschitz bounds: over any step dq, no pair's distance changes by more than
         ``motion_bounds @ |dq|`` (see :func:`_motion_bounds`)."""
-        placements, results = geometry_views(model, self.data)
-        # The kernel reads self.data's memory where these views point; self keeps both alive.
-        self._views = (placements, results)
-        self.kernel = _native.PairKernel(
-            placements, results, *bounding_shapes(model), geometries, joints, supports,
-            self.motion_bounds, SLACK,
-        )  # fmt: skip
-        """The compiled side (``native/pairs.hpp``): the capsules' bounds (:mod:`.bounds`), which pairs
-        the next coal pass measures (its ``map``, Pinocchio's active pairs), and what the pass found."""
-        self._every = np.arange(len(pairs))
-        # Obstacles are placed by Pinocchio with the robot, from their geometry objects' placements,
-        # which follow the obstacles' poses (each pose set is a new SE3: a changed one is a new object).
-        self._obstacle_objects = [model.geometryObjects[index] for index in self._obstacle_ids]
-        self._synced: list[pin.SE3 | None] = [None] * len(self.obstacles)
-        # Joint placements for the configurations that no Kinematics holds (a step's landing).
-        self._joint_data = robot.model.createData()
-        self._placed: Kinematics | np.ndarray | None = None
-        self.lock = threading.RLock()
-        """Held while a thread measures these pairs: threads that share them take turns. A
-        measurement derives what it keeps from the Kinematics it is given (``placed`` and the
-        limit's last measured configuration are compared by identity), so turns may interleave
-        between the calls of a step, and the results are those of one thread alone."""
+        segments, radii, boxes = bounding_shapes(model)
+        bodies = []
+        for index, item in enumerate(model.geometryObjects):
+            pose = None if index < robot_objects else self.obstacles[index - robot_objects].native_pose
+            body = _native.collision.Body(shape_of(item.geometry, item.name), item.parentJoint,
+                                          item.placement.homogeneous, pose)
+            body.bound(segments[index, :3], segments[index, 3:], radii[index], boxes[index])
+            bodies.append(body)
+        self.world = _native.collision.World(robot.native, bodies, pairs, self.names, self.motion_bounds)
+        # Python's own measurements (distances, signed_distances) use one state per thread.
+        self._states = threading.local()
 
     def __len__(self) -> int:
         return len(self.names)
 
-    def place(self, kinematics: Kinematics) -> None:
-        """Place every body in ``data``: the robot at the q of ``kinematics``, obstacles at their poses."""
+    def _state(self) -> _native.collision.State:
+        state = getattr(self._states, "state", None)
+        if state is None:
+            state = self._states.state = self.world.state()
+        return state
+
+    def _check(self, kinematics: Kinematics) -> None:
         if kinematics.robot is not self.robot:
             raise InvalidInput("kinematics belongs to another Robot object than these collision pairs")
-        self._follow_obstacles()
-        kinematics.place_geometry(self.model, self.data)
-        self._placed = kinematics
-
-    def place_at(self, q: np.ndarray) -> None:
-        """Place every body at a configuration q (nq,) that no :class:`Kinematics` holds (a step's landing).
-
-        Runs the forward kinematics on a Pinocchio ``Data`` of these pairs'
-        own, so that the robot's data, which the tasks read, stays where it is.
-        """
-        self._follow_obstacles()
-        pin.updateGeometryPlacements(self.robot.model, self._joint_data, self.model, self.data, q)
-        self._placed = q
-
-    @property
-    def placed(self) -> Kinematics | np.ndarray | None:
-        """Where the bodies were placed last: the Kinematics of :meth:`place` or the q of :meth:`place_at`."""
-        return self._placed
-
-    def _follow_obstacles(self) -> None:
-        for position, (obstacle, item) in enumerate(zip(self.obstacles, self._obstacle_objects, strict=True)):
-            if obstacle._pose is not self._synced[position]:
-                item.placement = obstacle._pose
-                self._synced[position] = obstacle._pose
 
     def signed_distances(self, kinematics: Kinematics) -> np.ndarray:
         """(pairs,) the signed distance of every pair at the configuration of ``kinematics``, in metres.
@@ -214,85 +181,37 @@ class CollisionPairs:
         One coal pass over every pair (GJK, then EPA where bodies overlap),
         on the joint placements that ``kinematics`` already holds; no gradient.
         """
-        with self.lock:
-            self.place(kinematics)
-            return self.measure(self._every)
+        self._check(kinematics)
+        return self.world.distances(self._state(), kinematics.native)
 
     def signed_distances_of(self, kinematics: Kinematics, pairs: np.ndarray) -> np.ndarray:
         """(len(pairs),) the signed distances of the pairs indexed by ``pairs`` only; coal skips the rest."""
-        with self.lock:
-            self.place(kinematics)
-            return self.measure(pairs)
+        self._check(kinematics)
+        chosen = [int(p) for p in np.asarray(pairs, dtype=np.int64).reshape(-1)]
+        if not chosen:
+            return np.zeros(0)
+        return self.world.distances(self._state(), kinematics.native, chosen)
 
-    def measure(self, pairs: np.ndarray) -> np.ndarray:
-        """(len(pairs),) the signed distances of the pairs indexed by ``pairs``, where the bodies are now."""
-        self.kernel.select(pairs)
-        self.run()
-        return self.read()[1]
-
-    def run(self) -> None:
-        """One coal pass (``pinocchio.computeDistances``) over the pairs that the kernel selected.
-
-        The others are made inactive for it and keep their last results; the
-        results are read in place (:mod:`.views`).
-        """
-        self.data.setActiveCollisionPairs(self.model, self.kernel.map)
-        pin.computeDistances(self.model, self.data)
-
-    def read(self, within: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
-        """The pairs of the last :meth:`run` that coal found closer than ``within``, and their distances.
-
-        Raises:
-            NumericalError: coal failed on one of them (it marks a failed
-                GJK/EPA with -DBL_MAX).
-        """
-        pairs, distances, failed = self.kernel.read(within)
-        self.check(failed)
-        return pairs, distances
-
-    def check(self, failed: int) -> None:
-        """Raise the :class:`~redik.NumericalError` of the pair ``failed`` on which coal failed (if >= 0)."""
-        if failed < 0:
-            return
-        placed = self._placed.q if isinstance(self._placed, Kinematics) else self._placed
-        where = "" if placed is None else f" at q={np.asarray(placed).tolist()}"
-        raise NumericalError(
-            f"coal's GJK/EPA failed on the pair {self.names[failed]}{where} "
-            f"(it returned the distance {self._views[1][failed, DISTANCE]})"
-        )
-
-    def select_within(self, kinematics: Kinematics, within: float) -> None:
-        """Place the bodies at ``kinematics``; select the pairs that may be closer than ``within`` (m).
-
-        Each pair's distance is bounded from below by the bodies' bounding
-        capsules and box faces, without coal (:mod:`.bounds`; the bounds are
-        ``kernel.lower``). The pairs whose bound is below ``max(within, 0)``
-        are selected (``kernel.selected``); every other pair is at least
-        ``within`` apart. The next :meth:`run` measures the selected pairs.
-        """
-        self.place(kinematics)
-        self.kernel.cull(max(within, 0.0))
+    def lower_bounds(self, kinematics: Kinematics) -> np.ndarray:
+        """(pairs,) each pair's bound on its distance from the bounding capsules (:mod:`.bounds`), no coal call."""
+        self._check(kinematics)
+        return self.world.lower_bounds(self._state(), kinematics.native)
 
     def distances(self, kinematics: Kinematics, within: float = np.inf) -> Distances:
         """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
 
-        coal measures every pair or, for a finite ``within``, only those that
-        :meth:`select_within` selects; then the witness points and gradients of those
-        reported, from the Jacobians that ``kinematics`` already holds.
+        coal measures every pair or, for a finite ``within``, only those whose
+        bounding capsules (:mod:`.bounds`) could be closer than ``within``;
+        then the witness points and gradients of those reported, from the
+        Jacobians that ``kinematics`` already holds.
         """
-        with self.lock:
-            if within == np.inf:
-                self.place(kinematics)
-                self.kernel.select(self._every)
-            else:
-                self.select_within(kinematics, _checks.number(within, "within"))
-            self.run()
-            pair, distance = self.read(within)
-            point1, point2, normal, gradient = self.kernel.witness(kinematics.joint_jacobians(), pair)
-            return Distances(pair, distance, point1, point2, normal, gradient)
+        self._check(kinematics)
+        limit = within if within == np.inf else _checks.number(within, "within")
+        pair, distance, point1, point2, normal, gradient = self.world.near(self._state(), kinematics.native, limit)
+        return Distances(np.asarray(pair, dtype=np.int64), np.asarray(distance), point1, point2, normal, gradient)
 
     def __getstate__(self) -> None:
-        # coal's convex hulls and Pinocchio's GeometryData do not pickle.
+        # coal's convex hulls and the compiled world do not pickle.
         raise InvalidInput(
             "collision pairs cannot be pickled (coal geometry does not serialise): "
             "build them in the process that uses them, e.g. solve_batch(..., workers=1)"
@@ -300,6 +219,43 @@ class CollisionPairs:
 
     def __repr__(self) -> str:
         return f"CollisionPairs({self.robot.name!r}, pairs={len(self)}, obstacles={len(self.obstacles)})"
+
+
+def shape_of(geometry: coal.CollisionGeometry, name: str) -> _native.collision.Shape:
+    """What the compiled core needs to build a coal shape like ``geometry``: its kind, parameters and vertices.
+
+    Raises:
+        InvalidInput: a kind of coal geometry that redik's pairs do not measure (octrees, height fields).
+    """
+    shape = _native.collision.Shape()
+    if isinstance(geometry, coal.ShapeBase):
+        shape.swept = float(geometry.getSweptSphereRadius())
+    if isinstance(geometry, coal.Sphere):
+        shape.kind, shape.parameters = "sphere", np.array([geometry.radius])
+    elif isinstance(geometry, coal.Box):
+        shape.kind, shape.parameters = "box", 2.0 * np.asarray(geometry.halfSide, dtype=float)
+    elif isinstance(geometry, (coal.Capsule, coal.Cylinder, coal.Cone)):
+        shape.kind = type(geometry).__name__.lower()
+        shape.parameters = np.array([geometry.radius, 2.0 * geometry.halfLength])
+    elif isinstance(geometry, coal.Ellipsoid):
+        shape.kind, shape.parameters = "ellipsoid", np.asarray(geometry.radii, dtype=float)
+    elif isinstance(geometry, (coal.Halfspace, coal.Plane)):
+        shape.kind = type(geometry).__name__.lower()
+        shape.parameters = np.array([*np.asarray(geometry.n, dtype=float), geometry.d])
+    elif isinstance(geometry, coal.ConvexBase):
+        shape.kind, shape.vertices = "convex", np.asarray(geometry.points(), dtype=float)
+    elif isinstance(geometry, coal.BVHModelBase):
+        shape.kind, shape.vertices = "mesh", np.asarray(geometry.vertices(), dtype=float)
+        shape.triangles = np.array(
+            [[t[0], t[1], t[2]] for t in map(geometry.tri_indices, range(geometry.num_tris))], dtype=np.int32
+        ).reshape(-1, 3)
+    else:
+        raise InvalidInput(
+            f"{name!r} is a coal {type(geometry).__name__}, which redik's collision pairs do not measure "
+            "(spheres, boxes, capsules, cylinders, cones, ellipsoids, half-spaces, planes, convex hulls "
+            "and triangle meshes)"
+        )
+    return shape
 
 
 def _obstacle_list(obstacles: Obstacle | Sequence[Obstacle]) -> list[Obstacle]:
@@ -313,16 +269,6 @@ def _obstacle_list(obstacles: Obstacle | Sequence[Obstacle]) -> list[Obstacle]:
                 f"obstacles[{position}] must be a redik.Obstacle, got {type(obstacle).__name__}"
             )
     return list(obstacles)
-
-
-def _supports(model: pin.Model) -> np.ndarray:
-    """(njoints, nv) which tangent coordinates move each joint's body; none for the world (joint 0)."""
-    supports = np.zeros((model.njoints, model.nv), dtype=np.bool_)
-    for joint in range(1, model.njoints):
-        for ancestor in model.supports[joint][1:]:
-            start = model.joints[ancestor].idx_v
-            supports[joint, start : start + model.joints[ancestor].nv] = True
-    return supports
 
 
 def _motion_bounds(

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from ... import _checks
+from ... import _checks, _native
 from ...errors import InvalidInput
 from .meshes import checked_mesh, convex_hull, finite_vertices
 
@@ -33,7 +33,7 @@ class Obstacle:
         name: how errors and reports call it (default: the kind of shape).
     """
 
-    __slots__ = ("_pose", "geometry", "name")
+    __slots__ = ("_pose", "geometry", "name", "native_pose")
 
     def __init__(
         self, geometry: coal.CollisionGeometry, pose: pin.SE3 | ArrayLike, name: str | None = None
@@ -52,6 +52,8 @@ class Obstacle:
         self.geometry = geometry
         """The coal shape, in the obstacle's frame (a mesh without its triangles of no area)."""
         self._pose = pin.SE3.Identity()
+        self.native_pose = _native.collision.Pose(np.eye(4))
+        """The pose as the compiled collision pairs read it, at every evaluation."""
         self.pose = pose
 
     @classmethod
@@ -129,6 +131,7 @@ class Obstacle:
     @pose.setter
     def pose(self, pose: pin.SE3 | ArrayLike) -> None:
         self._pose = rigid_pose(pose, f"{self.name}'s pose", point=isinstance(self.geometry, coal.Sphere))
+        self.native_pose.set(self._pose.homogeneous)
 
     def __repr__(self) -> str:
         return f"Obstacle({self.name!r}, position={self._pose.translation.tolist()})"

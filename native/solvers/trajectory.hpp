@@ -1,0 +1,64 @@
+// Trajectories: a target and its velocity at each time, for the controller to track.
+//
+// The documented home is redik/trajectory.py.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "../tasks/task.hpp"
+
+namespace redik {
+
+class Trajectory {
+  public:
+    Trajectory(double start, double end);
+    virtual ~Trajectory() = default;
+    // The sample at t; throws InvalidInput for a t that is not a finite number within the span.
+    Sample at(double t) const;
+    virtual Sample sample(double t) const = 0;
+    virtual bool compiled() const { return true; }
+    double start() const { return start_; }
+    double end() const { return end_; }
+
+  private:
+    double start_, end_;
+};
+
+using TrajectoryPtr = std::shared_ptr<const Trajectory>;
+
+// Through points at times, at rest at each: minimum-jerk time scaling between two (or constant speed, linear).
+// Points are vectors of one size, or placements interpolated along the constant-twist screw motion.
+class Waypoints final : public Trajectory {
+  public:
+    Waypoints(std::vector<Vector> points, std::vector<double> times, bool linear);
+    Waypoints(std::vector<Placement> placements, std::vector<double> times, bool linear);
+    Sample sample(double t) const override;
+
+  private:
+    // s(tau) and ds/dtau on [0, 1].
+    std::pair<double, double> scaling(double tau) const;
+    Index segment(double t) const;
+
+    std::vector<Vector> points_, steps_;  // steps: displacements, or the twists log6(A^-1 B) of placements
+    std::vector<Placement> placements_;
+    std::vector<double> times_;
+    bool placed_, linear_;
+};
+
+// A point going round a circle, c + r (cos theta u + sin theta v), theta = phase + 2 pi (t - start) / period;
+// placements of a fixed orientation if one is given.
+class Circle final : public Trajectory {
+  public:
+    Circle(const Vector3& center, double radius, double period, const Eigen::Matrix<double, 2, 3>& axes, double phase,
+           double start, double end, const Matrix3* orientation);
+    Sample sample(double t) const override;
+
+  private:
+    Vector3 center_, u_, v_;
+    double radius_, rate_, phase_;
+    bool placed_ = false;
+    Matrix3 orientation_ = Matrix3::Identity();
+};
+
+}  // namespace redik
