@@ -32,6 +32,7 @@ def _info(arguments: argparse.Namespace) -> int:
 SUBCOMMAND_MODULES: tuple[str, ...] = (
     "redik.experiments.cli",
     "redik.benchmarks.command",
+    "redik.ros.command",
 )
 
 

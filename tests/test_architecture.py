@@ -2,7 +2,7 @@
 
 The layers, bottom to top (see the README's layout):
 errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers ->
-ellipsoid | plotting -> the ``redik`` facade -> viewer -> experiments | benchmarks -> cli.
+ellipsoid | plotting -> the ``redik`` facade -> viewer -> experiments | benchmarks | ros -> cli.
 A module may import its own package and any lower layer; two packages of one layer never
 import each other (the model and the pure linear algebra of ``resolve`` know nothing of each
 other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
@@ -36,6 +36,7 @@ LAYERS: dict[str, int] = {
     "redik.viewer": 7,
     "redik.experiments": 8,
     "redik.benchmarks": 8,
+    "redik.ros": 8,
     "redik.cli": 9,
     "redik.__main__": 10,
 }

@@ -1,0 +1,533 @@
+"""redik ros on real ROS 2 over loopback: fake hardware, the node in a process of its own, no mocks.
+
+The node runs as ``python -m redik ros --params FILE`` with the parameters file
+of docs/ros.md, and reads its robot from the /robot_description topic, which
+this test publishes as robot_state_publisher does. The fake hardware
+(:class:`redik.ros.FakeHardware`) runs here, in a ROS domain of this test
+process's own. Every wait is for a condition, with a generous deadline; no
+time is asserted.
+
+These need the ``[ros]`` extra (``pip install "redik[ros]"``) and are skipped
+without it, except where REDIK_REQUIRE_ROS=1 (CI sets it), where they fail.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import io
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import ROOT
+
+import redik
+from redik.trajectory import Waypoints
+
+pytestmark = pytest.mark.slow
+
+if importlib.util.find_spec("rclpy") is None:
+    _reason = "rclpy is not installed (pip install 'redik[ros]')"
+    if os.environ.get("REDIK_REQUIRE_ROS") == "1":
+        pytest.fail(f"{_reason}; REDIK_REQUIRE_ROS=1 requires these tests to run", pytrace=False)
+    pytest.skip(_reason, allow_module_level=True)
+
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
+from rcl_interfaces.srv import SetParameters  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
+
+from redik.ros import FakeHardware  # noqa: E402
+from redik.ros.messages import status_values  # noqa: E402
+
+DOCS = (ROOT / "docs" / "ros.md").read_text()
+TIP = "panda_hand_tcp"
+Q0 = np.array([0.0, 0.3, 0.0, -1.8, 0.0, 2.0, 0.8])
+"""Where the fake hardware starts: the elbow up, the hand in front of the base."""
+FINGERS = {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04}
+RATE = 200.0
+DEADLINE = 60.0
+"""Seconds any condition may take to come true: generous, never a measure of speed."""
+# A domain of this process's own, so that parallel runs never hear each other.
+DOMAIN = 1 + os.getpid() % 100
+
+
+def docs_parameters() -> str:
+    """The parameters file that docs/ros.md gives."""
+    (block,) = re.findall(r"```yaml\n(.*?)```", DOCS, flags=re.DOTALL)
+    return block
+
+
+def wait_until(
+    condition: Callable[[], Any], what: str | Callable[[], str], deadline: float = DEADLINE
+) -> Any:
+    """Poll ``condition`` until it is true; after ``deadline`` s, fail saying ``what`` (or its value)."""
+    end = time.monotonic() + deadline
+    while time.monotonic() < end:
+        if PROBES and PROBES[-1].failure is not None:
+            raise AssertionError("the test's ROS executor stopped") from PROBES[-1].failure
+        value = condition()
+        if value:
+            return value
+        time.sleep(0.01)
+    pytest.fail(f"gave up waiting until {what if isinstance(what, str) else what()}")
+
+
+PROBES: list[Probe] = []
+"""The probe of the module's tests, whose executor thread every wait watches."""
+
+
+class Probe:
+    """The test's ROS side: fake hardware, a listener of ~/status, publishers of targets, service clients."""
+
+    def __init__(self, context: rclpy.Context, panda: redik.Robot) -> None:
+        self.node = Node("probe", context=context)
+        self.hardware = FakeHardware(
+            panda.joint_names, Q0, extra=FINGERS, rate=RATE, record=True, context=context
+        )
+        self.hardware.publishing = False
+        self.statuses: list[tuple[int, str, dict[str, str]]] = []
+        self.printed: Callable[[], str] = str  # what the node printed, once it runs
+        node = self.node
+        node.create_subscription(DiagnosticArray, "/redik/status", self._on_status, 10)
+        latched = QoSProfile(
+            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
+        )
+        self.description = node.create_publisher(String, "/robot_description", latched)
+        self.pose = node.create_publisher(PoseStamped, "/redik/target_pose", 10)
+        self.point = node.create_publisher(PointStamped, "/redik/target_point", 10)
+        self.joint_states = node.create_publisher(JointState, "/joint_states", 10)
+        # Made once: a client destroyed while the executor's thread waits on it breaks that thread.
+        self.clients = {
+            "hold": node.create_client(Trigger, "/redik/hold"),
+            "resume": node.create_client(Trigger, "/redik/resume"),
+            "set_parameters": node.create_client(SetParameters, "/redik/set_parameters"),
+        }
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(node)
+        self.executor.add_node(self.hardware)
+        self.failure: BaseException | None = None
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except BaseException as error:  # made a test failure by wait_until, in the test's thread
+            self.failure = error
+            raise
+
+    def _on_status(self, message: DiagnosticArray) -> None:
+        self.statuses.append(status_values(message))
+
+    @property
+    def state(self) -> str:
+        return self.statuses[-1][2]["state"] if self.statuses else ""
+
+    def commands(self) -> np.ndarray:
+        return np.array(list(self.hardware.commands))
+
+    def wait_state(self, *states: str) -> dict[str, str]:
+        wait_until(
+            lambda: self.state in states,
+            lambda: (
+                f"the status says {' or '.join(states)} "
+                f"(it says {self.statuses[-1] if self.statuses else None}); "
+                f"the node printed:\n{self.printed()}"
+            ),
+        )
+        return self.statuses[-1][2]
+
+    def statuses_after(self, count: int) -> None:
+        """Wait until ``count`` more statuses have come: as many periods of the node's report."""
+        seen = len(self.statuses)
+        wait_until(lambda: len(self.statuses) >= seen + count, f"{count} more statuses")
+
+    def call(self, service: str, request: Any) -> Any:
+        client = self.clients[service]
+        wait_until(client.service_is_ready, f"~/{service} is ready")
+        future = client.call_async(request)
+        wait_until(future.done, f"~/{service} answers")
+        return future.result()
+
+    def trigger(self, service: str) -> Trigger.Response:
+        return self.call(service, Trigger.Request())
+
+    def set(self, **values: Any) -> list[Any]:
+        request = SetParameters.Request(
+            parameters=[Parameter(name, value=value).to_parameter_msg() for name, value in values.items()]
+        )
+        return list(self.call("set_parameters", request).results)
+
+    def send_pose(self, goal: pin.SE3, frame: str = "panda_link0") -> None:
+        message = PoseStamped()
+        message.header.frame_id = frame
+        position, orientation = message.pose.position, message.pose.orientation
+        position.x, position.y, position.z = goal.translation.tolist()
+        quaternion = pin.Quaternion(goal.rotation)
+        orientation.x, orientation.y, orientation.z, orientation.w = (
+            quaternion.x,
+            quaternion.y,
+            quaternion.z,
+            quaternion.w,
+        )
+        self.pose.publish(message)
+
+    def send_point(self, point: np.ndarray, frame: str = "panda_link0") -> None:
+        message = PointStamped()
+        message.header.frame_id = frame
+        message.point.x, message.point.y, message.point.z = np.asarray(point, dtype=float).tolist()
+        self.point.publish(message)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self._thread.join(timeout=DEADLINE)
+
+
+class NodeProcess:
+    """``python -m redik ros --params FILE`` with its output collected line by line."""
+
+    def __init__(self, arguments: list[str], env: dict[str, str]) -> None:
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "redik", "ros", *arguments], env=env, cwd=ROOT, text=True,
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            # From a script's background, a child inherits SIGINT ignored: give it a terminal's.
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        )  # fmt: skip
+        self.lines: list[str] = []
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        assert self.process.stdout is not None
+        for line in self.process.stdout:
+            self.lines.append(line)
+
+    def output(self) -> str:
+        return "".join(self.lines)
+
+    def count(self, text: str) -> int:
+        return sum(text in line for line in list(self.lines))
+
+    def stop(self, sent: signal.Signals) -> tuple[int, str]:
+        """Send ``sent``; the exit status and everything the process printed."""
+        self.process.send_signal(sent)
+        status = self.process.wait(timeout=DEADLINE)
+        self._reader.join(timeout=DEADLINE)
+        return status, self.output()
+
+
+def ros_environment() -> dict[str, str]:
+    """This process's environment with the test's ROS domain, kept to this machine."""
+    return {**os.environ, "ROS_DOMAIN_ID": str(DOMAIN), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+
+
+@pytest.fixture(scope="module")
+def panda() -> redik.Robot:
+    return redik.load("panda", tip=TIP)
+
+
+@pytest.fixture(scope="module")
+def environment(panda: redik.Robot) -> Iterator[dict[str, str]]:
+    """The environment of the test and its node: its ROS domain, and where the Panda's meshes are."""
+    share = str(Path(panda.package_dirs[0]).parents[1])  # .../share, which holds example-robot-data/
+    env = {**ros_environment(), "ROS_PACKAGE_PATH": share}
+    with pytest.MonkeyPatch.context() as patch:
+        for name, value in env.items():
+            patch.setenv(name, value)
+        yield env
+
+
+@pytest.fixture(scope="module")
+def context(environment: dict[str, str]) -> Iterator[rclpy.Context]:
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=DOMAIN)
+    yield context
+    rclpy.try_shutdown(context=context)
+
+
+@pytest.fixture(scope="module")
+def probe(context: rclpy.Context, panda: redik.Robot) -> Iterator[Probe]:
+    probe = Probe(context, panda)
+    PROBES.append(probe)
+    yield probe
+    PROBES.remove(probe)
+    probe.close()
+
+
+@pytest.fixture(scope="module")
+def node(
+    environment: dict[str, str], probe: Probe, panda: redik.Robot, tmp_path_factory: pytest.TempPathFactory
+) -> Iterator[NodeProcess]:
+    """The node of docs/ros.md, its robot read from /robot_description."""
+    parameters = tmp_path_factory.mktemp("ros") / "panda.yaml"
+    parameters.write_text(docs_parameters())
+    process = NodeProcess(["--params", str(parameters)], environment)
+    probe.printed = process.output
+    probe.description.publish(String(data=Path(panda.urdf_path).read_text()))
+    yield process
+    if process.process.poll() is None:
+        process.process.kill()
+        process.process.wait(timeout=DEADLINE)
+
+
+@pytest.fixture
+def running(node: NodeProcess, probe: Probe) -> Probe:
+    """The node driving the fake hardware, with nothing left of an earlier test's motion."""
+    probe.hardware.publishing = True
+    wait_until(lambda: len(probe.hardware.commands) > 0, "the node commands the hardware")
+    assert node.process.poll() is None, node.output()
+    probe.wait_state("reached", "unreachable")
+    return probe
+
+
+def hand_error(panda: redik.Robot, q: np.ndarray, goal: pin.SE3) -> tuple[float, float]:
+    placement = panda.frame_placement(q, TIP)
+    angle = float(np.linalg.norm(pin.log3(placement.rotation.T @ goal.rotation)))
+    return float(np.linalg.norm(placement.translation - goal.translation)), angle
+
+
+def largest_speed_ratio(commands: np.ndarray, speeds: np.ndarray) -> float:
+    """The largest ``|dq_i| / (v_i dt)`` between consecutive commands."""
+    return float(np.max(np.abs(np.diff(commands, axis=0)) / (speeds / RATE)))
+
+
+def test_no_command_is_sent_before_joint_states(node: NodeProcess, probe: Probe, panda: redik.Robot) -> None:
+    probe.wait_state("waiting")  # the robot is loaded, the node runs, nothing has been measured
+    probe.statuses_after(3)
+    assert len(probe.hardware.commands) == 0
+    probe.hardware.publishing = True
+    wait_until(lambda: len(probe.hardware.commands) > 0, "the node commands the hardware")
+    first = probe.commands()[0]
+    # From the measured state: the first command is one bounded step away from it.
+    assert np.all(np.abs(first - Q0) <= np.array(panda.model.velocityLimit) / RATE * (1 + 1e-9))
+
+
+def unobstructed_clearance(
+    panda: redik.Robot, q: np.ndarray, goal: np.ndarray, sphere: redik.Obstacle
+) -> float:
+    """The arm's least distance to the sphere on the same motion without the obstacle, by redik alone."""
+    dt = 1.0 / RATE
+    start = panda.frame_placement(q, TIP).translation
+    hand = redik.PositionTask(panda, TIP, start)
+    limits = [redik.PositionLimit(panda), redik.VelocityLimit(panda, dt)]
+    stack = redik.Stack([hand, redik.JointLimitTask(panda)], kp=50.0 * dt, ks=1.0 * dt, limits=limits)
+    duration = float(np.linalg.norm(goal - start)) / 0.25
+    motion = Waypoints([start, goal], [0.0, duration])
+    result = redik.track(stack, motion, q, dt, duration)
+    watch = redik.Collisions(panda, sphere, 0.02, 0.1, self_collisions=False, allow_start_in_collision=True)
+    return min(float(watch.pairs.signed_distances(panda.kinematics(p)).min()) for p in result.q)
+
+
+def test_an_obstacle_between_start_and_target_is_passed_at_the_margin(
+    running: Probe, panda: redik.Robot
+) -> None:
+    probe = running
+    start = probe.hardware.positions.copy()
+    goal = panda.frame_placement(start, TIP).translation + np.array([0.0, -0.3, 0.0])
+    sphere = redik.Obstacle.sphere([0.55, -0.22, 0.55], 0.05, name="sphere")  # docs/ros.md's
+    assert (
+        unobstructed_clearance(panda, start, goal, sphere) < 0.0
+    )  # without avoidance the arm goes through it
+    sent = probe.node.get_clock().now().nanoseconds * 1e-9
+    probe.send_point(goal)
+    probe.wait_state("moving")
+    probe.wait_state("reached")
+    watch = redik.Collisions(panda, sphere, 0.02, 0.1, self_collisions=False, allow_start_in_collision=True)
+    states = [q for stamp, q in list(probe.hardware.states) if stamp >= sent]
+    clearance = min(float(watch.pairs.signed_distances(panda.kinematics(q)).min()) for q in states)
+    assert 0.02 - 1e-6 <= clearance <= 0.02 + 1e-3  # held at the 2 cm margin as it passed
+    reached = float(np.linalg.norm(panda.frame_placement(probe.hardware.positions, TIP).translation - goal))
+    assert reached <= 1e-3
+
+
+def test_the_hand_reaches_a_target_pose_within_a_millimetre_within_the_speed_limits(
+    running: Probe, panda: redik.Robot
+) -> None:
+    probe = running
+    start = panda.frame_placement(probe.hardware.positions, TIP)
+    goal = pin.SE3(
+        pin.rpy.rpyToMatrix(0.2, -0.1, 0.3) @ start.rotation, start.translation + np.array([-0.05, 0.15, 0.1])
+    )
+    before = len(probe.hardware.commands)
+    probe.send_pose(goal)
+    probe.wait_state("moving")
+    probe.wait_state("reached")
+    distance, angle = hand_error(panda, probe.hardware.positions, goal)
+    assert distance <= 1e-3 and angle <= 0.01
+    ratio = largest_speed_ratio(probe.commands()[before - 1 :], np.array(panda.model.velocityLimit))
+    assert 0.1 < ratio <= 1.0 + 1e-9  # a joint moved at more than a tenth of its URDF speed, none faster
+
+
+def test_a_parameter_change_takes_effect_and_bad_values_are_refused(
+    running: Probe, panda: redik.Robot
+) -> None:
+    probe = running
+    refused = probe.set(method="fastest")
+    assert not refused[0].successful and "method must be one of priority, best, gradient" in refused[0].reason
+    read_only = probe.set(rate=1000.0)
+    assert not read_only[0].successful
+    accepted = probe.set(velocity_limits=[0.3], linear_speed=1.0)
+    assert all(result.successful for result in accepted)
+    try:
+        start = panda.frame_placement(probe.hardware.positions, TIP)
+        goal = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.2, 0.0]))  # away from the sphere
+        before = len(probe.hardware.commands)
+        probe.send_pose(goal)
+        probe.wait_state("moving")
+        probe.wait_state("reached")
+        assert hand_error(panda, probe.hardware.positions, goal)[0] <= 1e-3
+        ratio = largest_speed_ratio(probe.commands()[before - 1 :], np.full(panda.nv, 0.3))
+        # At 1 m/s the motion asks for more than 0.3 rad/s: the new limit, not the URDF's, held it.
+        assert 0.999 <= ratio <= 1.0 + 1e-9
+    finally:
+        assert all(result.successful for result in probe.set(velocity_limits=[], linear_speed=0.25))
+
+
+def test_hold_stops_motion_and_resume_restarts_it(running: Probe, panda: redik.Robot) -> None:
+    probe = running
+    answer = probe.trigger("hold")
+    assert answer.success
+    probe.wait_state("held")
+    held = len(probe.hardware.commands)
+    start = panda.frame_placement(probe.hardware.positions, TIP)
+    goal = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.1, 0.0]))
+    probe.send_pose(goal)
+    probe.statuses_after(5)
+    assert len(probe.hardware.commands) == held
+    assert probe.trigger("resume").success
+    probe.wait_state("reached")
+    assert hand_error(panda, probe.hardware.positions, goal)[0] <= 1e-3
+
+
+def test_stale_joint_states_hold_the_arm_and_say_so_once(
+    running: Probe, node: NodeProcess, panda: redik.Robot
+) -> None:
+    probe = running
+    start = panda.frame_placement(probe.hardware.positions, TIP)
+    goal = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, -0.15]))
+    probe.send_pose(goal)
+    probe.wait_state("moving")
+    # A loaded machine may have let the states go stale before: count from here.
+    said, fresh = node.count("s old (state_timeout"), node.count("fresh again")
+    probe.hardware.publishing = False
+    probe.wait_state("stale")
+    stopped = len(probe.hardware.commands)
+    wait_until(lambda: node.count("s old (state_timeout") > said, "the node says the states are stale")
+    probe.statuses_after(5)  # half a second: a hundred periods
+    assert len(probe.hardware.commands) == stopped
+    assert node.count("s old (state_timeout") == said + 1, node.output()
+    probe.hardware.publishing = True
+    probe.wait_state("reached")
+    assert hand_error(panda, probe.hardware.positions, goal)[0] <= 1e-3
+    assert node.count("fresh again") > fresh
+
+
+def ignored(probe: Probe) -> dict[str, int]:
+    """The node's count of ignored messages per topic, as its last status gives it."""
+    text = probe.statuses[-1][2]["ignored_messages"]
+    return {source: int(count) for source, count in (item.split(": ") for item in text.split(", ") if item)}
+
+
+def refuse(probe: Probe, topic: str, publish: Callable[[], None]) -> None:
+    """Publish a bad message until the node has counted it (joint states travel best effort)."""
+    before = ignored(probe).get(topic, 0)
+    counted = lambda: ignored(probe).get(topic, 0) > before  # noqa: E731
+    end = time.monotonic() + DEADLINE
+    while time.monotonic() < end:
+        publish()
+        with contextlib.suppress(pytest.fail.Exception):
+            wait_until(counted, "", deadline=1.0)
+        if counted():
+            return
+    pytest.fail(f"the node never counted a bad {topic} message")
+
+
+def test_malformed_messages_are_logged_once_and_ignored(running: Probe, node: NodeProcess) -> None:
+    probe = running
+    names = list(probe.hardware.joints)
+    bad = {
+        "is nan": JointState(name=names, position=[0.0, math.nan, 0.0, -1.8, 0.0, 2.0, 0.8]),
+        "panda_joint7 (the chain": JointState(name=names[:6], position=[0.0] * 6),
+        "elbow, which the chain has not": JointState(name=[*names[:6], "elbow"], position=[0.0] * 7),
+        "names 7 joints but gives 6": JointState(name=names, position=[0.0] * 6),
+    }
+    for _ in range(2):
+        for message in bad.values():
+            refuse(probe, "joint_states", lambda message=message: probe.joint_states.publish(message))
+        refuse(probe, "target_pose", lambda: probe.send_pose(pin.SE3.Identity(), frame="camera"))
+        refuse(probe, "target_point", lambda: probe.send_point(np.array([0.4, math.inf, 0.4])))
+    for reason in [*bad, "in frame 'camera'", "[0.4, inf, 0.4] is not finite"]:
+        assert node.count(reason) == 1, f"{reason!r} logged {node.count(reason)} times:\n{node.output()}"
+    commands = len(probe.hardware.commands)
+    wait_until(lambda: len(probe.hardware.commands) > commands, "the node keeps commanding")
+    assert node.process.poll() is None
+    assert probe.state == "reached"  # no bad target moved it
+
+
+def test_a_target_out_of_reach_is_reported(running: Probe, node: NodeProcess, panda: redik.Robot) -> None:
+    probe = running
+    before = panda.frame_placement(probe.hardware.positions, TIP).translation
+    far = np.array([1.5, 0.0, 0.5])
+    probe.send_point(far)
+    status = probe.wait_state("unreachable")
+    assert probe.statuses[-1][1].startswith("the target is out of reach")
+    assert float(status["position_error"]) < np.linalg.norm(far - before) - 0.2  # it went as far as it could
+    assert node.count("out of reach") == 1
+    probe.send_pose(panda.frame_placement(Q0, TIP))
+    probe.wait_state("reached")
+
+
+def test_the_docs_python_example_runs_and_prints_what_the_docs_show(monkeypatch: pytest.MonkeyPatch) -> None:
+    ((code, shown),) = re.findall(r"```python\n(.*?)```\n\n```text\n(.*?)```", DOCS, flags=re.DOTALL)
+    # Its own ROS domain: its fake hardware must not feed the node of the tests above.
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(1 + (DOMAIN + 50) % 100))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        exec(compile(code, "docs/ros.md[python]", "exec"), {})
+    assert printed.getvalue() == shown
+
+
+def test_the_docs_commands_are_the_ones_tested_and_ci_installs_the_extra() -> None:
+    install, run = re.findall(r"```bash\n(.*?)```", DOCS, flags=re.DOTALL)[0].strip().splitlines()
+    assert install == 'pip install "redik[ros]"'
+    assert run == "redik ros --params panda.yaml"  # the node fixture runs it, with the docs' file
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert re.search(r'pip install -e "\.\[[a-z,]*\bros\b', ci) and "export REDIK_REQUIRE_ROS=1" in ci
+
+
+@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["sigint", "sigterm"])
+def test_a_signal_ends_the_node_cleanly(
+    sent: signal.Signals, node: NodeProcess, probe: Probe, environment: dict[str, str]
+) -> None:
+    if sent == signal.SIGINT:
+        process = node  # the module's node, after every test above
+    else:
+        process = NodeProcess(["--ros-args", "-p", f"tip:={TIP}", "-r", "__node:=other"], environment)
+        wait_until(
+            lambda: process.count("driving") == 1 or process.process.poll() is not None,
+            "the node loads the robot",
+        )
+    status, output = process.stop(sent)
+    assert status == 0, output
+    assert "Traceback" not in output and "interrupted: stopping" in output
