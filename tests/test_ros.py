@@ -34,7 +34,6 @@ import pytest
 from conftest import ROOT
 
 import redik
-from redik.trajectory import Waypoints
 
 pytestmark = pytest.mark.slow
 
@@ -56,7 +55,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from redik.ros import FakeHardware  # noqa: E402
+from redik.ros import FakeHardware, demo  # noqa: E402
 from redik.ros.messages import status_values  # noqa: E402
 
 DOCS = (ROOT / "docs" / "ros.md").read_text()
@@ -322,20 +321,17 @@ def test_no_command_is_sent_before_joint_states(node: NodeProcess, probe: Probe,
     assert np.all(np.abs(first - Q0) <= np.array(panda.model.velocityLimit) / RATE * (1 + 1e-9))
 
 
-def unobstructed_clearance(
-    panda: redik.Robot, q: np.ndarray, goal: np.ndarray, sphere: redik.Obstacle
-) -> float:
-    """The arm's least distance to the sphere on the same motion without the obstacle, by redik alone."""
-    dt = 1.0 / RATE
-    start = panda.frame_placement(q, TIP).translation
-    hand = redik.PositionTask(panda, TIP, start)
-    limits = [redik.PositionLimit(panda), redik.VelocityLimit(panda, dt)]
-    stack = redik.Stack([hand, redik.JointLimitTask(panda)], kp=50.0 * dt, ks=1.0 * dt, limits=limits)
-    duration = float(np.linalg.norm(goal - start)) / 0.25
-    motion = Waypoints([start, goal], [0.0, duration])
-    result = redik.track(stack, motion, q, dt, duration)
+def clearance(panda: redik.Robot, configurations: Any) -> float:
+    """The least distance between the arm and the sphere of docs/ros.md over some configurations."""
+    sphere = redik.Obstacle.sphere(*demo.SPHERE, name="sphere")
     watch = redik.Collisions(panda, sphere, 0.02, 0.1, self_collisions=False, allow_start_in_collision=True)
-    return min(float(watch.pairs.signed_distances(panda.kinematics(p)).min()) for p in result.q)
+    return min(float(watch.pairs.signed_distances(panda.kinematics(q)).min()) for q in configurations)
+
+
+def test_the_docs_sphere_is_the_demonstrations() -> None:
+    centre, radius = demo.SPHERE
+    assert f"position: [{', '.join(f'{x:g}' for x in centre)}]" in docs_parameters()
+    assert f"radius: {radius:g}" in docs_parameters()
 
 
 def test_an_obstacle_between_start_and_target_is_passed_at_the_margin(
@@ -343,19 +339,15 @@ def test_an_obstacle_between_start_and_target_is_passed_at_the_margin(
 ) -> None:
     probe = running
     start = probe.hardware.positions.copy()
-    goal = panda.frame_placement(start, TIP).translation + np.array([0.0, -0.3, 0.0])
-    sphere = redik.Obstacle.sphere([0.55, -0.22, 0.55], 0.05, name="sphere")  # docs/ros.md's
-    assert (
-        unobstructed_clearance(panda, start, goal, sphere) < 0.0
-    )  # without avoidance the arm goes through it
+    goal = panda.frame_placement(start, TIP).translation + demo.SHIFT
+    # Without avoidance, the same motion by redik alone takes the arm into the sphere.
+    assert clearance(panda, demo.unobstructed(panda, start, goal)) < 0.0
     sent = probe.node.get_clock().now().nanoseconds * 1e-9
     probe.send_point(goal)
     probe.wait_state("moving")
     probe.wait_state("reached")
-    watch = redik.Collisions(panda, sphere, 0.02, 0.1, self_collisions=False, allow_start_in_collision=True)
-    states = [q for stamp, q in list(probe.hardware.states) if stamp >= sent]
-    clearance = min(float(watch.pairs.signed_distances(panda.kinematics(q)).min()) for q in states)
-    assert 0.02 - 1e-6 <= clearance <= 0.02 + 1e-3  # held at the 2 cm margin as it passed
+    passed = clearance(panda, [q for stamp, q in list(probe.hardware.states) if stamp >= sent])
+    assert 0.02 - 1e-6 <= passed <= 0.02 + 1e-3  # held at the 2 cm margin as it passed
     reached = float(np.linalg.norm(panda.frame_placement(probe.hardware.positions, TIP).translation - goal))
     assert reached <= 1e-3
 
@@ -497,6 +489,55 @@ def test_a_target_out_of_reach_is_reported(running: Probe, node: NodeProcess, pa
     probe.wait_state("reached")
 
 
+def test_a_trajectory_interface_node_moves_joints_that_take_joint_trajectories(panda: redik.Robot) -> None:
+    from rclpy.executors import SingleThreadedExecutor
+
+    from redik.ros import ControllerNode
+
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=1 + (DOMAIN + 25) % 100)
+    try:
+        description = Path(panda.urdf_path).read_text()
+        node = ControllerNode(
+            {"robot_description": description, "tip": TIP, "command_interface": "trajectory"},
+            node_name="trajectories", context=context,
+        )  # fmt: skip
+        hardware = FakeHardware(panda.joint_names, Q0, record=True, context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        executor.add_node(hardware)
+
+        def spin_until(state: str) -> None:
+            end = time.monotonic() + DEADLINE
+            while node.status().values["state"] != state:
+                assert time.monotonic() < end, f"gave up waiting for {state}: {node.status()}"
+                executor.spin_once(timeout_sec=0.01)
+
+        spin_until("reached")
+        goal = panda.frame_placement(Q0, TIP).translation + np.array([0.1, 0.1, -0.1])
+        target = PointStamped()
+        target.point.x, target.point.y, target.point.z = goal.tolist()  # no frame: the base frame
+        node.create_publisher(PointStamped, "/trajectories/target_point", 10).publish(target)
+        spin_until("moving")
+        spin_until("reached")
+        assert np.linalg.norm(panda.frame_placement(hardware.positions, TIP).translation - goal) <= 1e-3
+        assert len(hardware.commands) > 10
+        executor.shutdown()
+        node.destroy_node()
+        hardware.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+
+
+def test_the_demonstration_replays_a_run_past_the_sphere_at_the_margin(tmp_path: Path) -> None:
+    page = tmp_path / "demo.html"
+    summary = demo.demo(html=str(page))
+    closest = float(re.findall(r"closest pair of the run is ([0-9.]+) mm", summary)[0])
+    inside = float(re.findall(r"without avoidance, is ([0-9.]+) mm inside", summary)[0])
+    assert 19.99 <= closest <= 21.0 and inside > 0.0
+    assert page.is_file() and "the Panda past a sphere" in page.read_text()
+
+
 def test_the_docs_python_example_runs_and_prints_what_the_docs_show(monkeypatch: pytest.MonkeyPatch) -> None:
     ((code, shown),) = re.findall(r"```python\n(.*?)```\n\n```text\n(.*?)```", DOCS, flags=re.DOTALL)
     # Its own ROS domain: its fake hardware must not feed the node of the tests above.
@@ -523,7 +564,8 @@ def test_a_signal_ends_the_node_cleanly(
     if sent == signal.SIGINT:
         process = node  # the module's node, after every test above
     else:
-        process = NodeProcess(["--ros-args", "-p", f"tip:={TIP}", "-r", "__node:=other"], environment)
+        arguments = ["--executor", "single", "--ros-args", "-p", f"tip:={TIP}", "-r", "__node:=other"]
+        process = NodeProcess(arguments, environment)
         wait_until(
             lambda: process.count("driving") == 1 or process.process.poll() is not None,
             "the node loads the robot",

@@ -21,6 +21,21 @@ SIGINT (Ctrl-C) or SIGTERM ends the node.
 """
 
 
+EXECUTORS = ("events", "single")
+"""The executors ``redik ros`` can spin the node with."""
+
+
+def executor(kind: str, context: Any) -> Any:
+    """rclpy's EventsExecutor (``events``: its waits and dispatch in C++), or its SingleThreadedExecutor."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    from rclpy.executors import SingleThreadedExecutor
+
+    return SingleThreadedExecutor(context=context)
+
+
 def add_parser(commands: Any) -> None:
     """Add ``redik ros`` to the ``redik`` command line."""
     parser = commands.add_parser(
@@ -33,6 +48,10 @@ def add_parser(commands: Any) -> None:
         "--params", metavar="FILE", help="a ROS 2 parameters file (YAML, '/**:' or the node's name)"
     )
     parser.add_argument("--name", default="redik", help="the node's name (default: redik)")
+    parser.add_argument(
+        "--executor", choices=EXECUTORS, default="events",
+        help="rclpy's executor: events (rclpy.experimental.EventsExecutor) or single (default: events)",
+    )  # fmt: skip
     parser.add_argument("--bench", action="store_true", help="measure the period jitter and the latency")
     parser.add_argument(
         "--rates", nargs="+", type=float, default=[200.0, 1000.0], metavar="HZ",
@@ -64,20 +83,19 @@ def run(arguments: argparse.Namespace) -> int:
 
         if any(rate <= 0.0 for rate in arguments.rates) or arguments.seconds <= 0.0:
             raise InvalidInput("--rates and --seconds must be positive")
-        print(table(bench(arguments.rates, arguments.seconds)))
+        print(table(bench(arguments.rates, arguments.seconds, EXECUTORS)))
         return 0
     if arguments.demo:
         from .demo import demo
 
         print(demo(screenshot=arguments.screenshot, html=arguments.html))
         return 0
-    return spin(arguments.params, arguments.ros_args, arguments.name)
+    return spin(arguments.params, arguments.ros_args, arguments.name, arguments.executor)
 
 
-def spin(params: str | None, ros_args: list[str], name: str) -> int:
-    """Run one :class:`~redik.ros.ControllerNode` until SIGINT or SIGTERM (as KeyboardInterrupt)."""
+def spin(params: str | None, ros_args: list[str], name: str, kind: str) -> int:
+    """Run one `redik.ros.ControllerNode` with the ``kind`` of executor until SIGINT or SIGTERM."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
 
     from ..errors import InvalidInput
@@ -102,15 +120,15 @@ def spin(params: str | None, ros_args: list[str], name: str) -> int:
         ) from error
     try:
         node = _node(ControllerNode, name, context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
+        spinner = executor(kind, context)
+        spinner.add_node(node)
         try:
             while context.ok():
-                executor.spin_once(timeout_sec=0.1)
+                spinner.spin_once(timeout_sec=0.1)
         except KeyboardInterrupt:
             node.get_logger().info("interrupted: stopping")
         finally:
-            executor.shutdown()
+            spinner.shutdown()
             node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)

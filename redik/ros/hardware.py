@@ -18,12 +18,13 @@ from typing import Any
 import numpy as np
 import rclpy
 from numpy.typing import ArrayLike
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
+
+from .command import EXECUTORS, executor
 
 
 class FakeHardware(Node):
@@ -127,6 +128,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--joints", nargs="+", required=True)
     parser.add_argument("--positions", nargs="+", type=float, required=True)
     parser.add_argument("--rate", type=float, default=200.0)
+    parser.add_argument("--executor", choices=EXECUTORS, default="events")
     arguments = parser.parse_args(argv)
     stop = False
 
@@ -139,11 +141,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     context = rclpy.Context()
     rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
     hardware = FakeHardware(arguments.joints, arguments.positions, rate=arguments.rate, context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(hardware)
+    spinner = executor(arguments.executor, context)
+    spinner.add_node(hardware)
     print("ready", flush=True)
     while not stop:
-        executor.spin_once(timeout_sec=0.05)
+        spinner.spin_once(timeout_sec=0.05)
     hardware.destroy_node()
     rclpy.try_shutdown(context=context)
     json.dump({"arrivals": hardware.arrivals}, sys.stdout)
