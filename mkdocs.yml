@@ -9,6 +9,7 @@ theme:
     - content.code.copy
 nav:
   - Home: index.md
+  - ROS 2: ros.md
   - API reference:
       - Robots: api/model.md
       - Tasks: api/tasks.md

@@ -489,44 +489,75 @@ def test_a_target_out_of_reach_is_reported(running: Probe, node: NodeProcess, pa
     probe.wait_state("reached")
 
 
-def test_a_trajectory_interface_node_moves_joints_that_take_joint_trajectories(panda: redik.Robot) -> None:
-    from rclpy.executors import SingleThreadedExecutor
+class InProcess:
+    """A node and fake hardware in this process, spun by the test itself, in a ROS domain of their own."""
 
-    from redik.ros import ControllerNode
+    def __init__(self, panda: redik.Robot, domain: int, **parameters: Any) -> None:
+        from rclpy.executors import SingleThreadedExecutor
 
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=1 + (DOMAIN + 25) % 100)
-    try:
+        from redik.ros import ControllerNode
+
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain)
         description = Path(panda.urdf_path).read_text()
-        node = ControllerNode(
-            {"robot_description": description, "tip": TIP, "command_interface": "trajectory"},
-            node_name="trajectories", context=context,
-        )  # fmt: skip
-        hardware = FakeHardware(panda.joint_names, Q0, record=True, context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        executor.add_node(hardware)
+        self.node = ControllerNode(
+            {"robot_description": description, "tip": TIP, **parameters},
+            node_name="inside",
+            context=self.context,
+        )
+        self.hardware = FakeHardware(panda.joint_names, Q0, record=True, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.hardware)
 
-        def spin_until(state: str) -> None:
-            end = time.monotonic() + DEADLINE
-            while node.status().values["state"] != state:
-                assert time.monotonic() < end, f"gave up waiting for {state}: {node.status()}"
-                executor.spin_once(timeout_sec=0.01)
+    def spin_until(self, state: str) -> None:
+        self.spin_while(lambda: self.node.status().values["state"] != state, f"the status says {state}")
 
-        spin_until("reached")
+    def spin_while(self, condition: Callable[[], bool], what: str) -> None:
+        end = time.monotonic() + DEADLINE
+        while condition():
+            assert time.monotonic() < end, f"gave up waiting until {what}: {self.node.status()}"
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.hardware.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+@contextlib.contextmanager
+def in_process(panda: redik.Robot, domain: int, **parameters: Any) -> Iterator[InProcess]:
+    run = InProcess(panda, domain, **parameters)
+    try:
+        yield run
+    finally:
+        run.close()
+
+
+def test_a_trajectory_interface_node_moves_joints_that_take_joint_trajectories(panda: redik.Robot) -> None:
+    with in_process(panda, 1 + (DOMAIN + 25) % 100, command_interface="trajectory") as run:
+        run.spin_until("reached")
         goal = panda.frame_placement(Q0, TIP).translation + np.array([0.1, 0.1, -0.1])
         target = PointStamped()
         target.point.x, target.point.y, target.point.z = goal.tolist()  # no frame: the base frame
-        node.create_publisher(PointStamped, "/trajectories/target_point", 10).publish(target)
-        spin_until("moving")
-        spin_until("reached")
-        assert np.linalg.norm(panda.frame_placement(hardware.positions, TIP).translation - goal) <= 1e-3
-        assert len(hardware.commands) > 10
-        executor.shutdown()
-        node.destroy_node()
-        hardware.destroy_node()
-    finally:
-        rclpy.try_shutdown(context=context)
+        run.node.create_publisher(PointStamped, "/inside/target_point", 10).publish(target)
+        run.spin_until("moving")
+        run.spin_until("reached")
+        assert np.linalg.norm(panda.frame_placement(run.hardware.positions, TIP).translation - goal) <= 1e-3
+        assert len(run.hardware.commands) > 10
+
+
+def test_parameters_that_do_not_fit_the_robot_hold_it_until_a_change_fixes_them(panda: redik.Robot) -> None:
+    # A posture of 3 values for 7 joints: only the robot can tell, at the first joint state.
+    with in_process(panda, 1 + (DOMAIN + 75) % 100, secondary="posture", posture=[0.0, 0.0, 0.0]) as run:
+        run.spin_until("fault")
+        assert "q_ref" in run.node.status().message and not run.hardware.commands
+        refused = run.node.set_parameters([Parameter("posture", value=[0.0, 0.0])])
+        assert not refused[0].successful and "q_ref" in refused[0].reason
+        assert run.node.set_parameters([Parameter("posture", value=[])])[0].successful
+        run.spin_while(lambda: not run.hardware.commands, "the node commands the hardware")
+        run.spin_until("reached")
 
 
 def test_the_demonstration_replays_a_run_past_the_sphere_at_the_margin(tmp_path: Path) -> None:

@@ -1,9 +1,9 @@
-"""redik on ROS 2: :class:`ControllerNode` runs redik's controller as a node (``redik ros``).
+"""redik on ROS 2: `ControllerNode` runs redik's controller as a node (``redik ros``).
 
 Needs the ``[ros]`` extra (``pip install "redik[ros]"``: rclpy and the message
 packages, as wheels); ``import redik`` never imports this package, and this
-package imports rclpy only when :class:`ControllerNode` or
-:class:`FakeHardware` is first used. docs/ros.md describes the node.
+package imports rclpy only when `ControllerNode` or
+`FakeHardware` is first used. docs/ros.md describes the node.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ __all__ = ["ControllerNode", "FakeHardware", "require"]
 
 
 def require() -> None:
-    """Raise a :class:`~redik.RedikError` that says how to install rclpy, if it is missing."""
+    """Raise a `redik.RedikError` that says how to install rclpy, if it is missing."""
     if importlib.util.find_spec("rclpy") is None:
         raise RedikError(
             'redik ros needs ROS 2 for Python: pip install "redik[ros]" (rclpy is not installed)'

@@ -2,7 +2,7 @@
 
 The node runs here (the Panda, the joint-centring secondary, the URDF's limits,
 the hand sent between two poses 20 cm apart every second), the fake hardware
-(:mod:`redik.ros.hardware`) in a process of its own, both at the rate
+(`redik.ros.hardware`) in a process of its own, both at the rate
 measured, in a ROS domain of this process's own. The first half second of
 each run is left out. The figures:
 
@@ -114,7 +114,7 @@ def _one_rate(
     from geometry_msgs.msg import PoseStamped
     from rclpy.signals import SignalHandlerOptions
 
-    from .command import executor as make_executor
+    from .executors import executor as make_executor
     from .node import ControllerNode
 
     hardware = subprocess.Popen(

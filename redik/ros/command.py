@@ -6,6 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from .executors import EXECUTORS, executor
+
 DESCRIPTION = """\
 Run redik's controller as a ROS 2 node (redik.ros.ControllerNode): joint
 states on /joint_states and a target on ~/target_pose or ~/target_point in,
@@ -19,21 +21,6 @@ period jitter and latency at each --rates; --demo drives the Panda past a
 sphere on fake hardware and replays the recorded joint states in the viewer.
 SIGINT (Ctrl-C) or SIGTERM ends the node.
 """
-
-
-EXECUTORS = ("events", "single")
-"""The executors ``redik ros`` can spin the node with."""
-
-
-def executor(kind: str, context: Any) -> Any:
-    """rclpy's EventsExecutor (``events``: its waits and dispatch in C++), or its SingleThreadedExecutor."""
-    if kind == "events":
-        from rclpy.experimental import EventsExecutor
-
-        return EventsExecutor(context=context)
-    from rclpy.executors import SingleThreadedExecutor
-
-    return SingleThreadedExecutor(context=context)
 
 
 def add_parser(commands: Any) -> None:

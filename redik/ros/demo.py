@@ -1,6 +1,6 @@
 """``redik ros --demo``: the node drives the Panda past a sphere on fake hardware; the viewer replays it.
 
-The node and :class:`~redik.ros.hardware.FakeHardware` run in this process, in
+The node and `redik.ros.hardware.FakeHardware` run in this process, in
 a ROS domain of its own, with the parameters of docs/ros.md: the hand is sent
 30 cm to the right (a ``~/target_point``) past a sphere set in its forearm's
 way, every pair kept 2 cm apart. The joint states the hardware published are
@@ -121,7 +121,7 @@ def run(robot: Robot, goal: np.ndarray) -> np.ndarray:
     from geometry_msgs.msg import PointStamped
     from rclpy.signals import SignalHandlerOptions
 
-    from .command import executor
+    from .executors import executor
     from .hardware import FakeHardware
     from .node import ControllerNode
 

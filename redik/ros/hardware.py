@@ -24,7 +24,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
-from .command import EXECUTORS, executor
+from .executors import EXECUTORS, executor
 
 
 class FakeHardware(Node):
@@ -43,7 +43,7 @@ class FakeHardware(Node):
         extra: other joints and their positions, published too and never moved.
         rate: how often the joint states are published, Hz.
         record: keep every command and every state published, in
-            :attr:`commands` and :attr:`states`.
+            `commands` and `states`.
         commands_topic, trajectory_topic, joint_states_topic: the topics.
         **options: passed on to ``rclpy.node.Node`` (``context``, ``namespace``...).
 
@@ -81,7 +81,7 @@ class FakeHardware(Node):
         self.publishing = True
         self.record = record
         self.commands: list[np.ndarray] = []
-        """Every command received, as joint positions in :attr:`joints` order (with ``record``)."""
+        """Every command received, as joint positions in `joints` order (with ``record``)."""
         self.states: list[tuple[float, np.ndarray]] = []
         """Every state published: its stamp (s) and the joint positions (with ``record``)."""
         self.arrivals: list[int] = []

@@ -1,10 +1,10 @@
 """redik's controller as a ROS 2 node: joint states and targets in, joint commands and diagnostics out.
 
-At each period (``rate`` Hz) the node runs one :meth:`redik.Controller.update`
+At each period (``rate`` Hz) the node runs one `redik.Controller.update`
 from the configuration it last commanded, integrates the step and publishes
 it: a reference that position-controlled joints track, seeded from the
 measured joint states when the node starts and whenever it resumes. A new
-target starts a minimum-jerk motion (:class:`redik.trajectory.Waypoints`)
+target starts a minimum-jerk motion (`redik.trajectory.Waypoints`)
 from where the hand is; the controller tracks it with its feed-forward
 velocity, then holds the target while the secondary spends the redundancy.
 
@@ -64,19 +64,19 @@ class PeriodTiming(NamedTuple):
 
 
 class ControllerNode(Node):
-    """A ROS 2 node that runs :class:`redik.Controller` on joint states and publishes joint commands.
+    """A ROS 2 node that runs `redik.Controller` on joint states and publishes joint commands.
 
-    Its parameters are :data:`redik.ros.settings.PARAMETERS` and, for each
+    Its parameters are `redik.ros.settings.PARAMETERS` and, for each
     name of ``obstacle_names``, ``obstacles.NAME.*``
-    (:data:`redik.ros.settings.OBSTACLE_FIELDS`); docs/ros.md describes
+    (`redik.ros.settings.OBSTACLE_FIELDS`); docs/ros.md describes
     them, its topics and its services.
 
     Args:
         parameters: parameter values by name, laid over those of the
             command line and parameter files (``--ros-args --params-file``).
         node_name: the node's name (``~/status`` is ``/<node_name>/status``).
-        record_timings: keep a :class:`PeriodTiming` of every period that
-            publishes, in :attr:`timings` (for ``redik ros --bench``).
+        record_timings: keep a `PeriodTiming` of every period that
+            publishes, in `timings` (for ``redik ros --bench``).
         **options: passed on to ``rclpy.node.Node`` (``context``, ``namespace``, ``cli_args``...).
 
     Raises:
@@ -95,12 +95,13 @@ class ControllerNode(Node):
         overrides = [*options.pop("parameter_overrides", [])]
         overrides += [Parameter(name, value=value) for name, value in (parameters or {}).items()]
         super().__init__(node_name, parameter_overrides=overrides, **options)
+        self.robot: Robot | None = None
+        """The robot, once its description is loaded."""
+        self._chain: Chain | None = None
         try:
             self._values = self._declare()
             self.settings = Settings.parse(self._values)
             """The parameters in force."""
-            self.robot: Robot | None = None
-            """The robot, once its description is loaded."""
             if self.settings.robot_description:
                 self._load(self.settings.robot_description)
         except RedikError:
@@ -109,7 +110,6 @@ class ControllerNode(Node):
         self.timings: list[PeriodTiming] | None = [] if record_timings else None
         """The periods that published, with ``record_timings``; else ``None``."""
         self._plan: Plan | None = None
-        self._chain: Chain | None = None if self.robot is None else Chain(self.robot)
         self._pending: tuple[Settings, Plan | None] | None = None
         self._target: tuple[Kind, Goal] | None = None
         self._controller: Controller | None = None
@@ -128,7 +128,8 @@ class ControllerNode(Node):
         self._fault: str | None = None
         self._told: set[tuple[str, str]] = set()
         self._ignored: collections.Counter[str] = collections.Counter()
-        self._progress: collections.deque[float] = collections.deque(
+        # The scaled errors at the last reports after a motion, to tell a stalled arm.
+        self._errors: collections.deque[float] = collections.deque(
             maxlen=max(2, round(STALL_WINDOW * self.settings.status_rate) + 1)
         )
         self._unreachable: str | None = None
@@ -184,8 +185,6 @@ class ControllerNode(Node):
         chain = Chain(robot)
         self.robot, self._chain = robot, chain
         self.get_logger().info(f"driving {robot!r}: joints {', '.join(chain.names)}")
-
-    # -- inputs ---------------------------------------------------------------------------------
 
     def _on_description(self, message: String) -> None:
         if self.robot is not None:
@@ -270,8 +269,6 @@ class ControllerNode(Node):
         self._held = False
         return response
 
-    # -- the control period ---------------------------------------------------------------------
-
     def _period(self) -> None:
         wake = time.perf_counter_ns()
         if self._pending is not None:
@@ -292,11 +289,11 @@ class ControllerNode(Node):
             self._stale = False
             self._reseed = True
             self.get_logger().info("joint states are fresh again: resuming from them")
-        if self._plan is None:
+        if self._start is None:
             self._begin(self._measured)
         if self._held or self._plan is None:
             return
-        if self._reseed:
+        if self._reseed or (self._fault is not None and self._target is not None):
             self._restart()
         if self._fault is not None:
             return
@@ -318,16 +315,19 @@ class ControllerNode(Node):
         self._aim("pose", self._plan.hand(q, "pose"))
 
     def _adopt(self, settings: Settings, plan: Plan | None) -> None:
-        """Put new parameters in force at the start of a period."""
+        """Put new parameters in force at the start of a period; the motion starts at the last command."""
         self._pending = None
         self.settings = settings
         if plan is None:
             return
         self._plan = plan
         self._controller = None
-        if self._q is not None and self._reference is not None:
-            self._fault = None
-            self._aim(self._kind, self._reference.goal)
+        self._fault = None
+        if self._q is None:  # the parameters the node started with did not fit the robot
+            assert self._start is not None
+            self._q = self._start.copy()
+        goal = self._reference.goal if self._reference is not None else plan.hand(self._q, "pose")
+        self._aim(self._kind, goal)
 
     def _restart(self) -> None:
         """Start again from the measured joint states (after a hold, stale states or a fault)."""
@@ -359,7 +359,7 @@ class ControllerNode(Node):
         else:
             self._reference.move(origin, goal, now, duration)
         self._fault = None
-        self._progress.clear()
+        self._errors.clear()
         self._unreachable = None
 
     def _command(self, wake: int) -> None:
@@ -395,9 +395,8 @@ class ControllerNode(Node):
             f"{reason}; holding the last command until a new target, a parameter change or ~/resume"
         )
 
-    # -- diagnostics ----------------------------------------------------------------------------
-
     def _report(self) -> None:
+        self._watch()
         status = self.status()
         stamp = self.get_clock().now().to_msg()
         hardware = self.robot.name if self.robot is not None else ""
@@ -415,7 +414,7 @@ class ControllerNode(Node):
             )
 
     def status(self) -> messages.Status:
-        """What ``~/status`` says now (and checks whether the target is out of reach)."""
+        """What ``~/status`` says now."""
         settings = self.settings
         values = {"method": settings.method, "secondary": settings.secondary, "rate": f"{settings.rate:g}"}
         values["ignored_messages"] = ", ".join(
@@ -444,9 +443,7 @@ class ControllerNode(Node):
             return messages.Status(
                 "warn", "holding: ~/hold (call ~/resume to move again)", {"state": "held", **values}
             )
-        state, message = self._progress_state(
-            float(values["position_error"]), float(values["orientation_error"])
-        )
+        state, message = self._progress()
         level = "warn" if state == "unreachable" else "ok"
         return messages.Status(level, message, {"state": state, **values})
 
@@ -476,36 +473,42 @@ class ControllerNode(Node):
         assert self._reference is not None
         return self._target[1] if self._target is not None else self._reference.goal
 
-    def _progress_state(self, distance: float, angle: float) -> tuple[str, str]:
-        settings, reference, plan = self.settings, self._reference, self._plan
-        assert reference is not None and plan is not None and self._measured is not None
+    def _progress(self) -> tuple[str, str]:
+        """The state of the motion to the target, and the status message that says it."""
+        settings, reference, plan, q = self.settings, self._reference, self._plan, self._measured
+        assert reference is not None and plan is not None and q is not None
+        distance, angle = plan.errors(q, self._goal())
         if distance <= settings.position_tolerance and angle <= settings.orientation_tolerance:
-            self._progress.clear()
             return "reached", "at the target"
         if self._target is not None or not reference.finished(self._ticks * settings.dt):
             return "moving", "moving to the target"
-        error = distance / settings.position_tolerance + angle / settings.orientation_tolerance
-        self._progress.append(error)
-        window = self._progress
-        if (
-            self._unreachable is None
-            and len(window) == window.maxlen
-            and window[-1] > (1.0 - PROGRESS) * window[0]
-        ):
-            limits = plan.at_position_limits(self._measured)
-            pairs = [] if self._step is None else [f"{a}|{b}" for a, b in self._step.active]
-            self._unreachable = (
-                f"the target is out of reach: the hand stops {1e3 * distance:.1f} mm and "
-                f"{math.degrees(angle):.1f} deg from it"
-                + (f"; joints at their position limits: {', '.join(limits)}" if limits else "")
-                + (f"; pairs at the margin: {', '.join(pairs)}" if pairs else "")
-            )
-            self.get_logger().warning(self._unreachable)
         if self._unreachable is not None:
             return "unreachable", self._unreachable
         return "converging", "converging on the target"
 
-    # -- messages that cannot be used -----------------------------------------------------------
+    def _watch(self) -> None:
+        """At each report, after the motion: call the target out of reach when the error stops falling."""
+        if self._unreachable is not None or self._held or self._stale or self._fault is not None:
+            return
+        plan, q = self._plan, self._measured
+        if plan is None or q is None or self._reference is None or self._progress()[0] != "converging":
+            self._errors.clear()
+            return
+        settings = self.settings
+        distance, angle = plan.errors(q, self._goal())
+        self._errors.append(distance / settings.position_tolerance + angle / settings.orientation_tolerance)
+        window = self._errors
+        if len(window) < (window.maxlen or 0) or window[-1] < (1.0 - PROGRESS) * window[0]:
+            return
+        limits = plan.at_position_limits(q)
+        pairs = [] if self._step is None else [f"{a}|{b}" for a, b in self._step.active]
+        self._unreachable = (
+            f"the target is out of reach: the hand stops {1e3 * distance:.1f} mm and "
+            f"{math.degrees(angle):.1f} deg from it"
+            + (f"; joints at their position limits: {', '.join(limits)}" if limits else "")
+            + (f"; pairs at the margin: {', '.join(pairs)}" if pairs else "")
+        )
+        self.get_logger().warning(self._unreachable)
 
     def _refuse(self, source: str, error: BadMessage) -> None:
         self._ignored[source] += 1

@@ -1,8 +1,8 @@
 """What the settings build on the robot: its chain of joints, the limits, the secondary, the controller.
 
-This module knows nothing of ROS either: it turns :class:`~redik.ros.settings.Settings`
-into redik's objects (:class:`~redik.Stack`, :class:`~redik.Controller`,
-:class:`~redik.VelocityLimit`, :class:`~redik.Collisions`...), and joint
+This module knows nothing of ROS either: it turns `redik.ros.settings.Settings`
+into redik's objects (`redik.Stack`, `redik.Controller`,
+`redik.VelocityLimit`, `redik.Collisions`...), and joint
 names with positions into configurations. Targets and obstacles arrive in the
 base frame; redik works in the model's world, which the base frame is fixed in
 (the joints above it are locked).
@@ -127,7 +127,7 @@ class Chain:
         return order
 
     def positions(self, q: np.ndarray) -> np.ndarray:
-        """(n,) each joint's position at q, in :attr:`names` order."""
+        """(n,) each joint's position at q, in `names` order."""
         return q[self.coordinates]
 
 
@@ -206,7 +206,7 @@ class Plan:
         return None
 
     def controller(self, kind: Kind, reference: Reference) -> Controller:
-        """A :class:`~redik.Controller` whose primary moves the tip to the reference's target."""
+        """A `redik.Controller` whose primary moves the tip to the reference's target."""
         settings, robot = self.settings, self.robot
         target = reference(reference.time).target
         primary: Task = (
@@ -266,7 +266,7 @@ def _per_joint(values: tuple[float, ...], nv: int, name: str) -> np.ndarray | No
 
 
 def obstacle(spec: ObstacleSpec, base_placement: pin.SE3) -> Obstacle:
-    """The :class:`~redik.Obstacle` a spec describes, placed in the world."""
+    """The `redik.Obstacle` a spec describes, placed in the world."""
     x, y, z, w = spec.orientation
     pose = base_placement * pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), np.array(spec.position))
     if spec.type == "sphere":
@@ -281,8 +281,8 @@ def obstacle(spec: ObstacleSpec, base_placement: pin.SE3) -> Obstacle:
 class Reference:
     """The target in time: a minimum-jerk motion from where the tip was to the goal, then the goal, at rest.
 
-    A :class:`~redik.Controller` follows it (it is a trajectory callable
-    ``t -> (target, velocity)``); :meth:`move` starts a new motion, so that
+    A `redik.Controller` follows it (it is a trajectory callable
+    ``t -> (target, velocity)``); `move` starts a new motion, so that
     one controller, and the previous step its acceleration limit reads,
     serves every target of one kind.
 

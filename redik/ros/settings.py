@@ -1,10 +1,10 @@
-"""The node's parameters: their names, defaults and meaning, and :class:`Settings`, their checked values.
+"""The node's parameters: their names, defaults and meaning, and `Settings`, their checked values.
 
-This module knows nothing of ROS: :class:`~redik.ros.node.ControllerNode`
-declares :data:`PARAMETERS` and hands their values to :meth:`Settings.parse`,
-which refuses a bad value with an :class:`~redik.InvalidInput` naming the
+This module knows nothing of ROS: `redik.ros.node.ControllerNode`
+declares `PARAMETERS` and hands their values to `Settings.parse`,
+which refuses a bad value with an `redik.InvalidInput` naming the
 parameter. What only the robot can tell (the length of ``posture``, the
-frames) is checked when the settings are built on it (:mod:`redik.ros.plan`).
+frames) is checked when the settings are built on it (`redik.ros.plan`).
 """
 
 from __future__ import annotations
@@ -115,7 +115,7 @@ class ObstacleSpec:
 
 @dataclass(frozen=True)
 class Settings:
-    """The node's parameters, checked: see :data:`PARAMETERS` for what each means."""
+    """The node's parameters, checked: see `PARAMETERS` for what each means."""
 
     robot_description: str
     robot_description_topic: str
