@@ -580,6 +580,28 @@ def test_the_docs_python_example_runs_and_prints_what_the_docs_show(monkeypatch:
     assert printed.getvalue() == shown
 
 
+def test_the_bench_of_the_docs_measures_every_period_it_runs(environment: dict[str, str]) -> None:
+    (command,) = [
+        block.strip()
+        for block in re.findall(r"```bash\n(.*?)```", DOCS, flags=re.DOTALL)
+        if "--bench" in block
+    ]
+    assert command == "redik ros --bench"
+    # Its quick settings: one rate, half a second (the figures of the docs come from the defaults).
+    arguments = [*command.split()[2:], "--rates", "200", "--seconds", "0.5"]
+    finished = subprocess.run(
+        [sys.executable, "-m", "redik", "ros", *arguments],
+        capture_output=True, text=True, cwd=ROOT, env=environment,
+        timeout=10 * DEADLINE,
+    )  # fmt: skip
+    assert finished.returncode == 0, finished.stderr
+    rows = [line.split(" | ") for line in finished.stdout.splitlines() if line.startswith("| 200 Hz")]
+    assert [row[1] for row in rows] == ["events", "single"]
+    for row in rows:
+        assert int(row[2]) > 0  # periods per second
+        assert all(len(row[column].split(" / ")) == 3 for column in (3, 5, 6, 7))
+
+
 def test_the_docs_commands_are_the_ones_tested_and_ci_installs_the_extra() -> None:
     install, run = re.findall(r"```bash\n(.*?)```", DOCS, flags=re.DOTALL)[0].strip().splitlines()
     assert install == 'pip install "redik[ros]"'

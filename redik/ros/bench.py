@@ -31,16 +31,20 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
+import rclpy
+from geometry_msgs.msg import PoseStamped
+from rclpy.signals import SignalHandlerOptions
 
 from .. import Robot, load
 from ..errors import RedikError
+from .executors import executor
+from .node import ControllerNode, PeriodTiming
 
 TIP = "panda_hand_tcp"
 Q0 = np.array([0.0, 0.3, 0.0, -1.8, 0.0, 2.0, 0.8])
@@ -99,75 +103,69 @@ def bench(rates: list[float], seconds: float, executors: Sequence[str]) -> list[
     description = Path(robot.urdf_path).read_text()
     domain = 1 + (os.getpid() + 17) % 100
     environment = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    return [
-        _one_rate(robot, description, rate, seconds, kind, environment)
-        for rate in rates
-        for kind in executors
-    ]
+    figures = []
+    for rate in rates:
+        with _hardware(robot, rate, environment) as arrivals:
+            runs = [(kind, _run(robot, description, rate, seconds, kind, domain)) for kind in executors]
+        figures += [_figures(rate, kind, seconds, timings, np.array(arrivals)) for kind, timings in runs]
+    return figures
 
 
-def _one_rate(
-    robot: Robot, description: str, rate: float, seconds: float, kind: str, environment: dict[str, str]
-) -> RateFigures:
-    """One run of the node at ``rate`` with the ``kind`` of executor; the hardware's always spins events."""
-    import rclpy
-    from geometry_msgs.msg import PoseStamped
-    from rclpy.signals import SignalHandlerOptions
-
-    from .executors import executor as make_executor
-    from .node import ControllerNode
-
-    hardware = subprocess.Popen(
+@contextlib.contextmanager
+def _hardware(robot: Robot, rate: float, environment: dict[str, str]) -> Iterator[list[int]]:
+    """The fake hardware in a process of its own (spinning events); the list gets its command arrivals."""
+    process = subprocess.Popen(
         [sys.executable, "-m", "redik.ros.hardware", "--rate", str(rate), "--executor", "events",
          "--joints", *robot.joint_names, "--positions", *map(str, Q0.tolist())],
         env=environment, stdout=subprocess.PIPE, text=True,
     )  # fmt: skip
+    arrivals: list[int] = []
     try:
-        assert hardware.stdout is not None
-        if hardware.stdout.readline().strip() != "ready":
+        assert process.stdout is not None
+        if process.stdout.readline().strip() != "ready":
             raise RedikError("the fake hardware process did not start")
-        context = rclpy.Context()
-        rclpy.init(
-            context=context,
-            domain_id=int(environment["ROS_DOMAIN_ID"]),
-            signal_handler_options=SignalHandlerOptions.NO,
-        )
-        try:
-            node = ControllerNode(
-                {"robot_description": description, "tip": TIP, "rate": rate},
-                record_timings=True, context=context,
-            )  # fmt: skip
-            executor = make_executor(kind, context)
-            executor.add_node(node)
-            targets = itertools.cycle(_targets(robot))
-            publisher = node.create_publisher(PoseStamped, "/redik/target_pose", 10)
-            node.create_timer(1.0, lambda: publisher.publish(next(targets)))
-            end = time.monotonic() + HARDWARE_START
-            assert node.timings is not None
-            while not node.timings and time.monotonic() < end:
-                executor.spin_once(timeout_sec=0.1)
-            if not node.timings:
-                raise RedikError("the node never commanded the fake hardware")
-            end = time.monotonic() + WARM_UP + seconds
-            while time.monotonic() < end:
-                executor.spin_once(timeout_sec=0.1)
-            timings = list(node.timings)
-            executor.shutdown()
-            node.destroy_node()
-        finally:
-            rclpy.try_shutdown(context=context)
-        hardware.send_signal(signal.SIGINT)
-        output, _ = hardware.communicate(timeout=HARDWARE_START)
+        yield arrivals
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=HARDWARE_START)
+        arrivals += json.loads(output)["arrivals"]
     finally:
-        if hardware.poll() is None:
-            hardware.kill()
-    arrivals = np.array(json.loads(output)["arrivals"], dtype=np.int64)
-    return _figures(rate, kind, seconds, timings, arrivals)
+        if process.poll() is None:
+            process.kill()
+            process.wait()
 
 
-def _targets(robot: Robot) -> list[Any]:
-    from geometry_msgs.msg import PoseStamped
+def _run(
+    robot: Robot, description: str, rate: float, seconds: float, kind: str, domain: int
+) -> list[PeriodTiming]:
+    """The timings of the node at ``rate``, spun by the ``kind`` of executor, warm-up and ``seconds``."""
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = ControllerNode(
+            {"robot_description": description, "tip": TIP, "rate": rate}, record_timings=True, context=context
+        )
+        spinner = executor(kind, context)
+        spinner.add_node(node)
+        targets = itertools.cycle(_targets(robot))
+        publisher = node.create_publisher(PoseStamped, "/redik/target_pose", 10)
+        node.create_timer(1.0, lambda: publisher.publish(next(targets)))
+        assert node.timings is not None
+        end = time.monotonic() + HARDWARE_START
+        while not node.timings and time.monotonic() < end:
+            spinner.spin_once(timeout_sec=0.1)
+        if not node.timings:
+            raise RedikError("the node never commanded the fake hardware")
+        end = time.monotonic() + WARM_UP + seconds
+        while time.monotonic() < end:
+            spinner.spin_once(timeout_sec=0.1)
+        spinner.shutdown()
+        node.destroy_node()
+        return list(node.timings)
+    finally:
+        rclpy.try_shutdown(context=context)
 
+
+def _targets(robot: Robot) -> list[PoseStamped]:
     start = robot.frame_placement(Q0, TIP)
     messages = []
     for offset in ([0.0, 0.1, 0.0], [0.0, -0.1, 0.0]):
@@ -187,18 +185,15 @@ def _targets(robot: Robot) -> list[Any]:
 
 
 def _figures(
-    rate: float,
-    kind: str,
-    seconds: float,
-    timings: Sequence[tuple[int, ...]],
-    arrivals: np.ndarray,
+    rate: float, kind: str, seconds: float, timings: Sequence[PeriodTiming], arrivals: np.ndarray
 ) -> RateFigures:
+    """The figures of one run, from its timings and the hardware's command arrivals in the same window."""
     period = 1e9 / rate
-    wake = np.array([timing[0] for timing in timings], dtype=np.int64)
-    kept = wake >= wake[0] + WARM_UP * 1e9
-    rows = np.array(timings, dtype=np.int64)[kept]
+    rows = np.array(timings, dtype=np.int64)
+    rows = rows[rows[:, 0] >= rows[0, 0] + WARM_UP * 1e9]
     intervals = np.diff(rows[:, 0])
-    arrival_intervals = np.diff(arrivals[arrivals >= arrivals[0] + WARM_UP * 1e9])
+    # perf_counter_ns is CLOCK_MONOTONIC on Linux, one clock for both processes.
+    window = arrivals[(arrivals >= rows[0, 0]) & (arrivals <= rows[-1, 1] + period)]
     return RateFigures(
         rate=rate,
         executor=kind,
@@ -207,7 +202,7 @@ def _figures(
         missed=int(np.sum(intervals > 1.5 * period)),
         compute=Spread.of((rows[:, 1] - rows[:, 0]) / 1e3),
         latency=Spread.of((rows[:, 4] - rows[:, 2]) / 1e3),
-        arrival=Spread.of(np.abs(arrival_intervals - period) / 1e3),
+        arrival=Spread.of(np.abs(np.diff(window) - period) / 1e3),
         seconds=seconds,
         load=os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan,
     )
