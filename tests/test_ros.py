@@ -610,6 +610,48 @@ def test_the_docs_commands_are_the_ones_tested_and_ci_installs_the_extra() -> No
     assert re.search(r'pip install -e "\.\[[a-z,]*\bros\b', ci) and "export REDIK_REQUIRE_ROS=1" in ci
 
 
+@pytest.mark.parametrize(
+    ("arguments", "parameters", "message"),
+    [
+        (
+            ["--params", "FILE"],
+            "tip: panda_hand_tcp\n    rate: fast",
+            "rate must be a finite number, got 'fast'",
+        ),
+        (
+            ["--params", "FILE"],
+            "velocity_limits: [1.0, 2]",
+            "a list in a parameters file holds values of one type",
+        ),
+        (["--params", "missing.yaml"], None, "--params missing.yaml: no such file"),
+        (["--ros-args", "-p", "rate:=200.0"], None, "tip is empty"),
+        (["--rates", "200"], None, "--rates goes with --bench"),
+    ],
+    ids=["bad-value", "mixed-list", "no-file", "no-tip", "bench-option"],
+)
+def test_a_bad_command_line_ends_with_one_line_that_says_why(
+    arguments: list[str],
+    parameters: str | None,
+    message: str,
+    tmp_path: Path,
+    environment: dict[str, str],
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from redik.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    file = tmp_path / "bad.yaml"
+    file.write_text(f"/**:\n  ros__parameters:\n    {parameters}\n")
+    with pytest.raises(SystemExit) as ended:
+        main(["ros", *(str(file) if item == "FILE" else item for item in arguments)])
+    assert ended.value.code == 2
+    printed = capsys.readouterr().err
+    assert printed.startswith("redik ros: error: ") and message in printed and printed.count("\n") == 1, (
+        printed
+    )
+
+
 @pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["sigint", "sigterm"])
 def test_a_signal_ends_the_node_cleanly(
     sent: signal.Signals, node: NodeProcess, probe: Probe, environment: dict[str, str]

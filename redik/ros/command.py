@@ -39,15 +39,13 @@ def add_parser(commands: Any) -> None:
         "--executor", choices=EXECUTORS, default="events",
         help="rclpy's executor: events (rclpy.experimental.EventsExecutor) or single (default: events)",
     )  # fmt: skip
-    parser.add_argument("--bench", action="store_true", help="measure the period jitter and the latency")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--bench", action="store_true", help="measure the period jitter and the latency")
+    mode.add_argument("--demo", action="store_true", help="drive the Panda past a sphere on fake hardware")
     parser.add_argument(
-        "--rates", nargs="+", type=float, default=[200.0, 1000.0], metavar="HZ",
-        help="--bench: the control rates (default: 200 1000)",
-    )  # fmt: skip
-    parser.add_argument(
-        "--seconds", type=float, default=10.0, help="--bench: how long each rate runs (default: 10)"
+        "--rates", nargs="+", type=float, metavar="HZ", help="--bench: the control rates (default: 200 1000)"
     )
-    parser.add_argument("--demo", action="store_true", help="drive the Panda past a sphere on fake hardware")
+    parser.add_argument("--seconds", type=float, help="--bench: how long each rate runs (default: 10)")
     parser.add_argument(
         "--screenshot", metavar="PNG", help="--demo: render the replayed run to a PNG (Chromium)"
     )
@@ -59,18 +57,36 @@ def add_parser(commands: Any) -> None:
     parser.set_defaults(run=run)
 
 
+# Options that only one mode reads: --bench, --demo, or the node (None), which runs without either.
+OPTIONS: dict[str, str | None] = {
+    "--rates": "--bench",
+    "--seconds": "--bench",
+    "--screenshot": "--demo",
+    "--html": "--demo",
+    "--params": None,
+    "--ros-args": None,
+}
+
+
 def run(arguments: argparse.Namespace) -> int:
     """Run the node until SIGINT or SIGTERM, or the bench, or the demonstration."""
     from ..errors import InvalidInput
     from . import require
 
+    mode = "--bench" if arguments.bench else "--demo" if arguments.demo else None
+    for option, owner in OPTIONS.items():
+        if getattr(arguments, option[2:].replace("-", "_")) and owner != mode:
+            raise InvalidInput(
+                f"{option} goes with {owner}" if owner else f"{option} is for the node, not {mode}"
+            )
     require()
     if arguments.bench:
         from .bench import bench, table
 
-        if any(rate <= 0.0 for rate in arguments.rates) or arguments.seconds <= 0.0:
+        rates, seconds = arguments.rates or [200.0, 1000.0], arguments.seconds or 10.0
+        if any(not rate > 0.0 for rate in rates) or not seconds > 0.0:
             raise InvalidInput("--rates and --seconds must be positive")
-        print(table(bench(arguments.rates, arguments.seconds, EXECUTORS)))
+        print(table(bench(rates, seconds, EXECUTORS)))
         return 0
     if arguments.demo:
         from .demo import demo
@@ -83,6 +99,7 @@ def run(arguments: argparse.Namespace) -> int:
 def spin(params: str | None, ros_args: list[str], name: str, kind: str) -> int:
     """Run one `redik.ros.ControllerNode` with the ``kind`` of executor until SIGINT or SIGTERM."""
     import rclpy
+    from rclpy.exceptions import NameValidationException, ParameterException
     from rclpy.signals import SignalHandlerOptions
 
     from ..errors import InvalidInput
@@ -106,7 +123,10 @@ def spin(params: str | None, ros_args: list[str], name: str, kind: str) -> int:
             "parameters file holds values of one type: 0.0, not 0, among floats"
         ) from error
     try:
-        node = _node(ControllerNode, name, context)
+        try:
+            node = ControllerNode(node_name=name, context=context)
+        except (NameValidationException, ParameterException) as error:
+            raise InvalidInput(f"ROS refuses the node: {' '.join(str(error).split())}") from error
         spinner = executor(kind, context)
         spinner.add_node(node)
         try:
@@ -120,15 +140,3 @@ def spin(params: str | None, ros_args: list[str], name: str, kind: str) -> int:
     finally:
         rclpy.try_shutdown(context=context)
     return 0
-
-
-def _node(factory: Any, name: str, context: Any) -> Any:
-    """The node; rclpy's refusals of its name or parameters as redik's errors."""
-    from rclpy.exceptions import NameValidationException, ParameterException
-
-    from ..errors import InvalidInput
-
-    try:
-        return factory(node_name=name, context=context)
-    except (NameValidationException, ParameterException) as error:
-        raise InvalidInput(f"ROS refuses the node: {' '.join(str(error).split())}") from error
