@@ -54,6 +54,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
+from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 from redik.ros import FakeHardware, demo  # noqa: E402
 from redik.ros.messages import status_values  # noqa: E402
@@ -108,6 +109,8 @@ class Probe:
         self.printed: Callable[[], str] = str  # what the node printed, once it runs
         node = self.node
         node.create_subscription(DiagnosticArray, "/redik/status", self._on_status, 10)
+        self.markers: list[MarkerArray] = []
+        node.create_subscription(MarkerArray, "/redik/markers", self.markers.append, 10)
         latched = QoSProfile(
             depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
         )
@@ -350,6 +353,24 @@ def test_an_obstacle_between_start_and_target_is_passed_at_the_margin(
     assert 0.02 - 1e-6 <= passed <= 0.02 + 1e-3  # held at the 2 cm margin as it passed
     reached = float(np.linalg.norm(panda.frame_placement(probe.hardware.positions, TIP).translation - goal))
     assert reached <= 1e-3
+    # The hand ends beside the sphere: RViz gets the sphere and a segment from its surface to the arm.
+    count = len(probe.markers)
+    wait_until(lambda: len(probe.markers) > count, "the node publishes its markers")
+    markers = {(marker.ns, marker.id): marker for marker in probe.markers[-1].markers}
+    sphere, segments = markers["obstacles", 0], markers["clearance", 0]
+    centre, radius = demo.SPHERE
+    assert sphere.type == Marker.SPHERE and sphere.scale.x == pytest.approx(2 * radius)
+    np.testing.assert_allclose(
+        [sphere.pose.position.x, sphere.pose.position.y, sphere.pose.position.z], centre
+    )
+    assert (
+        segments.type == Marker.LINE_LIST
+        and segments.action == Marker.ADD
+        and segments.header.frame_id == "panda_link0"
+    )
+    ends = np.array([[point.x, point.y, point.z] for point in segments.points])
+    on_sphere = np.abs(np.linalg.norm(ends - centre, axis=1) - radius) < 1e-4
+    assert on_sphere.any()
 
 
 def test_the_hand_reaches_a_target_pose_within_a_millimetre_within_the_speed_limits(

@@ -26,6 +26,9 @@ from trajectory_msgs.msg import JointTrajectory
 
 from .executors import EXECUTORS, executor
 
+COMMAND_QUEUE = 1000
+"""How many commands the subscriptions keep while the hardware's executor is busy: a second at 1 kHz."""
+
 
 class FakeHardware(Node):
     """Joints that are where they were last commanded: the next joint state carries each command.
@@ -86,8 +89,9 @@ class FakeHardware(Node):
         """Every state published: its stamp (s) and the joint positions (with ``record``)."""
         self.arrivals: list[int] = []
         self._publisher = self.create_publisher(JointState, joint_states_topic, 10)
-        self.create_subscription(Float64MultiArray, commands_topic, self._on_positions, 10)
-        self.create_subscription(JointTrajectory, trajectory_topic, self._on_trajectory, 10)
+        # A deep queue: a command that waits for a busy executor is late, never lost.
+        self.create_subscription(Float64MultiArray, commands_topic, self._on_positions, COMMAND_QUEUE)
+        self.create_subscription(JointTrajectory, trajectory_topic, self._on_trajectory, COMMAND_QUEUE)
         self.create_timer(1.0 / rate, self._publish)
 
     def _on_positions(self, message: Float64MultiArray) -> None:
