@@ -510,6 +510,46 @@ def test_a_target_out_of_reach_is_reported(running: Probe, node: NodeProcess, pa
     probe.wait_state("reached")
 
 
+def test_the_markers_draw_every_kind_of_obstacle_in_the_base_frame(panda: redik.Robot) -> None:
+    from builtin_interfaces.msg import Time
+
+    from redik.ros.messages import markers
+    from redik.ros.plan import Plan
+    from redik.ros.settings import OBSTACLE_FIELDS, PARAMETERS, Settings, obstacle_parameter
+
+    mesh = Path(panda.package_dirs[0]) / "panda_description" / "meshes" / "collision" / "hand.stl"
+    turned = [0.0, math.sin(0.25 * math.pi), 0.0, math.cos(0.25 * math.pi)]  # 90 degrees about y
+    obstacles = {
+        "table": {"type": "box", "position": [0.5, 0.0, -0.05], "size": [1.0, 1.0, 0.1]},
+        "post": {
+            "type": "capsule",
+            "position": [0.4, 0.3, 0.3],
+            "orientation": turned,
+            "radius": 0.05,
+            "length": 0.4,
+        },
+        "hand": {"type": "mesh", "position": [0.3, -0.4, 0.2], "mesh": str(mesh), "scale": 2.0},
+    }
+    values = {item.name: item.default for item in PARAMETERS} | {
+        "tip": TIP,
+        "obstacle_names": list(obstacles),
+    }
+    for name, fields in obstacles.items():
+        for field in OBSTACLE_FIELDS:
+            values[obstacle_parameter(name, field.name)] = fields.get(field.name, field.default)
+    plan = Plan(panda, Settings.parse(values), panda.neutral())
+    drawn = {(marker.ns, marker.id): marker for marker in markers(plan, None, 0.02, 0.1, Time()).markers}
+    assert drawn["obstacles", 0].type == Marker.CUBE and drawn["obstacles", 0].scale.x == 1.0
+    assert drawn["obstacles", 4].type == Marker.CYLINDER and drawn["obstacles", 4].scale.z == pytest.approx(
+        0.4
+    )
+    ends = sorted(drawn["obstacles", k].pose.position.x for k in (5, 6))  # the capsule's axis is along x now
+    assert ends == pytest.approx([0.2, 0.6]) and drawn["obstacles", 5].type == Marker.SPHERE
+    assert drawn["obstacles", 8].mesh_resource == f"file://{mesh}" and drawn["obstacles", 8].scale.y == 2.0
+    assert drawn["clearance", 0].action == Marker.DELETE  # no pair measured, no segments
+    assert {marker.header.frame_id for marker in drawn.values()} == {"panda_link0"}
+
+
 class InProcess:
     """A node and fake hardware in this process, spun by the test itself, in a ROS domain of their own."""
 

@@ -154,6 +154,17 @@ def test_the_plan_builds_the_limits_and_refuses_limits_of_the_wrong_length(panda
         Plan(panda, Settings.parse(values(secondary="posture", posture=[0.0, 0.0])), q)
 
 
+def test_the_clearance_secondary_keeps_clear_of_the_obstacles_the_collisions_limit_holds(
+    panda: redik.Robot,
+) -> None:
+    fields = {"type": "capsule", "position": [0.4, 0.0, 0.3], "radius": 0.05, "length": 0.4}
+    settings = Settings.parse(values(secondary="clearance", influence=0.15, obstacles={"post": fields}))
+    plan = Plan(panda, settings, panda.neutral())
+    assert isinstance(plan.secondary, redik.ClearanceTask) and plan.secondary.influence == 0.15
+    assert plan.collisions is not None and plan.collisions.margin == 0.02
+    assert plan.secondary.pairs.obstacles == plan.collisions.pairs.obstacles == plan.obstacles
+
+
 def test_the_plan_places_obstacles_and_loads_in_the_base_frame(panda: redik.Robot) -> None:
     base = redik.load("panda", tip=TIP, base="panda_link2")
     fields = {"type": "box", "position": [0.3, 0.0, 0.2], "size": [0.1, 0.1, 0.1]}
