@@ -660,7 +660,7 @@ def test_the_bench_of_the_docs_measures_every_period_it_runs(environment: dict[s
     assert [row[1] for row in rows] == ["events", "single"]
     for row in rows:
         assert int(row[2]) > 0  # periods per second
-        assert all(len(row[column].split(" / ")) == 3 for column in (3, 5, 6, 7))
+        assert all(len(row[column].split(" / ")) == 3 for column in (3, 5, 6, 7, 8))
 
 
 def test_the_docs_commands_are_the_ones_tested_and_ci_installs_the_extra() -> None:

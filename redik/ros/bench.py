@@ -45,6 +45,8 @@ from .. import Robot, load
 from ..errors import RedikError
 from .executors import executor
 from .node import ControllerNode, PeriodTiming
+from .plan import Plan, Reference
+from .settings import Settings, defaults
 
 TIP = "panda_hand_tcp"
 Q0 = np.array([0.0, 0.3, 0.0, -1.8, 0.0, 2.0, 0.8])
@@ -90,6 +92,8 @@ class RateFigures:
     """State stamp to command publication, µs."""
     arrival: Spread
     """|interval - nominal period| between the commands' arrivals at the hardware, µs."""
+    back_to_back: Spread
+    """The same update measured in this process right after the run, one call after another, µs."""
     seconds: float
     """How long the measured window was."""
     load: float
@@ -107,8 +111,27 @@ def bench(rates: list[float], seconds: float, executors: Sequence[str]) -> list[
     for rate in rates:
         with _hardware(robot, rate, environment) as arrivals:
             runs = [(kind, _run(robot, description, rate, seconds, kind, domain)) for kind in executors]
-        figures += [_figures(rate, kind, seconds, timings, np.array(arrivals)) for kind, timings in runs]
+        hot = _back_to_back(robot, rate)
+        figures += [_figures(rate, kind, seconds, timings, np.array(arrivals), hot) for kind, timings in runs]
     return figures
+
+
+def _back_to_back(robot: Robot, rate: float, count: int = 400) -> Spread:
+    """`redik.Controller.update` of the node's stack, call after call: a period's compute with warm caches."""
+    settings = Settings.parse(defaults() | {"tip": TIP, "rate": rate})
+    plan = Plan(robot, settings, Q0)
+    start = robot.frame_placement(Q0, TIP)
+    reference = Reference(start, 0.0)
+    goal = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.1, 0.0]))
+    reference.move(start, goal, 0.0, 1.0)
+    controller = plan.controller("pose", reference)
+    q, times = Q0.copy(), np.empty(count)
+    for index in range(count):
+        began = time.perf_counter_ns()
+        step = controller.update(q, index * settings.dt)
+        times[index] = (time.perf_counter_ns() - began) / 1e3
+        q = pin.integrate(robot.model, q, step.dq)
+    return Spread.of(times)
 
 
 @contextlib.contextmanager
@@ -185,7 +208,12 @@ def _targets(robot: Robot) -> list[PoseStamped]:
 
 
 def _figures(
-    rate: float, kind: str, seconds: float, timings: Sequence[PeriodTiming], arrivals: np.ndarray
+    rate: float,
+    kind: str,
+    seconds: float,
+    timings: Sequence[PeriodTiming],
+    arrivals: np.ndarray,
+    back_to_back: Spread,
 ) -> RateFigures:
     """The figures of one run, from its timings and the hardware's command arrivals in the same window."""
     period = 1e9 / rate
@@ -203,6 +231,7 @@ def _figures(
         compute=Spread.of((rows[:, 1] - rows[:, 0]) / 1e3),
         latency=Spread.of((rows[:, 4] - rows[:, 2]) / 1e3),
         arrival=Spread.of(np.abs(np.diff(window) - period) / 1e3),
+        back_to_back=back_to_back,
         seconds=seconds,
         load=os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan,
     )
@@ -222,14 +251,15 @@ def table(figures: list[RateFigures]) -> str:
         f"rclpy {version('ros-rclpy')}. "
         "Times in µs as median / 99th percentile / largest.",
         "",
-        "| rate | executor | periods per s | period error | missed | compute | state to command "
-        "| arrival error | load |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| rate | executor | periods per s | period error | missed | compute | update back to back "
+        "| state to command | arrival error | load |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for entry in figures:
         rows.append(
             f"| {entry.rate:g} Hz | {entry.executor} | {entry.periods / entry.seconds:.0f} "
-            f"| {entry.period.cell()} | {entry.missed} | {entry.compute.cell()} | {entry.latency.cell()} "
-            f"| {entry.arrival.cell()} | {entry.load:.1f} |"
+            f"| {entry.period.cell()} | {entry.missed} | {entry.compute.cell()} "
+            f"| {entry.back_to_back.cell()} | {entry.latency.cell()} | {entry.arrival.cell()} "
+            f"| {entry.load:.1f} |"
         )
     return "\n".join(rows)

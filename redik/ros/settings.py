@@ -92,6 +92,11 @@ OBSTACLE_FIELDS: tuple[Declared, ...] = (
 """The parameters ``obstacles.NAME.FIELD`` of each obstacle named in ``obstacle_names``."""
 
 
+def defaults() -> dict[str, Any]:
+    """Every parameter of `PARAMETERS` at its default value, by name."""
+    return {item.name: item.default for item in PARAMETERS}
+
+
 def obstacle_parameter(name: str, field: str) -> str:
     """The parameter name of one field of an obstacle."""
     return f"obstacles.{name}.{field}"
