@@ -10,6 +10,7 @@ theme:
 nav:
   - Home: index.md
   - MuJoCo: mujoco.md
+  - ROS 2: ros.md
   - Reliability: reliability.md
   - API reference:
       - Robots: api/model.md
