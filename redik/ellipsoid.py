@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike
 
 from .errors import InvalidInput
 from .resolve import methods
-from .solvers.forms import stack_arguments
+from .solvers.calls import stack_arguments
 from .solvers.stack import Stack
 from .solvers.weighting import WeightingLike
 from .tasks.base import Task

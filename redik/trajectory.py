@@ -132,8 +132,11 @@ class Waypoints(Trajectory):
 
     def _compile(self, *, linear: bool) -> _native.solvers.Trajectory:
         if self._placements:
-            return _native.solvers.Waypoints.placements([p.homogeneous for p in self.points], self.times, linear)
-        return _native.solvers.Waypoints(self.points, self.times, linear)
+            native = _native.solvers.Waypoints.placements([p.homogeneous for p in self.points], self.times, linear)
+        else:
+            native = _native.solvers.Waypoints(self.points, self.times, linear)
+        native.name = type(self).__name__
+        return native
 
     @staticmethod
     def scaling(tau: float) -> tuple[float, float]:
@@ -226,3 +229,4 @@ class Circle(Trajectory):
         self.native = _native.solvers.Circle.until(
             self.center, self.radius, self.period, self.axes, timing, self.orientation
         )
+        self.native.name = type(self).__name__

@@ -92,13 +92,18 @@ WHOLE_BODY_FRAMES = {
 }
 
 
-def finite_difference(function, robot: redik.Robot, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
-    """Central differences of ``function`` along each tangent direction, on the manifold."""
+def finite_difference(function, robot: redik.Robot, q: np.ndarray, step: float = 1e-5) -> np.ndarray:
+    """Fourth-order central differences of ``function`` along each tangent direction, on the manifold.
+
+    Their truncation error is O(step^4) and their rounding error O(eps |f| / step): at 1e-5 both are
+    near 1e-11 of the derivatives of the smooth tasks here, where a second-order stencil needed a step
+    of 1e-6 and left a rounding error of 1e-8 (1e-16 / 1e-6, relative to |f| / |f'|). A function that is
+    only C^1 (a clearance, whose pairs change features) wants the smaller step of its own test.
+    """
     columns = []
     for direction in np.eye(robot.nv):
-        forward = function(pin.integrate(robot.model, q, step * direction))
-        backward = function(pin.integrate(robot.model, q, -step * direction))
-        columns.append((forward - backward) / (2.0 * step))
+        at = [function(pin.integrate(robot.model, q, k * step * direction)) for k in (-2, -1, 1, 2)]
+        columns.append((at[0] - 8.0 * at[1] + 8.0 * at[2] - at[3]) / (12.0 * step))
     return np.stack(columns, axis=-1)
 
 
@@ -110,3 +115,31 @@ def require_mujoco() -> None:
     if os.environ.get("REDIK_REQUIRE_MUJOCO") == "1":
         pytest.fail(f"{reason}; REDIK_REQUIRE_MUJOCO=1 requires these tests to run", pytrace=False)
     pytest.skip(reason, allow_module_level=True)
+
+
+def resolved(
+    jacobians: np.ndarray,
+    wanted: np.ndarray,
+    dims: np.ndarray,
+    method: int,
+    weighting: np.ndarray | None = None,
+    *,
+    damping: float = 0.0,
+    box: tuple[np.ndarray, np.ndarray] | None = None,
+    rows: tuple[np.ndarray, np.ndarray] | None = None,
+):
+    """One step of redik.resolve.kernel's door for given wanted increments: gains and weights of 1, r = -wanted."""
+    from redik.resolve.kernel import Box, Resolution, Rows, resolve
+    from redik.resolve.methods import RTOL
+
+    dims = [int(d) for d in dims]
+    resolution = Resolution(dims, np.ones(sum(dims)), np.ones(len(dims)), method, damping, RTOL)
+    if weighting is not None and weighting.size:
+        resolution.weighting = weighting
+    return resolve(
+        resolution,
+        jacobians,
+        -np.asarray(wanted, dtype=float),
+        None if box is None else Box(*box),
+        None if rows is None else Rows(*rows),
+    )

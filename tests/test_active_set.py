@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+from conftest import resolved
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redik.resolve import active_set, methods, saturation
+from redik.resolve import methods
 
 NONE = np.zeros((0, 0))
 
@@ -35,10 +36,9 @@ def test_every_row_and_bound_holds_and_active_rows_are_equalities(case, method, 
     jacobians, wanted, dims, weighting, lower, upper, rows, bounds = case
     matrix = weighting if weighted else NONE
     code = methods.METHOD_CODES[method]
-    increments, _, _, finite, saturated, active = active_set.constrain(
-        jacobians, wanted, dims, code, matrix, weighted, 0.0, methods.RTOL, lower, upper, rows, bounds
-    )
-    assert finite
+    step = resolved(jacobians, wanted, dims, code, matrix, box=(lower, upper), rows=(rows, bounds))
+    increments, saturated, active = step.increments[1:], step.saturated, step.active
+    assert np.isfinite(step.step_norm)
     dq = increments.sum(axis=0)
     assert (dq >= lower - 1e-9).all() and (dq <= upper + 1e-9).all()
     scale = 1.0 + np.abs(rows) @ np.abs(dq)
@@ -65,16 +65,12 @@ def test_rows_that_the_step_meets_change_nothing(case, method, weighted) -> None
     jacobians, wanted, dims, weighting, lower, upper, rows, _ = case
     matrix = weighting if weighted else NONE
     code = methods.METHOD_CODES[method]
-    expected = saturation.saturate(
-        jacobians, wanted, dims, code, matrix, weighted, 0.0, methods.RTOL, lower, upper
-    )
+    expected = resolved(jacobians, wanted, dims, code, matrix, box=(lower, upper))
     far = np.full(rows.shape[0], -1e6)
-    got = active_set.constrain(
-        jacobians, wanted, dims, code, matrix, weighted, 0.0, methods.RTOL, lower, upper, rows, far
-    )
-    for a, b in zip(expected, got[:4], strict=True):
-        np.testing.assert_array_equal(a, b)
-    assert not got[5].any()
+    got = resolved(jacobians, wanted, dims, code, matrix, box=(lower, upper), rows=(rows, far))
+    for field in ("increments", "ranks", "nullities", "stationarity", "saturated"):
+        np.testing.assert_array_equal(getattr(expected, field), getattr(got, field))
+    assert not got.active.any() and not got.conflict
 
 
 def test_the_primary_is_met_in_the_null_space_of_an_active_row() -> None:
@@ -83,13 +79,10 @@ def test_the_primary_is_met_in_the_null_space_of_an_active_row() -> None:
     wanted = np.array([2.0])
     rows, bounds = np.array([[-1.0, 0.0, 0.0]]), np.array([-0.5])  # dq_0 <= 0.5
     infinite = np.full(3, np.inf)
-    increments, _, nullities, _, saturated, active = active_set.constrain(
-        jacobian, wanted, np.array([1]), methods.BEST, NONE, False, 0.0, methods.RTOL, -infinite, infinite,
-        rows, bounds,
-    )  # fmt: skip
-    assert list(active) == [1] and not saturated.any()
-    np.testing.assert_allclose(increments[0], [0.5, 1.5, 0.0], atol=1e-14)
-    assert list(nullities) == [1]
+    step = resolved(jacobian, wanted, np.array([1]), methods.BEST, box=(-infinite, infinite), rows=(rows, bounds))
+    assert list(step.active) == [True] and not step.saturated.any()
+    np.testing.assert_allclose(step.increments[1], [0.5, 1.5, 0.0], atol=1e-14)
+    assert list(step.nullities) == [1]
 
 
 def test_a_row_and_a_saturated_joint_coexist() -> None:
@@ -98,9 +91,6 @@ def test_a_row_and_a_saturated_joint_coexist() -> None:
     wanted = np.array([3.0])
     rows, bounds = np.array([[-1.0, 0.0, 0.0]]), np.array([-0.5])
     lower, upper = np.full(3, -np.inf), np.array([np.inf, 0.25, np.inf])
-    increments, _, _, _, saturated, active = active_set.constrain(
-        jacobian, wanted, np.array([1]), methods.PRIORITY, NONE, False, 0.0, methods.RTOL, lower, upper,
-        rows, bounds,
-    )  # fmt: skip
-    assert list(active) == [1] and list(saturated) == [0, 1, 0]
-    np.testing.assert_allclose(increments[0], [0.5, 0.25, 2.25], atol=1e-14)
+    step = resolved(jacobian, wanted, np.array([1]), methods.PRIORITY, box=(lower, upper), rows=(rows, bounds))
+    assert list(step.active) == [True] and list(step.saturated) == [False, True, False]
+    np.testing.assert_allclose(step.increments[1], [0.5, 0.25, 2.25], atol=1e-14)

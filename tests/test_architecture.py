@@ -167,7 +167,7 @@ def test_the_linear_algebra_knows_nothing_of_pinocchio() -> None:
 def test_the_checker_sees_an_upward_edge() -> None:
     """The graph is real: the known downward edges are there, so an upward one would be too."""
     assert "redik.model.kinematics" in GRAPH["redik.tasks.base"]
-    assert "redik.resolve._kernel" in GRAPH["redik.solvers.stack"]
+    assert "redik.resolve.kernel" in GRAPH["redik.solvers.stack"]
     assert any(target.startswith("redik.solvers") for target in GRAPH["redik"])
 
 

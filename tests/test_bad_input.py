@@ -196,10 +196,10 @@ def test_bad_task_arguments(planar: redik.Robot) -> None:
     _raises(redik.InvalidInput, lambda: redik.GravityTorqueTask(planar, weight=[1.0, 2.0]), "shape (4,)")
     _raises(redik.InvalidInput, lambda: redik.ManipulabilityTask(planar, "ee", rows="xy"), "'linear'")
     _raises(redik.FrameNotFound, lambda: redik.ManipulabilityTask(planar, "eee"), "ee")
-    _raises(redik.InvalidInput, lambda: redik.JointLimitTask(planar, weight=-1.0), "positive")
+    _raises(redik.InvalidInput, lambda: redik.JointCentringTask(planar, weight=-1.0), "positive")
     continuous = redik.load("double_pendulum_continuous")
-    _raises(redik.InvalidInput, lambda: redik.JointLimitTask(continuous), "no joint with two finite")
-    _raises(redik.InvalidInput, lambda: redik.Stack([redik.JointLimitTask(planar)], limits=1), "limits")
+    _raises(redik.InvalidInput, lambda: redik.JointCentringTask(continuous), "no joint with two finite")
+    _raises(redik.InvalidInput, lambda: redik.Stack([redik.JointCentringTask(planar)], limits=1), "limits")
 
 
 def test_bad_stacks(tasks, panda: redik.Robot) -> None:

@@ -204,26 +204,6 @@ def test_within_reports_only_the_near_pairs(panda: redik.Robot) -> None:
     assert pairs.distances(kinematics, within=-1.0).gradient.shape == (0, panda.nv)
 
 
-def test_a_failed_coal_query_raises_instead_of_returning_its_marker(
-    panda: redik.Robot, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """coal marks a failed GJK/EPA with -DBL_MAX (seen at GJK tolerances of 1e-14)."""
-    pairs = CollisionPairs(panda, _obstacles())
-    compute = pin.computeDistances
-
-    def failing(model: pin.GeometryModel, data: pin.GeometryData) -> int:
-        result = compute(model, data)
-        data.distanceResults[5].min_distance = -np.finfo(float).max
-        return result
-
-    monkeypatch.setattr(pin, "computeDistances", failing)
-    with pytest.raises(redik.NumericalError, match="GJK/EPA failed on the pair"):
-        pairs.distances(panda.kinematics(panda.neutral()))
-
-
-# -- self-collision pairs ----------------------------------------------------
-
-
 def _disabled(srdf: Path) -> set[frozenset[str]]:
     root = ElementTree.parse(srdf).getroot()
     return {frozenset((item.get("link1"), item.get("link2"))) for item in root.iter("disable_collisions")}

@@ -1,4 +1,4 @@
-"""Bounding capsules and the cull they allow, and the views that read coal's results in place."""
+"""Bounding capsules and the cull they allow."""
 
 from __future__ import annotations
 
@@ -9,9 +9,7 @@ import pytest
 
 import redik
 from redik.model.collision import CollisionPairs, Obstacle
-from redik.model.collision import views as collision_views
 from redik.model.collision.bounds import bounding_capsule
-from redik.model.collision.views import DISTANCE, NORMAL, POINT1, POINT2
 
 
 def _obstacles() -> list[Obstacle]:
@@ -82,22 +80,20 @@ def test_every_shape_lies_within_its_bounding_capsule(panda: redik.Robot, ur5: r
 @pytest.mark.parametrize("robot_name", ["panda", "ur5", "panda_capsules"])
 def test_the_cull_keeps_every_pair_within_reach(robot_name: str, request: pytest.FixtureRequest) -> None:
     """On random configurations (overlaps included): a bound >= 0 never exceeds coal's distance, so
-    the pairs that select_within leaves out are all at least ``within`` apart."""
+    the pairs whose bound is at least ``within`` (those the cull leaves out) are all that far apart."""
     robot = request.getfixturevalue(robot_name)
     pairs = CollisionPairs(robot, _obstacles())
     rng = np.random.default_rng(21)
     culled = overlaps = 0
     for _ in range(40):
         kinematics = robot.kinematics(robot.random_configuration(rng))
-        pairs.select_within(kinematics, 0.1)
-        lower = pairs.kernel.lower.copy()
+        lower = pairs.lower_bounds(kinematics)
         distance = pairs.signed_distances(kinematics)
         bounded = lower >= 0.0
         assert (distance[bounded] >= lower[bounded]).all()
         overlaps += int((distance < 0.0).sum())
         for within in (-0.01, 0.0, 0.02, 0.1, 0.3):
-            pairs.select_within(kinematics, within)
-            selected = set(pairs.kernel.selected.tolist())
+            selected = set(np.flatnonzero(lower < max(within, 0.0)).tolist())
             assert set(np.flatnonzero(distance < within).tolist()) <= selected
             culled += len(pairs) - len(selected)
     assert overlaps > 0
@@ -111,8 +107,7 @@ def test_the_bound_is_the_distance_between_capsules(panda_capsules: redik.Robot)
     checked = 0
     for _ in range(20):
         kinematics = panda_capsules.kinematics(panda_capsules.random_configuration(rng))
-        pairs.select_within(kinematics, 0.0)
-        lower = pairs.kernel.lower.copy()
+        lower = pairs.lower_bounds(kinematics)
         distance = pairs.signed_distances(kinematics)
         apart = distance > 1e-3
         np.testing.assert_allclose(lower[apart], distance[apart], atol=1e-8)
@@ -136,28 +131,6 @@ def test_distances_within_match_the_full_pass(panda: redik.Robot) -> None:
     assert reported > 20
 
 
-def test_the_views_read_what_the_bindings_read(panda: redik.Robot) -> None:
-    pairs = CollisionPairs(panda, _obstacles())
-    pairs.distances(panda.kinematics(panda.random_configuration(3)))
-    placements, results = pairs._views
-    for index in range(pairs.model.ngeoms):
-        placement = pairs.data.oMg[index]
-        np.testing.assert_array_equal(placements[index, :9].reshape(3, 3).T, placement.rotation)
-        np.testing.assert_array_equal(placements[index, 9:], placement.translation)
-    for index in range(len(pairs)):
-        result = pairs.data.distanceResults[index]
-        assert results[index, DISTANCE] == result.min_distance
-        np.testing.assert_array_equal(results[index, NORMAL], result.normal)
-        np.testing.assert_array_equal(results[index, POINT1], result.getNearestPoint1())
-        np.testing.assert_array_equal(results[index, POINT2], result.getNearestPoint2())
-
-
-def test_an_unknown_layout_is_refused(panda: redik.Robot, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(collision_views, "_DISTANCE_OFFSET", -2)
-    with pytest.raises(redik.RedikError, match="lay out distance results in a way redik does not know"):
-        CollisionPairs(panda, _obstacles())
-
-
 def test_a_plate_is_bounded_by_its_faces(panda_capsules: redik.Robot) -> None:
     """Above the inside of a plate's top face, a link's bound is its height above it: coal's distance."""
     robot = panda_capsules
@@ -169,8 +142,7 @@ def test_a_plate_is_bounded_by_its_faces(panda_capsules: redik.Robot) -> None:
         plate = pin.SE3(pin.utils.rotate("z", rng.uniform(0, 1)), hand - np.array([0.0, 0.0, 0.3]))
         pairs = CollisionPairs(robot, Obstacle.box(plate, [1.5, 1.5, 0.02]), self_collisions=False)
         kinematics = robot.kinematics(q)
-        pairs.select_within(kinematics, 0.0)
-        lower = pairs.kernel.lower.copy()
+        lower = pairs.lower_bounds(kinematics)
         near = pairs.distances(kinematics)
         on_top = (near.point2 - plate.translation) @ plate.rotation  # in the plate's frame
         face = (np.abs(on_top[:, :2]) < 0.74).all(axis=1) & (near.distance > 1e-3)

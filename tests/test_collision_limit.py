@@ -145,7 +145,8 @@ def test_the_cull_decides_as_a_full_coal_pass(robot_name: str, request: pytest.F
     """Rows and admitted fractions on random configurations and steps, against coal on every pair.
 
     coal measures only the pairs whose capsules could be within d_i, then those that the motion
-    bound reaches; the rows, the fraction and every halving must be those of the full pass.
+    bound reaches; the rows, the fraction and every halving must be those of the full pass. (That the
+    cull spares coal most pairs is test_collision_bounds.py's.)
     """
     robot = request.getfixturevalue(robot_name)
     plate = pin.SE3(pin.utils.rotate("z", 0.4), np.array([0.45, 0.0, 0.15]))
@@ -156,21 +157,18 @@ def test_the_cull_decides_as_a_full_coal_pass(robot_name: str, request: pytest.F
     ]
     limit = redik.Collisions(robot, obstacles, allow_start_in_collision=True)
     rng = np.random.default_rng(17)
-    shortened = measured_more = rows = 0
+    shortened = rows = 0
     for _ in range(60):
         q = robot.random_configuration(rng)
         dq = rng.normal(size=robot.nv) * rng.choice([0.01, 0.1, 0.5])
         kinematics = robot.kinematics(q)
         matrix, lower, names = limit.inequalities(kinematics)
-        first = int(limit.pairs.kernel.measured.sum())
         fraction = limit.admit(kinematics, dq, lambda f, q=q, dq=dq: pin.integrate(robot.model, q, f * dq))
         expected = _full_pass_step(limit, q, dq)
         assert names == expected[0]
         np.testing.assert_allclose(matrix, expected[1], atol=1e-12)
         np.testing.assert_allclose(lower, expected[2], atol=1e-14)
         assert fraction == pytest.approx(expected[3], rel=1e-12, abs=0.0)
-        assert first < len(limit.pairs)
         shortened += fraction < 1.0
-        measured_more += int(limit.pairs.kernel.measured.sum()) > first
         rows += len(names)
-    assert shortened > 10 and measured_more > 10 and rows > 20
+    assert shortened > 10 and rows > 20

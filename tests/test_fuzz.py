@@ -205,7 +205,7 @@ def test_a_zero_axis_would_have_made_placements_that_are_no_rotations() -> None:
 
 def test_a_joint_without_range_is_left_out_of_the_joint_limit_task() -> None:
     robot, _ = _load_case("point_range")
-    task = redik.JointLimitTask(robot)
+    task = redik.JointCentringTask(robot)
     assert task.dim == 2
     target = robot.frame_placement(np.array([0.7, 0.3, -0.9]), "tip").translation[:2]
     primary = redik.PositionTask(robot, "tip", target, axes="xy")
@@ -236,7 +236,7 @@ def test_a_mimic_joint_follows_its_directing_joint() -> None:
         lambda r: redik.PostureTask(r, np.array([0.3, 0.1])),
         lambda r: redik.ComTask(r, np.zeros(3)),
         lambda r: redik.RelativePoseTask(r, "tip", "l1", pin.SE3.Identity()),
-        lambda r: redik.JointLimitTask(r),
+        lambda r: redik.JointCentringTask(r),
     ],
     ids=["pose", "posture", "com", "relative_pose", "joint_limits"],
 )

@@ -10,9 +10,8 @@ import pytest
 from conftest import zoo_arm
 
 import redik
-from redik import zoo
+from redik import _native, zoo
 from redik.benchmarks import ik as benchmark
-from redik.limits import position as limits
 
 TOL = 1e-6
 
@@ -99,8 +98,7 @@ def test_full_turn_joints_wrap_instead_of_stopping(arms) -> None:
     """UR joints span +-pi (limited) or +-2 pi: a seed outside wraps by whole turns, same pose."""
     ur5 = _arm(arms, "ur5_limited")
     seed = np.array([3.5, -0.5, 0.4, -4.0, 1.0, 7.0])
-    wrapped = seed.copy()
-    limits.wrap(wrapped, ur5.lower, ur5.upper, ur5.periodic)
+    wrapped = _native.limits.wrap(ur5.native, seed)
     assert _inside(ur5, wrapped)
     np.testing.assert_allclose((wrapped - seed) / (2 * np.pi), np.round((wrapped - seed) / (2 * np.pi)))
     same = ur5.frame_placement(wrapped, "tool0").homogeneous
@@ -175,8 +173,8 @@ def test_restarts_rescue_a_seed_that_gets_stuck(arms) -> None:
 def _secondaries(robot: redik.Robot, tip: str) -> dict[str, redik.Task | list[redik.Task]]:
     return {
         "manipulability": redik.ManipulabilityTask(robot, tip),  # scalar: l = 1 < D
-        "joint_limits": redik.JointLimitTask(robot),
-        "stack": [redik.JointLimitTask(robot), redik.ManipulabilityTask(robot, tip, rows="linear")],
+        "joint_limits": redik.JointCentringTask(robot),
+        "stack": [redik.JointCentringTask(robot), redik.ManipulabilityTask(robot, tip, rows="linear")],
     }
 
 
@@ -236,13 +234,13 @@ def test_no_redundancy_skips_the_secondary_with_a_warning(arms) -> None:
     ur5 = _arm(arms, "ur5")
     goal = ur5.frame_placement(ur5.random_configuration(3), "tool0")
     with pytest.warns(redik.RedundancyWarning, match="no redundancy"):
-        result = redik.ik(ur5, "tool0", goal, secondary=redik.JointLimitTask(ur5), rng=0)
+        result = redik.ik(ur5, "tool0", goal, secondary=redik.JointCentringTask(ur5), rng=0)
     assert result.success
     assert result.history.level_costs.shape == (len(result.history.q), 1)
     # A point target leaves three degrees of freedom: no warning, and the walk runs.
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        point = redik.ik(ur5, "tool0", goal.translation, secondary=redik.JointLimitTask(ur5), rng=0)
+        point = redik.ik(ur5, "tool0", goal.translation, secondary=redik.JointCentringTask(ur5), rng=0)
     assert point.success and point.history.cost[-1] < point.history.cost[0]
 
 
@@ -290,7 +288,7 @@ def test_bad_arguments(arms, arguments: dict, error: type[Exception], needle: st
 def test_secondary_of_another_robot_and_a_non_robot_are_rejected(arms) -> None:
     panda, ur5 = _arm(arms, "panda"), _arm(arms, "ur5")
     with pytest.raises(redik.InvalidInput, match="another Robot"):
-        redik.ik(panda, "panda_hand_tcp", [0.4, 0.0, 0.5], secondary=redik.JointLimitTask(ur5))
+        redik.ik(panda, "panda_hand_tcp", [0.4, 0.0, 0.5], secondary=redik.JointCentringTask(ur5))
     with pytest.raises(redik.InvalidInput, match=r"redik\.Robot"):
         redik.ik(panda.model, "panda_hand_tcp", [0.4, 0.0, 0.5])
 

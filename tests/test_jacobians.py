@@ -34,7 +34,7 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator, extra: np.random.Genera
             redik.StaticTorqueTask(robot, "link3", [0.3, -1.0, 0.2, 0.1, 0.5, -0.4]),
             redik.PostureTask(robot, robot.random_configuration(rng)),
             redik.PoseTask(robot, "ee", robot.frame_placement(robot.random_configuration(rng), "ee")),
-            redik.JointLimitTask(robot),
+            redik.JointCentringTask(robot),
             (redik.ComTask(robot, [0.5, 0.2, 0.0]), robot.random_configuration(extra)),
             _relative(robot, extra, "link2", "ee"),
         ]
@@ -53,7 +53,7 @@ def _tasks(robot: redik.Robot, rng: np.random.Generator, extra: np.random.Genera
         redik.StaticTorqueTask(robot, elbow, rng.standard_normal(6)),
         redik.GravityTorqueTask(robot),
         redik.PostureTask(robot, robot.random_configuration(rng)),
-        redik.JointLimitTask(robot, weight=rng.uniform(0.5, 2.0)),
+        redik.JointCentringTask(robot, weight=rng.uniform(0.5, 2.0)),
         # s = 1 / w: the analytic gradient of sqrt(det(J J^T)) from the kinematic Hessian
         redik.ManipulabilityTask(robot, tip),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
@@ -155,7 +155,7 @@ def test_clearance_jacobian_matches_finite_differences(panda_capsules: redik.Rob
         ):
             assert task.residual(q)[0] > 0.0
             analytic = task.jacobian(q)
-            numeric = finite_difference(task.residual, robot, q)
+            numeric = finite_difference(task.residual, robot, q, step=1e-6)
             error = float(np.abs(analytic - numeric).max()) / float(np.abs(numeric).max())
             worst = max(worst, error)
             assert error < TOLERANCE, f"{task!r} at q={q.tolist()}: relative error {error:.2e}"

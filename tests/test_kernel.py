@@ -1,4 +1,4 @@
-"""The per-iteration kernel's summary: each row against an independent computation."""
+"""What a step reports of each level (redik.resolve.kernel): each field against an independent computation."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 
 import redik
 from redik.experiments.paper import paper_tasks
-from redik.resolve._kernel import COST, NULLITY, RANK, RESIDUAL_NORM, STATIONARITY
 
 
 def _null_basis(jacobian: np.ndarray) -> np.ndarray:
@@ -30,23 +29,24 @@ def test_summary_rows_against_numpy(panda: redik.Robot, seed: int, method: redik
         panda, "panda_hand_tcp", rng.standard_normal(3), weight=rng.uniform(0.5, 2.0)
     )
     stack = redik.Stack([hand, elbow, load], method=method, ks=[0.3, 0.7])
-    _, summary = stack.iterate(q)
+    step = stack.step(q)
     kinematics = panda.kinematics(q)
     values = [task.evaluate(kinematics) for task in (hand, elbow, load)]
     above = np.zeros((0, panda.nv))
     for level, (task, (residual, jacobian)) in enumerate(zip((hand, elbow, load), values, strict=True)):
         weighted = task.weight * residual
-        assert summary[RESIDUAL_NORM, level] == pytest.approx(np.linalg.norm(residual), rel=1e-12)
-        assert summary[COST, level] == pytest.approx(0.5 * residual @ weighted, rel=1e-12)
+        assert step.residual_norms[level] == pytest.approx(np.linalg.norm(residual), rel=1e-12)
+        assert step.costs[level] == pytest.approx(0.5 * residual @ weighted, rel=1e-12)
         gradient = jacobian.T @ weighted
         null = _null_basis(above) if level else np.eye(panda.nv)
         expected = np.linalg.norm(null.T @ gradient)
-        assert summary[STATIONARITY, level] == pytest.approx(expected, rel=1e-8, abs=1e-12)
-        assert summary[RANK, level] == np.linalg.matrix_rank(
+        assert step.stationarity[level] == pytest.approx(expected, rel=1e-8, abs=1e-12)
+        assert step.ranks[level] == np.linalg.matrix_rank(
             jacobian @ null, tol=1e-10 * np.linalg.norm(jacobian)
         )
         above = np.vstack([above, jacobian])
-        assert summary[NULLITY, level] == _null_basis(above).shape[1]
+        if level == 0:
+            assert step.redundancy == _null_basis(above).shape[1]
 
 
 def test_stationarity_vanishes_at_the_torque_minimum_and_not_before() -> None:

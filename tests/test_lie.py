@@ -55,9 +55,3 @@ def test_jlog6_is_the_derivative_of_log6_under_local_perturbation(angle: float, 
             lie.log6_and_jacobian(forward.homogeneous)[0] - lie.log6_and_jacobian(backward.homogeneous)[0]
         ) / (2 * step)
     np.testing.assert_allclose(jacobian, numeric, atol=1e-7 * max(1.0, np.abs(numeric).max()))
-
-
-def test_the_fused_pose_error_equals_pinocchios_calls() -> None:
-    from redik.benchmarks.lie import pose_error_times
-
-    assert pose_error_times(rounds=1)["largest_difference"] < 1e-13

@@ -1,16 +1,18 @@
-"""Joint limits: tangent bounds, wrapping, and the saturating kernels (SNS) against references."""
+"""Joint limits: their boxes, wrapping, and the saturation (SNS) and damped steps against references."""
 
 from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import resolved
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import redik
-from redik.limits import position as limits
-from redik.resolve import damped, methods, saturation
+from redik import _native
+from redik.resolve import damped, methods
+from redik.resolve.kernel import Box
 
 NONE = np.zeros((0, 0))
 
@@ -36,11 +38,11 @@ def stacks(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
 @given(stacks(), st.sampled_from(methods.METHODS), st.booleans())
 def test_saturated_increments_stay_in_bounds_and_keep_the_priorities(case, method, weighted) -> None:
     jacobians, wanted, dims, weighting, lower, upper = case
-    increments, _, nullities, finite = saturation.saturate(
-        jacobians, wanted, dims, methods.METHOD_CODES[method], weighting if weighted else NONE, weighted,
-        0.0, methods.RTOL, lower, upper,
-    )  # fmt: skip
-    assert finite
+    step = resolved(
+        jacobians, wanted, dims, methods.METHOD_CODES[method], weighting if weighted else NONE, box=(lower, upper)
+    )
+    increments, nullities = step.increments[1:], step.nullities
+    assert np.isfinite(step.step_norm)
     total = increments.sum(axis=0)
     assert np.all(total >= lower - 1e-12) and np.all(total <= upper + 1e-12)
     starts = np.concatenate(([0], np.cumsum(dims)))
@@ -58,12 +60,10 @@ def test_infinite_bounds_leave_resolve_unchanged(case, method) -> None:
     jacobians, wanted, dims, *_ = case
     infinite = np.full(jacobians.shape[1], np.inf)
     code = methods.METHOD_CODES[method]
-    expected = methods.resolve(jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL)
-    got = saturation.saturate(
-        jacobians, wanted, dims, code, NONE, False, 0.0, methods.RTOL, -infinite, infinite
-    )
-    for a, b in zip(expected, got, strict=True):
-        np.testing.assert_array_equal(a, b)
+    expected = resolved(jacobians, wanted, dims, code)
+    got = resolved(jacobians, wanted, dims, code, box=(-infinite, infinite))
+    for field in ("increments", "ranks", "nullities", "stationarity"):
+        np.testing.assert_array_equal(getattr(expected, field), getattr(got, field))
 
 
 def test_a_saturated_joint_is_fixed_at_its_bound_and_the_others_make_up_for_it() -> None:
@@ -71,11 +71,9 @@ def test_a_saturated_joint_is_fixed_at_its_bound_and_the_others_make_up_for_it()
     jacobian = np.array([[1.0, 1.0]])
     wanted = np.array([2.0])
     lower, upper = np.array([-0.5, -10.0]), np.array([0.5, 10.0])
-    increments, _, nullities, _ = saturation.saturate(
-        jacobian, wanted, np.array([1]), 0, NONE, False, 0.0, methods.RTOL, lower, upper
-    )
-    np.testing.assert_allclose(increments[0], [0.5, 1.5])
-    assert list(nullities) == [0]  # the saturated joint is not redundancy
+    step = resolved(jacobian, wanted, np.array([1]), 0, box=(lower, upper))
+    np.testing.assert_allclose(step.increments[1], [0.5, 1.5])
+    assert list(step.nullities) == [0]  # the saturated joint is not redundancy
 
 
 def _assert_levenberg_marquardt(jacobian: np.ndarray, residual: np.ndarray, damping: float, step) -> None:
@@ -92,12 +90,11 @@ def test_damped_step_is_levenberg_marquardt_and_saturates_like_sns(seed, m, n, d
     rng = np.random.default_rng(seed)
     jacobian = rng.standard_normal((m, n))
     residual = rng.standard_normal(m)
-    step = np.empty(n)
     infinite = np.full(n, np.inf)
-    damped.damped_step(jacobian, residual, damping, -infinite, infinite, step)
+    step = damped.damped_step(jacobian, residual, damping, Box(-infinite, infinite))
     _assert_levenberg_marquardt(jacobian, residual, damping, step)
     lower, upper = -rng.uniform(0.0, 0.3, n), rng.uniform(0.0, 0.3, n)
-    damped.damped_step(jacobian, residual, damping, lower, upper, step)
+    step = damped.damped_step(jacobian, residual, damping, Box(lower, upper))
     assert np.all(step >= lower) and np.all(step <= upper)
     # The joints not at a bound solve the damped problem with the others fixed.
     saturated = (step == lower) | (step == upper)
@@ -108,8 +105,7 @@ def test_damped_step_is_levenberg_marquardt_and_saturates_like_sns(seed, m, n, d
 
 
 def test_damped_step_of_a_task_no_joint_moves_is_zero() -> None:
-    step = np.full(3, np.nan)
-    damped.damped_step(np.zeros((2, 3)), np.ones(2), 0.0, -np.ones(3), np.ones(3), step)
+    step = damped.damped_step(np.zeros((2, 3)), np.ones(2), 0.0, Box(-np.ones(3), np.ones(3)))
     np.testing.assert_array_equal(step, 0.0)
 
 
@@ -122,7 +118,7 @@ def test_limit_index_and_periodic_joints(panda: redik.Robot, ur5: redik.Robot, k
     assert not kinova.periodic.any()
     q = kinova.random_configuration(0)
     lower, upper = np.full(6, -np.inf), np.full(6, np.inf)
-    limits.tangent_bounds(q, kinova.lower, kinova.upper, kinova.limit_index, lower, upper)
+    redik.PositionLimit(kinova).bound(kinova.kinematics(q), lower, upper, np.zeros(6))
     assert np.isinf(lower[[0, 3, 5]]).all() and np.isinf(upper[[0, 3, 5]]).all()
     np.testing.assert_allclose(lower[[1, 2, 4]], kinova.lower[[2, 3, 6]] - q[[2, 3, 6]])
     np.testing.assert_allclose(upper[[1, 2, 4]], kinova.upper[[2, 3, 6]] - q[[2, 3, 6]])
@@ -132,21 +128,23 @@ def test_limit_index_and_periodic_joints(panda: redik.Robot, ur5: redik.Robot, k
 def test_wrap_moves_periodic_joints_by_whole_turns(ur5: redik.Robot, turns: int) -> None:
     q = ur5.random_configuration(turns + 10)
     moved = q + 2.0 * np.pi * turns * np.array([1, 0, 1, 0, 0, 1]) + np.array([0.0, 9.0, 0, 0, 0, 0])
-    wrapped = moved.copy()
-    limits.wrap(wrapped, ur5.lower, ur5.upper, ur5.periodic)
+    wrapped = _native.limits.wrap(ur5.native, moved)
     assert np.all(wrapped >= ur5.lower) and np.all(wrapped <= ur5.upper)
     np.testing.assert_allclose(np.cos(wrapped), np.cos(moved), atol=1e-12)
     np.testing.assert_allclose(np.sin(wrapped), np.sin(moved), atol=1e-12)
 
 
-def test_clamp_clips_only_bounded_coordinates(kinova: redik.Robot) -> None:
+def test_a_step_lands_within_the_limits_and_clips_only_bounded_coordinates(kinova: redik.Robot) -> None:
+    """Integrate a step past joint 2's upper limit: the saturated step stops at it; the continuous joints stay
+    on their unit circles."""
     q = kinova.random_configuration(3)
-    q[2] = kinova.upper[2] + 1.0
-    expected = q.copy()
-    expected[2] = kinova.upper[2]
-    limits.clamp(q, kinova.lower, kinova.upper)
-    np.testing.assert_array_equal(q, expected)
-    assert pin.isNormalized(kinova.model, q)
+    stack = redik.Stack([redik.PostureTask(kinova, kinova.neutral())], limits=True)
+    dq = np.zeros(6)
+    dq[1] = kinova.upper[2] - q[2] + 1.0
+    landed = stack.integrate(q, dq)
+    assert landed[2] == kinova.upper[2]
+    assert pin.isNormalized(kinova.model, landed)
+    np.testing.assert_array_equal(np.delete(landed, 2), np.delete(pin.integrate(kinova.model, q, dq), 2))
 
 
 def test_solve_with_limits_keeps_every_iterate_inside(panda: redik.Robot) -> None:

@@ -1,4 +1,4 @@
-"""The compiled QR kernels against numpy."""
+"""The decompositions under every step (Eigen's pivoted QR, compiled) against numpy's SVD."""
 
 from __future__ import annotations
 
@@ -49,19 +49,21 @@ def test_least_squares_is_the_damped_pseudoinverse_with_a_null_basis(
 
 @settings(max_examples=100, deadline=None)
 @given(matrices())
-def test_pivoted_qr_factorises(matrix: np.ndarray) -> None:
-    q, r, perm = linalg.qr_pivoted(matrix)
-    np.testing.assert_allclose(q @ r, matrix[:, perm], atol=1e-12 * max(1.0, np.abs(matrix).max(initial=0.0)))
+def test_rank_revealing_qr_factorises_the_transpose(matrix: np.ndarray) -> None:
+    tol = 1e-10 * max(np.linalg.norm(matrix), 1e-300)
+    q, r, perm, rank = linalg.rank_revealing(matrix, tol)
+    np.testing.assert_allclose(q @ r, matrix.T[:, perm], atol=1e-12 * max(1.0, np.abs(matrix).max(initial=0.0)))
     np.testing.assert_allclose(q.T @ q, np.eye(len(q)), atol=1e-12)
     diagonal = np.abs(np.diag(r))
     assert np.all(diagonal[:-1] >= diagonal[1:] - 1e-12 * max(1.0, diagonal.max(initial=0.0)))
     np.testing.assert_array_equal(np.tril(r, -1), 0.0)
+    assert rank == int(np.sum(diagonal > tol)) and np.all(diagonal[:rank] > tol)
 
 
-@pytest.mark.parametrize("shape", [(linalg.LAPACK_FROM, linalg.LAPACK_FROM), (40, 56), (64, 48), (64, 64)])
-@pytest.mark.parametrize("damping", [0.0, 0.05])
-def test_least_squares_of_the_larger_matrices_through_lapack(shape: tuple[int, int], damping: float) -> None:
-    """From LAPACK_FROM rows and columns on the decomposition is LAPACK's: same contract, same answers."""
+@pytest.mark.parametrize("shape", [(32, 32), (40, 56), (64, 48), (64, 64)])
+@pytest.mark.parametrize("damping", [0.0, 0.05, 1e6])
+def test_least_squares_of_the_larger_matrices(shape: tuple[int, int], damping: float) -> None:
+    """The 64-joint chains' sizes: the same contract, and a damping whose square would be 1e12 times J's."""
     rng = np.random.default_rng(shape[0] * 100 + shape[1])
     rank = min(shape) - 3
     matrix = rng.standard_normal((shape[0], rank)) @ rng.standard_normal((rank, shape[1]))

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from conftest import resolved
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -55,11 +56,9 @@ def _resolve(case: Case, method: str, weighted: bool, dp: np.ndarray | None = No
     wanted = np.concatenate([case.dp if dp is None else dp, case.ds])
     dims = np.array([case.primary.shape[0], case.secondary.shape[0]])
     weighting = case.weighting if weighted else NONE
-    increments, _, _, finite = methods.resolve(
-        jacobians, wanted, dims, CODES[method], weighting, weighted, 0.0, methods.RTOL
-    )
-    assert finite
-    return increments
+    step = resolved(jacobians, wanted, dims, CODES[method], weighting)
+    assert np.isfinite(step.step_norm)
+    return step.increments[1:]
 
 
 def _null_basis(matrix: np.ndarray) -> np.ndarray:
@@ -72,9 +71,7 @@ def _null_basis(matrix: np.ndarray) -> np.ndarray:
 @given(cases(), st.booleans())
 def test_null_projector_is_idempotent_and_annihilated_by_primary(case: Case, weighted: bool) -> None:
     weighting = case.weighting if weighted else NONE
-    pseudoinverse, null, projector = methods.primary_decomposition(
-        case.primary, weighting, weighted, 0.0, methods.RTOL
-    )
+    pseudoinverse, null, projector = methods.primary_decomposition(case.primary, weighting, 0.0, methods.RTOL)
     scale = max(1.0, np.abs(projector).max())
     np.testing.assert_allclose(projector @ projector, projector, atol=1e-9 * scale)
     np.testing.assert_allclose(case.primary @ projector, 0.0, atol=1e-9 * scale * np.abs(case.primary).max())
@@ -93,7 +90,7 @@ def test_weighted_pseudoinverse_is_eq_3_at_full_rank(case: Case) -> None:
     primary = np.random.default_rng(0).standard_normal(case.primary.shape)  # full row rank
     inverse = np.linalg.inv(case.weighting)
     expected = inverse @ primary.T @ np.linalg.inv(primary @ inverse @ primary.T)
-    pseudoinverse, _, _ = methods.primary_decomposition(primary, case.weighting, True, 0.0, methods.RTOL)
+    pseudoinverse, _, _ = methods.primary_decomposition(primary, case.weighting, 0.0, methods.RTOL)
     np.testing.assert_allclose(pseudoinverse, expected, atol=1e-8 * max(1.0, np.abs(expected).max()))
 
 
@@ -238,9 +235,8 @@ def test_singular_and_empty_levels_stay_finite(method: str) -> None:
     """Zero Jacobians, a fully constrained primary and no redundancy at all."""
     jacobians = np.vstack([np.zeros((2, 4)), np.eye(4), np.ones((1, 4))])
     wanted = np.array([1.0, -1.0, 1.0, 2.0, 3.0, 4.0, 5.0])
-    increments, ranks, nullities, finite = methods.resolve(
-        jacobians, wanted, np.array([2, 4, 1]), CODES[method], NONE, False, 0.0, methods.RTOL
-    )
+    step = resolved(jacobians, wanted, np.array([2, 4, 1]), CODES[method])
+    increments, ranks, nullities, finite = step.increments[1:], step.ranks, step.nullities, np.isfinite(step.step_norm)
     assert finite
     assert list(ranks) == [0, 4, 0]
     assert list(nullities) == [4, 0, 0]
@@ -251,7 +247,7 @@ def test_singular_and_empty_levels_stay_finite(method: str) -> None:
 def test_damping_bounds_the_step_at_a_singularity() -> None:
     primary = np.array([[1.0, 0.0, 0.0], [0.0, 1e-9, 0.0]])
     wanted = np.array([0.0, 1.0])
-    undamped, _, _, _ = methods.resolve(primary, wanted, np.array([2]), 0, NONE, False, 0.0, methods.RTOL)
-    damped, _, _, _ = methods.resolve(primary, wanted, np.array([2]), 0, NONE, False, 0.1, methods.RTOL)
+    undamped = resolved(primary, wanted, np.array([2]), 0).increments[1:]
+    damped = resolved(primary, wanted, np.array([2]), 0, damping=0.1).increments[1:]
     assert np.linalg.norm(undamped) > 1e8
     assert np.linalg.norm(damped) < 1e-6

@@ -1,4 +1,4 @@
-"""The compiled reach phase: its kinematics against Pinocchio, its two kinematics sources, its seeds."""
+"""The compiled reach phase: one pipeline with the solvers' step, on every zoo arm and a free-flyer; its seeds."""
 
 from __future__ import annotations
 
@@ -8,48 +8,57 @@ import pytest
 from conftest import zoo_arm
 
 import redik
-from redik import _native, zoo
+from redik import zoo
 from redik.solvers import reach as reach_module
-from redik.solvers.ik import goal_of, restart_seed
+from redik.solvers.ik import restart_seed
 
 TOL = 1e-6
 
 
 @pytest.fixture(scope="module")
 def floating_panda() -> redik.Robot:
-    """The Panda on a free-flyer: a joint the compiled chain lacks, so Pinocchio through Python."""
+    """The Panda on a free-flyer: its quaternion is on a manifold of its own."""
     return redik.load("panda", tip="panda_hand_tcp", floating_base=True)
 
 
 @pytest.mark.parametrize("name", list(zoo.ARMS))
-def test_the_compiled_chain_is_pinocchio_on_every_zoo_arm(zoo_arms: dict, name: str) -> None:
+def test_the_reach_measures_its_errors_as_pinocchio_does_on_every_zoo_arm(zoo_arms: dict, name: str) -> None:
     arm = zoo.ARMS[name]
     robot = zoo_arm(zoo_arms, name)
-    frame_id = robot.frame_id(arm.tip)
-    kinematics = reach_module.frame_kinematics(robot, frame_id)
-    assert isinstance(kinematics, _native.Chain) and kinematics.threadsafe
+    reach = reach_module.cached_reach(robot, arm.tip, TOL, True)
     rng = np.random.default_rng(5)
     for _ in range(5):
+        target = robot.frame_placement(robot.random_configuration(rng), arm.tip)
+        reach.aim(target)
         q = robot.random_configuration(rng)
-        placement, jacobian = _native.frame_kinematics(kinematics, q)
-        expected = robot.kinematics(q)
-        np.testing.assert_allclose(placement, expected.placement(frame_id).homogeneous, rtol=0, atol=1e-13)
-        np.testing.assert_allclose(jacobian, expected.jacobian(frame_id), rtol=0, atol=1e-13)
-        dq = rng.normal(size=robot.nv)
-        moved = _native.integrate(kinematics, q, dq)
-        np.testing.assert_allclose(moved, pin.integrate(robot.model, q, dq), rtol=0, atol=1e-13)
-        assert pin.isNormalized(robot.model, moved, 1e-12)
+        placement = robot.frame_placement(q, arm.tip)
+        position, rotation = reach.errors(q)
+        assert position == pytest.approx(np.linalg.norm(placement.translation - target.translation), abs=1e-12)
+        angle = np.linalg.norm(pin.log3(target.rotation.T @ placement.rotation))
+        assert rotation == pytest.approx(angle, abs=1e-9)
 
 
-def test_a_joint_the_chain_lacks_goes_through_pinocchio(floating_panda: redik.Robot) -> None:
+def test_a_trial_step_is_the_solvers_step_at_the_trials_damping(panda: redik.Robot) -> None:
+    """One pipeline: the reach's first trial from q is Stack([pose], damping=sqrt(0.01 E), limits=True)'s step."""
+    rng = np.random.default_rng(1)
+    checked = 0
+    while checked < 5:
+        q = panda.random_configuration(rng)
+        goal = panda.frame_placement(q + rng.normal(scale=0.1, size=7), "panda_hand_tcp")
+        reach = reach_module.cached_reach(panda, "panda_hand_tcp", TOL, True)
+        reach.aim(goal)
+        attempt = reach.descend(q, 1)
+        if len(attempt.iterates) < 2:  # the first trial was rejected: nothing to compare
+            continue
+        pose = redik.PoseTask(panda, "panda_hand_tcp", goal)
+        energy = 0.5 * float(np.sum(pose.residual(q) ** 2))
+        stack = redik.Stack([pose], kp=1.0, damping=np.sqrt(1e-2 * energy), limits=True)
+        np.testing.assert_array_equal(attempt.iterates[1], stack.integrate(q, stack.step(q).dq))
+        checked += 1
+
+
+def test_a_free_flyer_reaches_on_its_manifold(floating_panda: redik.Robot) -> None:
     robot = floating_panda
-    frame_id = robot.frame_id("panda_hand_tcp")
-    kinematics = reach_module.frame_kinematics(robot, frame_id)
-    assert isinstance(kinematics, _native.PythonKinematics) and not kinematics.threadsafe
-    q = robot.random_configuration(3)
-    placement, jacobian = _native.frame_kinematics(kinematics, q)
-    np.testing.assert_array_equal(placement, robot.frame_placement(q, frame_id).homogeneous)
-    np.testing.assert_array_equal(jacobian, robot.kinematics(q).jacobian(frame_id))
     rng = np.random.default_rng(4)
     for _ in range(3):
         goal = robot.frame_placement(robot.random_configuration(rng), "panda_hand_tcp")
@@ -58,40 +67,13 @@ def test_a_joint_the_chain_lacks_goes_through_pinocchio(floating_panda: redik.Ro
         assert pin.isNormalized(robot.model, result.q, 1e-9)
 
 
-def test_both_kinematics_sources_take_the_same_descent(panda: redik.Robot) -> None:
-    """The chain and Pinocchio through Python differ by rounding only: one descent, one answer."""
-    frame_id = panda.frame_id("panda_hand_tcp")
-    compiled = reach_module.Reach(panda, frame_id, TOL)
-    python = reach_module.Reach(panda, frame_id, TOL)
-    python._native = _native.Reach(
-        _native.PythonKinematics(*reach_module._callbacks(panda, frame_id), panda.neutral(), panda.nv),
-        panda.lower,
-        panda.upper,
-        panda.limit_index,
-        panda.periodic,
-        TOL,
-    )
-    rng = np.random.default_rng(1)
-    checked = 0
-    while checked < 3:
-        q = panda.random_configuration(rng)
-        goal = goal_of(panda.frame_placement(q + rng.normal(scale=0.1, size=7), frame_id)).values
-        first, second = compiled.descend(q, goal, 100), python.descend(q, goal, 100)
-        if not first.converged:
-            continue
-        assert second.converged and first.steps == second.steps
-        np.testing.assert_allclose(first.iterates, second.iterates, rtol=0, atol=1e-9)
-        checked += 1
-
-
 def test_every_attempt_starts_and_stays_within_the_limits(kinova: redik.Robot) -> None:
     """A target out of reach: every restart descends from a random configuration within the limits."""
-    far = pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.5]))
-    reach = reach_module.cached_reach(kinova, "j2s6s200_end_effector", TOL)
-    values = goal_of(far).values
+    reach = reach_module.cached_reach(kinova, "j2s6s200_end_effector", TOL, True)
+    reach.aim(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.5])))
     for seed in range(20):
         # One restart of one step: the kept attempt is the start's or the restart's, whichever ended lower.
-        solved = reach.solve(kinova.neutral(), values, 1, 1, seed)
+        solved = reach.solve(kinova.neutral(), 1, 1, seed)
         assert not solved.converged and solved.restarts == 1
         for q in solved.iterates:
             assert kinova.within_limits(q) and pin.isNormalized(kinova.model, q, 1e-9)
@@ -116,9 +98,13 @@ def test_a_generator_gives_the_result_of_its_draw(panda: redik.Robot) -> None:
     assert (by_generator.iterations, by_generator.restarts) == (by_seed.iterations, by_seed.restarts)
 
 
-def test_reaches_are_kept_per_frame_and_tolerance(panda: redik.Robot) -> None:
-    first = reach_module.cached_reach(panda, "panda_hand_tcp", TOL)
-    assert reach_module.cached_reach(panda, "panda_hand_tcp", TOL) is first
-    assert reach_module.cached_reach(panda, "panda_hand_tcp", 1e-8) is not first
+def test_reaches_are_kept_per_frame_tolerance_target_kind_and_limits(panda: redik.Robot) -> None:
+    first = reach_module.cached_reach(panda, "panda_hand_tcp", TOL, True)
+    assert reach_module.cached_reach(panda, "panda_hand_tcp", TOL, True) is first
+    assert reach_module.cached_reach(panda, "panda_hand_tcp", 1e-8, True) is not first
+    assert reach_module.cached_reach(panda, "panda_hand_tcp", TOL, False) is not first
+    limit = redik.VelocityLimit(panda, 0.01)
+    assert reach_module.cached_reach(panda, "panda_hand_tcp", TOL, True, (limit,)) is not first
+    goal = panda.frame_placement(panda.random_configuration(2), "panda_hand_tcp")
     with pytest.raises(redik.InvalidInput, match="tol"):
-        reach_module.cached_reach(panda, "panda_hand_tcp", True)  # type: ignore[arg-type]
+        redik.ik(panda, "panda_hand_tcp", goal, tol=True)  # type: ignore[arg-type]

@@ -147,7 +147,7 @@ def test_the_plan_builds_the_limits_and_refuses_limits_of_the_wrong_length(panda
     velocity = next(limit for limit in plan.limits if isinstance(limit, redik.VelocityLimit))
     np.testing.assert_array_equal(velocity.velocity, np.full(7, 0.5))
     np.testing.assert_array_equal(velocity.acceleration, np.full(7, 3.0))
-    assert plan.collisions is None and isinstance(plan.secondary, redik.JointLimitTask)
+    assert plan.collisions is None and isinstance(plan.secondary, redik.JointCentringTask)
     with pytest.raises(redik.InvalidInput, match="velocity_limits must have one value or 7"):
         Plan(panda, Settings.parse(values(velocity_limits=[0.5, 0.5])), q)
     with pytest.raises(redik.InvalidInput, match="q_ref"):

@@ -137,7 +137,9 @@ def test_priority_stack_levels_do_not_disturb_higher_ones(panda: redik.Robot) ->
         assert st.levels.shape == (3, 7)
         np.testing.assert_allclose(hand.jacobian(q) @ st.levels[1:].sum(axis=0), 0.0, atol=1e-10)
         np.testing.assert_allclose(elbow.jacobian(q) @ st.levels[2], 0.0, atol=1e-10)
-    result = redik.solve([hand, elbow, posture], q, max_iter=400, tol=1e-9)
+    # Undamped, this start is nearly singular for the elbow: steps of hundreds of radians, a chaotic path
+    # that converges or not with the last bit of rounding. Damped, the iteration is well posed.
+    result = redik.solve([hand, elbow, posture], q, max_iter=400, tol=1e-9, damping=0.05)
     assert result.history.level_costs.shape == (result.iterations + 1, 2)
     assert result.history.primary[-1] < 1e-9
 

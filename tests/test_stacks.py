@@ -47,7 +47,7 @@ def _pool(robot: redik.Robot, tip: str, rng: np.random.Generator) -> list[redik.
             redik.PositionTask(robot, elbow, rng.standard_normal(1), axes="y"),
             redik.StaticTorqueTask(robot, "ee", PAPER_FORCE),
             redik.PostureTask(robot, robot.random_configuration(rng)),
-            redik.JointLimitTask(robot),
+            redik.JointCentringTask(robot),
         ]
         return tasks
     return [
@@ -57,7 +57,7 @@ def _pool(robot: redik.Robot, tip: str, rng: np.random.Generator) -> list[redik.
         redik.PositionTask(robot, elbow, rng.standard_normal(1), axes="z"),
         redik.StaticTorqueTask(robot, tip, rng.standard_normal(6)),
         redik.PostureTask(robot, robot.random_configuration(rng)),
-        redik.JointLimitTask(robot),
+        redik.JointCentringTask(robot),
         redik.ManipulabilityTask(robot, tip, rows="linear"),
     ]
 

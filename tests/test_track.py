@@ -95,18 +95,17 @@ def test_an_acceleration_limit_reads_the_previous_step(panda: redik.Robot) -> No
     limit = redik.VelocityLimit(panda, DT, acceleration=20.0)
     stack, _ = _stack(panda, ks=0.05, limits=[limit])
     result = redik.track(stack, _circle(panda, duration=0.3), Q0, DT)
-    changes = np.abs(np.diff(result.dq, axis=0))
+    # The run starts at rest: the first step's change is from a previous increment of zero.
+    changes = np.abs(np.diff(np.vstack([np.zeros(panda.nv), result.dq]), axis=0))
     assert changes.max() <= 20.0 * DT * DT * (1 + 1e-9)
-    assert np.abs(result.dq[0]).max() > 20.0 * DT * DT  # the first step has no previous to respect
     # Each step's saturated joints are those at a bound of its box, the previous step's included.
     speed, change = limit.velocity * DT, 20.0 * DT * DT
-    lower = np.maximum(-speed, result.dq[:-1] - change)
-    upper = np.minimum(speed, result.dq[:-1] + change)
-    at_bound = np.isclose(result.dq[1:], lower, rtol=0, atol=1e-15) | np.isclose(
-        result.dq[1:], upper, rtol=0, atol=1e-15
-    )
-    np.testing.assert_array_equal(result.saturated[1:], at_bound)
-    assert result.saturated[1:].any()
+    previous = np.vstack([np.zeros(panda.nv), result.dq[:-1]])
+    lower = np.maximum(-speed, previous - change)
+    upper = np.minimum(speed, previous + change)
+    at_bound = np.isclose(result.dq, lower, rtol=0, atol=1e-15) | np.isclose(result.dq, upper, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(result.saturated, at_bound)
+    assert result.saturated[0].any() and result.saturated[1:].any()
 
 
 def test_a_callable_trajectory_and_a_controller_loop(panda: redik.Robot) -> None:

@@ -30,6 +30,11 @@ Vector measured(const World& world, PairState& state, Kinematics& kinematics) {
 
 void bind_collision(nb::module_& m) {
     m.attr("TOLERANCE") = World::TOLERANCE;
+    m.def("coal_work", [] {
+        const CoalWork work = coal_work();
+        return nb::make_tuple(work.pairs, work.seconds);
+    }, "(pairs measured, seconds spent in coal) by every coal pass of this process since the last reset.");
+    m.def("reset_coal_work", &reset_coal_work, "Start counting coal's work afresh.");
     m.attr("SLACK") = World::SLACK;
 
     nb::class_<Pose>(m, "Pose", "An obstacle's pose in the world, which the pairs read at every evaluation.")

@@ -4,6 +4,8 @@
 #include <coal/distance.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -137,7 +139,28 @@ double World::coal_distance(PairState& state, Index p) const {
     return distance;
 }
 
+namespace {
+std::atomic<long long> measured_pairs{0};
+std::atomic<long long> coal_nanoseconds{0};
+}  // namespace
+
+CoalWork coal_work() { return {measured_pairs.load(), 1e-9 * static_cast<double>(coal_nanoseconds.load())}; }
+
+void reset_coal_work() {
+    measured_pairs = 0;
+    coal_nanoseconds = 0;
+}
+
 void World::run(PairState& state) const {
+    const auto start = std::chrono::steady_clock::now();
+    measured_pairs += static_cast<long long>(state.selected.size());
+    struct Clock {
+        std::chrono::steady_clock::time_point start;
+        ~Clock() {
+            coal_nanoseconds += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                    std::chrono::steady_clock::now() - start).count();
+        }
+    } clock{start};
     for (const Index p : state.selected) {
         const double distance = coal_distance(state, p);
         if (!(distance > FAILED) || !std::isfinite(distance)) {

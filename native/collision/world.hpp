@@ -149,6 +149,14 @@ class World {
     std::vector<std::vector<bool>> moves_;  // per body: which tangent coordinates move it
 };
 
+// What every coal pass of this process measured, for the benchmarks: the pairs and the seconds spent in coal.
+struct CoalWork {
+    long long pairs = 0;
+    double seconds = 0.0;
+};
+CoalWork coal_work();
+void reset_coal_work();
+
 // Built from a Shape by collision/shapes.cpp; throws InvalidInput for a kind coal lacks here.
 std::shared_ptr<coal::CollisionGeometry> make_shape(const Shape& shape);
 

@@ -31,6 +31,14 @@ NumPy<T> numpy_copy(const T* values, std::initializer_list<size_t> shape) {
     return NumPy<T>(owned->data(), shape, owner);
 }
 
+// A NumPy array viewing memory that C++ owns and keeps alive while Python uses it (a callback's buffers): an
+// owner that frees nothing, so that nanobind hands Python a view, not a copy.
+template <class T>
+NumPy<T> numpy_view(T* values, std::initializer_list<size_t> shape) {
+    nb::capsule owner(values, [](void*) noexcept {});
+    return NumPy<T>(values, shape, owner);
+}
+
 // The rooms, each bound into its own submodule of redik._native.
 void bind_model(nb::module_& m);
 void bind_resolve(nb::module_& m);

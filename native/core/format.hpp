@@ -11,7 +11,10 @@ namespace redik {
 inline std::string format_number(double value) {
     char buffer[32];
     const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-    return std::string(buffer, result.ptr);
+    std::string text(buffer, result.ptr);
+    // Python writes a whole float with its point: 0.0, not 0.
+    if (text.find_first_of(".en") == std::string::npos) text += ".0";
+    return text;
 }
 
 inline std::string format_vector(const ConstVectorRef& values) {

@@ -31,7 +31,7 @@ namespace {
 nb::object borrowed(Kinematics& kinematics) { return nb::cast(&kinematics, nb::rv_policy::reference); }
 
 // A NumPy view of an Eigen vector, for the Python side to write into.
-NumPy<double> view(Vector& v) { return NumPy<double>(v.data(), {static_cast<size_t>(v.size())}); }
+NumPy<double> view(Vector& v) { return numpy_view(v.data(), {static_cast<size_t>(v.size())}); }
 
 }  // namespace
 

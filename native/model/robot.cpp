@@ -16,6 +16,20 @@ namespace {
 constexpr double UNBOUNDED = 1e300;
 const double INF = std::numeric_limits<double>::infinity();
 
+// Pinocchio 4.1's serialization leaves a mimic joint's extended sizes unset (they are not archived), and a
+// Data of such a model crashes; the joint is rebuilt from what was archived (its joint, scaling, offset and
+// indices), as Pinocchio's own constructor would build it.
+void repair_mimic_joints(pinocchio::Model& model) {
+    for (auto& joint : model.joints) {
+        if (joint.shortname() != "JointModelMimic") continue;
+        const auto old = boost::get<pinocchio::JointModelMimic>(joint.toVariant());
+        pinocchio::JointModelMimic fixed(old.jmodel(), old.scaling(), old.offset());
+        fixed.setMimicIndexes(old.jmodel().id(), old.idx_q(), old.idx_v(), old.jmodel().idx_vExtended());
+        fixed.setIndexes(old.id(), 0, 0, old.idx_vExtended());
+        joint = fixed;
+    }
+}
+
 bool is_revolute(const std::string& kind) {
     return kind == "JointModelRX" || kind == "JointModelRY" || kind == "JointModelRZ" ||
            kind == "JointModelRevoluteUnaligned";
@@ -30,6 +44,7 @@ Robot::Robot(const std::string& serialized) : model_(std::make_unique<Model>()) 
     } catch (const std::exception& error) {
         throw InvalidInput(std::string("Pinocchio cannot read this serialised model: ") + error.what());
     }
+    repair_mimic_joints(model);
     nq_ = model.nq;
     nv_ = model.nv;
     lower_ = model.lowerPositionLimit;

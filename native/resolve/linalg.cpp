@@ -11,10 +11,16 @@ namespace redik {
 RankRevealing rank_revealing(const ConstMatrixRef& m, double tol) {
     RankRevealing out;
     const Index rows = m.rows(), cols = m.cols();
+    out.perm.resize(static_cast<size_t>(rows));
+    for (Index j = 0; j < rows; ++j) out.perm[static_cast<size_t>(j)] = j;
+    if (rows == 0 || cols == 0) {  // Eigen's QR needs both sides; an empty matrix has rank 0
+        out.q = Matrix::Identity(cols, cols);
+        out.r = Matrix::Zero(cols, rows);
+        return out;
+    }
     Eigen::ColPivHouseholderQR<Matrix> qr(m.transpose());
     out.q = qr.householderQ();
     out.r = qr.matrixQR().triangularView<Eigen::Upper>();
-    out.perm.resize(static_cast<size_t>(rows));
     for (Index j = 0; j < rows; ++j) out.perm[static_cast<size_t>(j)] = qr.colsPermutation().indices()[j];
     const Index steps = std::min(rows, cols);
     while (out.rank < steps && std::fabs(out.r(out.rank, out.rank)) > tol) ++out.rank;

@@ -66,7 +66,8 @@ void bind_track(nb::module_& m) {
     nb::class_<Trajectory>(m, "Trajectory", "A target and its velocity at each time of a span.")
         .def("sample", [](const Trajectory& t, double time) { return sample_tuple(t.at(time)); }, "t"_a,
              "(placed, target, velocity) at t: a placement (4, 4) or a point, and its velocity.")
-        .def_prop_ro("span", [](const Trajectory& t) { return std::make_pair(t.start(), t.end()); });
+        .def_prop_ro("span", [](const Trajectory& t) { return std::make_pair(t.start(), t.end()); })
+        .def_rw("name", &Trajectory::name, "How errors call it.");
     nb::class_<Waypoints, Trajectory>(m, "Waypoints", "Through points at times, at rest at each.")
         .def(nb::new_([](const std::vector<Vector>& points, const std::vector<double>& times, bool linear) {
             return std::make_shared<Waypoints>(points, times, linear);

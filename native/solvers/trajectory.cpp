@@ -9,14 +9,14 @@
 namespace redik {
 
 Trajectory::Trajectory(double start, double end) : start_(start), end_(end) {
-    require(std::isfinite(start) && !(end < start), "a trajectory spans [start, end], start finite");
+    require(!std::isnan(start) && !std::isnan(end) && start <= end, "a trajectory spans [start, end], start <= end");
 }
 
 Sample Trajectory::at(double t) const {
     require(std::isfinite(t), "t must be a finite number, got " + format_number(t));
     if (!(start_ <= t && t <= end_))
         throw InvalidInput("t=" + format_number(t) + " is outside the span [" + format_number(start_) + ", " +
-                           format_number(end_) + "] of this trajectory");
+                           format_number(end_) + "] of this " + name);
     return sample(t);
 }
 

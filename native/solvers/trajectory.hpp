@@ -20,6 +20,8 @@ class Trajectory {
     virtual bool compiled() const { return true; }
     double start() const { return start_; }
     double end() const { return end_; }
+    // How errors call it (the Python class's name).
+    std::string name = "trajectory";
 
   private:
     double start_, end_;

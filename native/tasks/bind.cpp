@@ -32,8 +32,8 @@ void PythonTask::write(Kinematics& kinematics, VectorRef residual, MatrixRef jac
     nb::gil_scoped_acquire gil;
     const size_t dim = static_cast<size_t>(this->dim()), nv = static_cast<size_t>(robot().nv());
     std::vector<double> values(dim + dim * nv, 0.0);
-    NumPy<double> r(values.data(), {dim});
-    NumPy<double> j(values.data() + dim, {dim, nv});
+    NumPy<double> r = numpy_view(values.data(), {dim});
+    NumPy<double> j = numpy_view(values.data() + dim, {dim, nv});
     callbacks_->bridge.attr("write")(callbacks_->owner, nb::cast(&kinematics, nb::rv_policy::reference), r, j);
     residual = Eigen::Map<const Vector>(values.data(), this->dim());
     jacobian = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(

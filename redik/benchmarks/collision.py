@@ -19,13 +19,14 @@ spheres, the fast one) and ``panda`` (the convex hulls of its meshes).
   obstacles are objects of the same geometry model), with daqp; its
   ``Configuration.update`` runs Pinocchio's collision and distance passes.
   The barrier holds the pairs within the influence distance at this posture.
-* **coal pass**: one ``pinocchio.computeDistances`` over every pair, for scale.
+* **coal pass**: the signed distances of every pair at once
+  (:meth:`CollisionPairs.signed_distances <redik.model.collision.CollisionPairs.signed_distances>`),
+  for scale.
 
 The share of the collision step spent in coal is measured apart, over
-steps at the same configuration: the time inside its coal passes
-(:meth:`CollisionPairs.run <redik.model.collision.CollisionPairs.run>`,
-Pinocchio's activation of the selected pairs and ``computeDistances``)
-over the time of the steps, with the pairs those passes measured.
+steps at the same configuration: the time inside its coal passes (counted by
+the compiled collision room, ``redik._native.collision.coal_work``) over the
+time of the steps, with the pairs those passes measured.
 
 Timed interleaved (:mod:`redik.benchmarks.timing`). Run
 ``python -m redik.benchmarks.collision`` or ``redik bench``.
@@ -41,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .. import _native
 from ..limits import Collisions
 from ..model.collision import CollisionPairs, Obstacle
 from ..model.loading import load
@@ -105,11 +107,11 @@ def step_times(scene: Scene, rounds: int = 15, peers: bool = True) -> dict[str, 
     stack = Stack([scene.primary, scene.posture], limits=[scene.collisions])
     plain = Stack([scene.primary, scene.posture])
     pairs = pairs_only(robot)
-    pairs.place(robot.kinematics(q))
+    kinematics = robot.kinematics(q)
     subjects = {
         "redik collision step": lambda: stack.step(q),
         "redik step without collisions": lambda: plain.step(q),
-        "coal pass": lambda: pin.computeDistances(pairs.model, pairs.data),
+        "coal pass": lambda: pairs.signed_distances(kinematics),
     }
     near = int((scene.collisions.pairs.signed_distances(robot.kinematics(q)) < INFLUENCE).sum())
     if peers:
@@ -127,29 +129,16 @@ def step_times(scene: Scene, rounds: int = 15, peers: bool = True) -> dict[str, 
 def coal_share(stack: Stack, collisions: Collisions, q: np.ndarray, steps: int = 300) -> tuple[float, float]:
     """The share of ``steps`` collision steps at q spent in coal, and the pairs it measured per step.
 
-    Times each pass of :meth:`CollisionPairs.run <redik.model.collision.CollisionPairs.run>`
-    within the steps, through a wrapper on the collision limit's pairs that
-    is removed afterwards.
+    The compiled collision room counts the pairs and the time of every coal pass of the process
+    (``_native.collision.coal_work``); nothing else runs coal meanwhile.
     """
-    pairs = collisions.pairs
-    run = pairs.run
-    spent, measured = 0.0, 0
-
-    def timed() -> None:
-        nonlocal spent, measured
-        measured += len(pairs.kernel.selected)
-        start = time.perf_counter()
-        run()
-        spent += time.perf_counter() - start
-
-    pairs.run = timed  # type: ignore[method-assign]
-    try:
-        start = time.perf_counter()
-        for _ in range(steps):
-            stack.step(q)
-        total = time.perf_counter() - start
-    finally:
-        del pairs.run
+    stack.step(q)
+    _native.collision.reset_coal_work()
+    start = time.perf_counter()
+    for _ in range(steps):
+        stack.step(q)
+    total = time.perf_counter() - start
+    measured, spent = _native.collision.coal_work()
     return spent / total, measured / steps
 
 

@@ -23,8 +23,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..model.zoo import ARMS
+from ..solvers.calls import step
 from ..solvers.ik import ik
-from ..solvers.stack import step
 from .ik import draw, pose_errors
 from .step import Scene
 from .timing import Timing, measure

@@ -23,7 +23,8 @@ import pinocchio as pin
 from ..model.loading import load
 from ..model.robot import Robot
 from ..resolve.methods import METHODS, Method
-from ..solvers.stack import Stack, step
+from ..solvers.calls import step
+from ..solvers.stack import Stack
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask, Task
 from .chains import REACH, planar_chain
 from .timing import Timing, measure

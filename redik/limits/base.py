@@ -96,9 +96,12 @@ class NativeLimit(Limit):
     native: _native.limits.Limit
     """The compiled limit, set by each built-in limit's constructor."""
 
-    def bound(self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray) -> None:
-        """Narrow the box as the compiled limit does."""
-        self.native.bound(kinematics.native, lower, upper, _checks.vector(previous, self.robot.nv, "previous"))
+    def bound(
+        self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
+    ) -> None:
+        """Narrow the box as the compiled limit does (``previous`` None: at rest)."""
+        rest = np.zeros(self.robot.nv) if previous is None else _checks.vector(previous, self.robot.nv, "previous")
+        self.native.bound(kinematics.native, lower, upper, rest)
 
     def inequalities(self, kinematics: Kinematics) -> Inequalities | None:
         """The compiled limit's rows at q, or ``None`` for none."""

@@ -78,7 +78,7 @@ from ..model.collision import CollisionPairs, Obstacle
 from ..model.collision.pairs import LinkPairs
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import NativeLimit
+from .base import Inequalities, NativeLimit
 
 #: How many times :meth:`Collisions.admit` halves a step that coal finds too close, before taking none.
 HALVINGS: int = _native.limits.Collisions.HALVINGS
@@ -161,6 +161,17 @@ class Collisions(NativeLimit):
         self.native = _native.limits.Collisions(
             self.pairs.world, self.margin, self.influence, self.xi, allow_start_in_collision
         )
+
+    def inequalities(self, kinematics: Kinematics) -> Inequalities:
+        r"""The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
+
+        :math:`G_k = \partial d_k / \partial q` and
+        :math:`h_k = -\xi (d_k - d_s) / (d_i - d_s)` (module documentation),
+        in the order of ``pairs.names``. Raises :class:`~redik.CollisionError`
+        if a pair is closer than the margin, unless ``allow_start_in_collision``.
+        """
+        matrix, lower, names = self.native.rows(kinematics.native)
+        return Inequalities(matrix, lower, [tuple(name) for name in names])
 
     def check_start(self, kinematics: Kinematics) -> None:
         """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.

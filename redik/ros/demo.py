@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import (
     Collisions,
-    JointLimitTask,
+    JointCentringTask,
     Obstacle,
     PositionLimit,
     PositionTask,
@@ -104,7 +104,7 @@ def unobstructed(robot: Robot, q: np.ndarray, goal: np.ndarray) -> np.ndarray:
     start = robot.frame_placement(q, TIP).translation
     hand = PositionTask(robot, TIP, start)
     limits = [PositionLimit(robot), VelocityLimit(robot, dt)]
-    stack = Stack([hand, JointLimitTask(robot)], kp=50.0 * dt, ks=1.0 * dt, limits=limits)
+    stack = Stack([hand, JointCentringTask(robot)], kp=50.0 * dt, ks=1.0 * dt, limits=limits)
     duration = float(np.linalg.norm(goal - start)) / 0.25
     return track(stack, Waypoints([start, goal], [0.0, duration]), q, dt, duration).q
 

@@ -371,8 +371,7 @@ class ControllerNode(Node):
             self._fail(f"the controller stopped: {error}")
             return
         self._ticks += 1
-        q = pin.integrate(self.robot.model, q, step.dq)
-        controller.stack.project(q)
+        q = controller.stack.integrate(q, step.dq)
         self._q, self._step = q, step
         positions = chain.positions(q)
         if self.settings.command_interface == "position":

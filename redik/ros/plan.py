@@ -23,7 +23,7 @@ from .. import (
     Collisions,
     Controller,
     InvalidInput,
-    JointLimitTask,
+    JointCentringTask,
     Limit,
     Obstacle,
     PoseTask,
@@ -195,7 +195,7 @@ class Plan:
         if settings.secondary == "posture":
             return PostureTask(robot, settings.posture or start)
         if settings.secondary == "joint_centring":
-            return JointLimitTask(robot)
+            return JointCentringTask(robot)
         if settings.secondary == "static_torque":
             force = self.base_placement.rotation @ np.array(settings.load)
             return StaticTorqueTask(robot, self.tip, force)

@@ -2,13 +2,14 @@
 
 from . import pickling  # noqa: F401  (registers how a Stack and a Controller pickle)
 from .batch import BatchResult, solve_batch
+from .calls import step
 from .ik import IKResult, ik
 from .ik_batch import IKBatchResult, ik_batch
 from .options import Options
 from .runs import LineSearch
 from .solve import History, Result, solve
 from .stack import Stack
-from .step import Step, step
+from .step import Step
 from .track import Controller, TrackResult, track
 
 __all__ = [

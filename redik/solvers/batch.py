@@ -16,11 +16,9 @@ first use (a second or two: they import redik) and are kept for later batches.
 
 from __future__ import annotations
 
-import atexit
 import copy
 import os
 import pickle
-import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -28,13 +26,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _checks
+from .. import _checks, _native
 from ..errors import InvalidInput, RedikError
 from ..model.robot import Robot
-from .. import _native
 from ..resolve.methods import Method
 from ..tasks.base import Task
-from .forms import stack_arguments
+from .calls import stack_arguments
 from .options import OptionKeywords, Options
 from .runs import run_settings
 from .solve import StepControl, control_of
@@ -44,7 +41,7 @@ set_threads = _native.solvers.set_threads
 """Run batches on at most ``threads`` threads (0, the default: one per core)."""
 
 if TYPE_CHECKING:
-    from concurrent.futures import Executor, ProcessPoolExecutor
+    from concurrent.futures import Executor
 
     from typing_extensions import Unpack
 
@@ -192,15 +189,16 @@ def _in_chunks(
     ]
     from concurrent.futures.process import BrokenProcessPool
 
-    pool = _pool(chunks) if executor is None else executor
+    from .executors import discard_pool, process_pool
+
+    pool = process_pool(chunks) if executor is None else executor
     try:
         futures = [pool.submit(_solve_chunk, payload) for payload in payloads]
         parts = [future.result() for future in futures]
     except BrokenProcessPool as exc:
         if executor is None:
             # A dead worker breaks its pool for good: forget it, so the next batch starts afresh.
-            _pools.pop(chunks, None)
-            pool.shutdown(wait=False, cancel_futures=True)
+            discard_pool(chunks)
         raise RedikError(f"a worker process of solve_batch died ({exc}); the pool was discarded") from exc
     return BatchResult(
         np.concatenate([part.q for part in parts]),
@@ -254,35 +252,3 @@ def _solve_chunk(blob: bytes) -> BatchResult:
     return solve_batch(
         tasks, seeds, targets=targets, options=options, max_iter=max_iter, tol=tol, step_control=step_control
     )
-
-
-_pools: dict[int, ProcessPoolExecutor] = {}
-_POOLS_LOCK = threading.Lock()
-
-
-@atexit.register
-def _shut_down_pools() -> None:
-    for pool in _pools.values():
-        pool.shutdown(wait=False, cancel_futures=True)
-    _pools.clear()
-
-
-def _pool(workers: int) -> ProcessPoolExecutor:
-    """A pool of worker processes, started once and reused by later batches (from any thread)."""
-    with _POOLS_LOCK:
-        pool = _pools.get(workers)
-        if pool is None:
-            # Imported here: multiprocessing and concurrent.futures weigh on `import redik` otherwise.
-            import multiprocessing
-            from concurrent.futures import ProcessPoolExecutor
-
-            # spawn, not fork: the OpenMP threads of this process's batches do not survive a fork.
-            context = multiprocessing.get_context("spawn")
-            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
-            _pools[workers] = pool
-    return pool
-
-
-def _single_threaded() -> None:
-    # Each worker is one core already: its kernel loop must not spawn threads of its own.
-    set_threads(1)

@@ -18,6 +18,7 @@ lines over ``ray.remote``::
 from __future__ import annotations
 
 import atexit
+import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from typing import TYPE_CHECKING, Any
@@ -64,30 +65,39 @@ class RayExecutor(Executor):
 
 
 _pools: dict[int, ProcessPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
 
 
 def process_pool(workers: int) -> ProcessPoolExecutor:
     """A pool of ``workers`` processes of this machine, started on first use and kept for later batches.
 
-    The processes start by spawn, not fork (the compiled kernels' OpenMP
-    threads do not survive a fork), and each runs its compiled loops on one
-    thread, since it is one core already. They end with the interpreter.
+    The one registry of redik's pools, shared by :func:`redik.solve_batch` and
+    :func:`redik.ik_batch`, from any thread. The processes start by spawn, not
+    fork (a forked child inherits the parent's locks and libraries' states), and
+    each runs its compiled batches on one thread, since it is one core already.
+    They end with the interpreter.
     """
-    pool = _pools.get(workers)
-    if pool is None:
-        # Imported here: multiprocessing and concurrent.futures.process weigh on `import redik` otherwise.
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    with _POOLS_LOCK:
+        pool = _pools.get(workers)
+        if pool is None:
+            # Imported here: multiprocessing and concurrent.futures.process weigh on `import redik` otherwise.
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
 
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=set_threads, initargs=(1,))
-        _pools[workers] = pool
+            context = multiprocessing.get_context("spawn")
+            pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded)
+            _pools[workers] = pool
     return pool
+
+
+def _single_threaded() -> None:
+    set_threads(1)
 
 
 def discard_pool(workers: int) -> None:
     """Forget the pool of ``workers`` processes (one of them died: a broken pool stays broken)."""
-    pool = _pools.pop(workers, None)
+    with _POOLS_LOCK:
+        pool = _pools.pop(workers, None)
     if pool is not None:
         pool.shutdown(wait=False, cancel_futures=True)
 

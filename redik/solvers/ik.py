@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedundancyWarning
-from ..limits import Limit, PositionLimit
+from ..limits import PositionLimit
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from ..tasks import PoseTask, PositionTask, Task

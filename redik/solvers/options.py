@@ -19,8 +19,8 @@ import numpy as np
 from .. import _checks
 from ..errors import InvalidInput
 from ..limits import Limit
-from .weighting import WeightingLike
 from ..resolve.methods import RTOL, Method, method_code
+from .weighting import WeightingLike
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack

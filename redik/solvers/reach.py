@@ -171,8 +171,9 @@ class Reach:
         """
         settings = _settings(*budget)
         settings.threads = threads
+        aims = [np.asarray(target, dtype=float).reshape(3, 1) if np.size(target) == 3 else target for target in targets]
         q, converged, iterations, restarts_used, position, rotation = self.native.solve_batch(
-            list(starts), list(targets), [int(seed) for seed in seeds], settings
+            list(starts), aims, [int(seed) for seed in seeds], settings
         )
         return Solutions(
             q, converged, iterations.astype(np.int64), restarts_used.astype(np.int64), position, rotation

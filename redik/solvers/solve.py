@@ -13,7 +13,7 @@ from .. import _checks, _native
 from ..errors import InvalidInput
 from ..resolve.methods import Method
 from ..tasks.base import Task
-from .forms import stack_arguments
+from .calls import stack_arguments
 from .options import OptionKeywords, Options
 from .runs import LineSearch, run_settings
 from .stack import Stack

@@ -1,23 +1,10 @@
-"""One step: :func:`step`, and its record :class:`Step` (the increment, its levels, the limits that acted)."""
+"""The record of one step: the joint increment, how it splits between the levels, and the limits that acted."""
 
 from __future__ import annotations
 
-from collections import OrderedDict
-from collections.abc import Sequence
-from typing import TYPE_CHECKING, overload
-
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .. import _native
-from ..tasks.base import Task
-from .forms import stack_arguments
-from .options import OptionKeywords, Options
-
-if TYPE_CHECKING:
-    from typing_extensions import Unpack
-
-    from .stack import Stack
 
 
 class Step:
@@ -130,87 +117,3 @@ class Step:
             f"scale={self.scale}, relaxed={list(self.relaxed)})"
         )
 
-
-_CACHE_SIZE = 32
-
-
-def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: OptionKeywords) -> Stack:
-    """A :class:`~redik.Stack` of these tasks and options, reused by later calls with the same.
-
-    :func:`step` is often called in a loop with the same tasks; building the
-    Stack (validation and the compiled stack) costs more than the step itself.
-    Stacks are kept per robot and per thread (in the robot's
-    :class:`~redik.model.robot.Workspace`: they go with the robot), keyed by
-    the identity of the tasks and of ``options`` and by the keyword arguments
-    with the types of their values, down into lists (so that ``kp=True`` or
-    ``ks=[True]`` never finds the Stack of ``kp=1`` or ``ks=[1]``, and is
-    refused). They never go stale: tasks are read at every step (targets
-    included) and their weights are read-only. Options that cannot be keyed
-    (a weighting array, say) get a new Stack. The 32 most recently built
-    stacks of a robot and thread are kept.
-    """
-    from .stack import Stack
-
-    try:
-        key = (*tasks, options, *((name, *_typed(value)) for name, value in keywords.items()))
-        cache: OrderedDict[tuple[object, ...], Stack] = tasks[0].robot.workspace.cache.setdefault(
-            cached_stack, OrderedDict()
-        )
-        stack = cache.get(key)
-    except TypeError:  # an unhashable option: a weighting array, say
-        return Stack(tasks, options, **keywords)
-    if stack is None:
-        stack = cache[key] = Stack(tasks, options, **keywords)
-        if len(cache) > _CACHE_SIZE:
-            cache.popitem(last=False)
-    return stack
-
-
-def _typed(value: object) -> tuple[object, object]:
-    """``value`` with its type, and the types of its items for a list or tuple: a cache key."""
-    if isinstance(value, (list, tuple)):
-        return type(value), tuple(_typed(item) for item in value)
-    return type(value), value
-
-
-@overload
-def step(
-    primary: Task,
-    secondary: Task | None = None,
-    q: ArrayLike | None = None,
-    *,
-    options: Options | None = None,
-    **keywords: Unpack[OptionKeywords],
-) -> Step: ...
-@overload
-def step(
-    primary: Sequence[Task],
-    secondary: ArrayLike,
-    /,
-    *,
-    options: Options | None = None,
-    **keywords: Unpack[OptionKeywords],
-) -> Step: ...
-def step(
-    primary: Task | Sequence[Task],
-    secondary: Task | ArrayLike | None = None,
-    q: ArrayLike | None = None,
-    *,
-    options: Options | None = None,
-    **keywords: Unpack[OptionKeywords],
-) -> Step:
-    """One joint increment that meets the primary and serves the secondary.
-
-    ``step(P, S, q)`` or, for a priority stack, ``step([T1, T2, ...], q)``.
-
-    Args:
-        primary: the primary task, or the whole stack highest first.
-        secondary: the secondary task (``None`` for none).
-        q: the configuration (nq,).
-        options: a :class:`~redik.Options`; the keyword arguments (``method``,
-            ``kp``, ``ks``, ``weighting``, ``damping``, ``rtol``, ``limits``)
-            build one, or change the given one.
-        **keywords: fields of :class:`~redik.Options`.
-    """
-    tasks, q = stack_arguments(primary, secondary, q)
-    return cached_stack(tasks, options, keywords).step(q)

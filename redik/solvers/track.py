@@ -38,6 +38,7 @@ from ..trajectory import Trajectory, TrajectoryLike
 from .stack import Stack
 from .step import Step
 
+
 class Controller:
     """Resolved-rate tracking at a fixed period: one :class:`~redik.Step` per :meth:`update`.
 
@@ -276,14 +277,13 @@ def track(
             raise InvalidInput("give a duration: the trajectory does not say when it ends")
         duration = last - start
     duration = _checks.number(duration, "duration", positive=True)
-    # The tolerance keeps a duration that is a whole number of periods from losing its last one to rounding.
-    updates = duration / controller.dt + 1e-9
-    if updates > MAX_UPDATES:
+    if not duration / controller.dt <= MAX_UPDATES:
         raise InvalidInput(
-            f"duration={duration} at dt={controller.dt} is {updates:.3g} updates, more than the "
-            f"{MAX_UPDATES:,} that one track() runs: use a longer period, or a shorter duration"
+            f"duration={duration} at dt={controller.dt} makes {duration / controller.dt:.3g} updates; track "
+            f"records at most {MAX_UPDATES:,} (call Controller.update in a loop of your own for more)"
         )
-    steps = math.floor(updates)
+    # The tolerance keeps a duration that is a whole number of periods from losing its last one to rounding.
+    steps = math.floor(duration / controller.dt + 1e-9)
     if steps < 1:
         raise InvalidInput(f"duration={duration} is shorter than one period dt={controller.dt}")
     times = start + controller.dt * np.arange(steps)

@@ -18,9 +18,9 @@ from .. import _checks
 from ..ellipsoid import Ellipsoid, secondary_ellipsoid
 from ..errors import InvalidInput
 from ..model.robot import Robot
-from ..solvers.weighting import WeightingLike
 from ..resolve.methods import Method
 from ..solvers.solve import Result, solve
+from ..solvers.weighting import WeightingLike
 from ..tasks import PoseTask, PositionTask, StaticTorqueTask
 from .camera import frame_positions
 from .markers import ARROW_LENGTH
