@@ -3,10 +3,19 @@
 # It is built on the field's own libraries, found where their wheels put them: Eigen's headers
 # (cmeel-eigen), Pinocchio's headers (libpinocchio; its templates are instantiated here, so no
 # Pinocchio library is linked), coal (libcoal, linked) and Boost.Serialization (cmeel-boost, linked,
-# for the model that Python hands over as text). redik/_native.py checks at import that the coal and
-# Boost found then are the ones installed.
+# for the model that Python hands over as text). `import redik` checks that the coal found then is the
+# one installed. The type stubs are written from the built module by nanobind.stubgen.
 cmake_minimum_required(VERSION 3.18...3.31)
-project(redik_native LANGUAGES CXX)
+project(redik_native LANGUAGES NONE)
+
+# Name what is missing rather than leave CMake's raw error when no C++ compiler works.
+include(CheckLanguage)
+check_language(CXX)
+if(NOT CMAKE_CXX_COMPILER)
+  message(FATAL_ERROR "redik's compiled core needs a C++17 compiler (gcc >= 8 or clang >= 7), and none was "
+                      "found: install one (Debian: apt-get install g++), or install a prebuilt wheel of redik.")
+endif()
+enable_language(CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,7 +55,8 @@ set(ROOMS
   native/limits/limit.cpp native/limits/joints.cpp native/limits/collisions.cpp native/limits/bind.cpp
   native/solvers/stack.cpp native/solvers/runs.cpp native/solvers/batch.cpp native/solvers/bind.cpp
   native/solvers/reach.cpp native/solvers/bind_ik.cpp
-  native/solvers/trajectory.cpp native/solvers/controller.cpp native/solvers/bind_track.cpp)
+  native/trajectory/trajectory.cpp native/trajectory/bind.cpp
+  native/solvers/controller.cpp native/solvers/bind_track.cpp)
 nanobind_add_module(_native NOMINSIZE native/module.cpp ${ROOMS})
 target_include_directories(_native SYSTEM PRIVATE
   "${EIGEN_INCLUDE}" "${PINOCCHIO_PREFIX}/include" "${COAL_PREFIX}/include" "${BOOST_PREFIX}/include")
@@ -54,12 +64,12 @@ target_include_directories(_native SYSTEM PRIVATE
 target_compile_definitions(_native PRIVATE
   BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30 BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS
   BOOST_FUSION_INVOKE_MAX_ARITY=12)
-# Plain IEEE arithmetic in the written order: no FMA contraction, no fast-math, so that a step is the
-# same to the bit on every machine and compiler.
 # What coal's CMake config sets (coalTargets.cmake), so that its classes have the layout libcoal has.
 target_compile_definitions(_native PRIVATE
   COAL_BACKWARD_COMPATIBILITY_WITH_HPP_FCL COAL_HAS_OCTOMAP COAL_HAVE_OCTOMAP
   OCTOMAP_MAJOR_VERSION=1 OCTOMAP_MINOR_VERSION=10 OCTOMAP_PATCH_VERSION=0)
+# Plain IEEE arithmetic in the written order: no FMA contraction, no fast-math, so that a step is the
+# same to the bit on every machine and compiler.
 target_compile_options(_native PRIVATE -O2 -ffp-contract=off)
 find_library(BOOST_SERIALIZATION boost_serialization PATHS "${BOOST_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
 find_library(COAL coal PATHS "${COAL_PREFIX}/lib" NO_DEFAULT_PATH REQUIRED)
@@ -70,3 +80,10 @@ set_target_properties(_native PROPERTIES
   INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib")
 
 install(TARGETS _native LIBRARY DESTINATION redik)
+
+# The stubs, the bindings' own signatures and docstrings (native/stubgen.py), installed beside the module.
+add_custom_command(TARGET _native POST_BUILD
+  COMMAND "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/native/stubgen.py" "$<TARGET_FILE:_native>"
+          "${CMAKE_CURRENT_BINARY_DIR}/stubs"
+  COMMENT "Writing the stubs of redik._native with nanobind.stubgen" VERBATIM)
+install(DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/stubs/_native" DESTINATION redik)

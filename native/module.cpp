@@ -36,6 +36,13 @@ NB_MODULE(_native, m) {
         }
     });
     m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
+#if defined(__clang__)
+    m.attr("COMPILER") = "clang " __clang_version__;
+#elif defined(__GNUC__)
+    m.attr("COMPILER") = "gcc " __VERSION__;
+#else
+    m.attr("COMPILER") = "unknown";
+#endif
     m.attr("COAL_VERSION") = COAL_VERSION;
     m.attr("EIGEN_VERSION") = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                               std::to_string(EIGEN_MINOR_VERSION);
@@ -49,6 +56,8 @@ NB_MODULE(_native, m) {
     redik::bind_tasks(tasks);
     nb::module_ limits = m.def_submodule("limits", "The built-in limits, compiled (redik.limits).");
     redik::bind_limits(limits);
+    nb::module_ trajectory = m.def_submodule("trajectory", "Trajectories that a controller tracks (redik.trajectory).");
+    redik::bind_trajectory(trajectory);
     nb::module_ solvers = m.def_submodule("solvers", "Stacks, runs and batches (redik.solvers).");
     redik::bind_solvers(solvers);
     redik::bind_ik(solvers);

@@ -30,9 +30,9 @@ def _check_compiled_core() -> None:
     built, installed = _native.COAL_VERSION.split(".")[:2], coal.__version__.split(".")[:2]
     if built != installed:
         raise ImportError(
-            f"redik's compiled core was built against coal {_native.COAL_VERSION}, but coal {coal.__version__} "
-            "is installed: reinstall redik (pip install --force-reinstall --no-deps redik, or pip install -e . "
-            "in a clone) so that it is built against it"
+            f"redik's compiled core was built against coal {_native.COAL_VERSION}, but coal "
+            f"{coal.__version__} is installed: reinstall redik (pip install --force-reinstall --no-deps "
+            "redik, or pip install -e . in a clone) so that it is built against it"
         )
 
 

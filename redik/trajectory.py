@@ -49,7 +49,7 @@ class Trajectory(ABC):
     other callable ``t -> (target, velocity)`` works too, called back at each update.
     """
 
-    native: _native.solvers.Trajectory
+    native: _native.trajectory.Trajectory
     """The compiled trajectory."""
 
     def __init__(self, start: float, end: float) -> None:
@@ -130,11 +130,13 @@ class Waypoints(Trajectory):
         super().__init__(self.times[0], self.times[-1])
         self.native = self._compile(linear=False)
 
-    def _compile(self, *, linear: bool) -> _native.solvers.Trajectory:
+    def _compile(self, *, linear: bool) -> _native.trajectory.Trajectory:
         if self._placements:
-            native = _native.solvers.Waypoints.placements([p.homogeneous for p in self.points], self.times, linear)
+            native = _native.trajectory.Waypoints.placements(
+                [p.homogeneous for p in self.points], self.times, linear
+            )
         else:
-            native = _native.solvers.Waypoints(self.points, self.times, linear)
+            native = _native.trajectory.Waypoints(self.points, self.times, linear)
         native.name = type(self).__name__
         return native
 
@@ -226,7 +228,7 @@ class Circle(Trajectory):
             rotation = _checks.matrix(orientation, (3, 3), "orientation")
             self.orientation = checked_placement(pin.SE3(rotation, np.zeros(3)), "orientation")[0].rotation
         timing = (self.phase, start_time, end)
-        self.native = _native.solvers.Circle.until(
+        self.native = _native.trajectory.Circle(
             self.center, self.radius, self.period, self.axes, timing, self.orientation
         )
         self.native.name = type(self).__name__

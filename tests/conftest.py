@@ -128,7 +128,7 @@ def resolved(
     box: tuple[np.ndarray, np.ndarray] | None = None,
     rows: tuple[np.ndarray, np.ndarray] | None = None,
 ):
-    """One step of redik.resolve.kernel's door for given wanted increments: gains and weights of 1, r = -wanted."""
+    """One step of redik.resolve.kernel's door for wanted increments: gains and weights of 1, r = -wanted."""
     from redik.resolve.kernel import Box, Resolution, Rows, resolve
     from redik.resolve.methods import RTOL
 

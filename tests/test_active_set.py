@@ -79,7 +79,9 @@ def test_the_primary_is_met_in_the_null_space_of_an_active_row() -> None:
     wanted = np.array([2.0])
     rows, bounds = np.array([[-1.0, 0.0, 0.0]]), np.array([-0.5])  # dq_0 <= 0.5
     infinite = np.full(3, np.inf)
-    step = resolved(jacobian, wanted, np.array([1]), methods.BEST, box=(-infinite, infinite), rows=(rows, bounds))
+    step = resolved(
+        jacobian, wanted, np.array([1]), methods.BEST, box=(-infinite, infinite), rows=(rows, bounds)
+    )
     assert list(step.active) == [True] and not step.saturated.any()
     np.testing.assert_allclose(step.increments[1], [0.5, 1.5, 0.0], atol=1e-14)
     assert list(step.nullities) == [1]
@@ -91,6 +93,8 @@ def test_a_row_and_a_saturated_joint_coexist() -> None:
     wanted = np.array([3.0])
     rows, bounds = np.array([[-1.0, 0.0, 0.0]]), np.array([-0.5])
     lower, upper = np.full(3, -np.inf), np.array([np.inf, 0.25, np.inf])
-    step = resolved(jacobian, wanted, np.array([1]), methods.PRIORITY, box=(lower, upper), rows=(rows, bounds))
+    step = resolved(
+        jacobian, wanted, np.array([1]), methods.PRIORITY, box=(lower, upper), rows=(rows, bounds)
+    )
     assert list(step.active) == [True] and list(step.saturated) == [False, True, False]
     np.testing.assert_allclose(step.increments[1], [0.5, 0.25, 2.25], atol=1e-14)

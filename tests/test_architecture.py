@@ -6,11 +6,16 @@ ellipsoid | plotting -> the ``redik`` facade -> viewer | sim -> experiments | be
 A module may import its own package and any lower layer; two packages of one layer never
 import each other (the model and the pure linear algebra of ``resolve`` know nothing of each
 other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
+
+The compiled core (``native/``) has the same rooms, read from its ``#include`` lines: core (Eigen
+glue) -> model | resolve -> collision -> tasks | limits | trajectory -> solvers -> module.cpp, and
+each Python package uses only its own room of ``redik._native`` and the rooms below it.
 """
 
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -20,6 +25,7 @@ import pytest
 import redik
 
 PACKAGE = Path(redik.__file__).resolve().parent
+NATIVE = Path(__file__).resolve().parents[1] / "native"
 
 LAYERS: dict[str, int] = {
     "redik.errors": 0,
@@ -178,3 +184,99 @@ def test_import_redik_never_imports_the_optional_simulator() -> None:
     finished = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert finished.returncode == 0, finished.stderr
     assert finished.stdout.strip() == "[]"
+
+
+# The rooms of the compiled core, bottom to top; module.cpp only assembles them.
+NATIVE_LAYERS: dict[str, int] = {
+    "core": 0,
+    "model": 1,
+    "resolve": 1,
+    "collision": 2,
+    "tasks": 3,
+    "limits": 3,
+    "trajectory": 3,
+    "solvers": 4,
+    "module.cpp": 5,
+}
+# Each Python package's own room of redik._native (redik.model holds the collision model).
+COUNTERPARTS = {
+    "redik.model": "collision",
+    "redik.resolve": "resolve",
+    "redik.tasks": "tasks",
+    "redik.limits": "limits",
+    "redik.trajectory": "trajectory",
+    "redik.solvers": "solvers",
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
+
+
+def native_room(path: Path) -> str:
+    relative = path.relative_to(NATIVE)
+    return relative.parts[0] if len(relative.parts) > 1 else relative.name
+
+
+NATIVE_FILES = sorted(path for path in NATIVE.rglob("*") if path.suffix in {".cpp", ".hpp"})
+
+
+def native_includes(path: Path) -> set[str]:
+    """The rooms whose headers a file of native/ includes."""
+    rooms = set()
+    for header in INCLUDE.findall(path.read_text()):
+        target = (path.parent / header).resolve()
+        assert target.is_file(), f"{path.relative_to(NATIVE)} includes {header}: no such file in native/"
+        rooms.add(native_room(target))
+    return rooms
+
+
+def test_every_file_of_the_compiled_core_is_in_a_room() -> None:
+    assert {native_room(path) for path in NATIVE_FILES} == set(NATIVE_LAYERS)
+
+
+@pytest.mark.parametrize("path", NATIVE_FILES, ids=lambda path: str(path.relative_to(NATIVE)))
+def test_no_include_goes_up_or_across(path: Path) -> None:
+    home = native_room(path)
+    for room in sorted(native_includes(path)):
+        assert room == home or NATIVE_LAYERS[room] < NATIVE_LAYERS[home], (
+            f"native/{path.relative_to(NATIVE)} ({home}, room {NATIVE_LAYERS[home]}) includes a header of "
+            f"{room} (room {NATIVE_LAYERS[room]})"
+        )
+
+
+def test_each_room_of_the_compiled_core_binds_itself_and_stays_small() -> None:
+    """A bind file per room (module.cpp only assembles them), and no file above ~300 lines."""
+    for room in NATIVE_LAYERS:
+        if room not in {"core", "module.cpp"}:
+            assert (NATIVE / room / "bind.cpp").is_file(), f"native/{room} has no bind.cpp"
+    assert "nb::class_" not in (NATIVE / "module.cpp").read_text()
+    for path in NATIVE_FILES:
+        lines = path.read_text().count("\n")
+        assert lines <= 300, f"native/{path.relative_to(NATIVE)} has {lines} lines"
+
+
+def native_rooms_used(module: str) -> set[str]:
+    """The rooms of redik._native a Python module reaches, as ``_native.room`` or ``from .._native.room``."""
+    tree = ast.parse(MODULES[module].read_text())
+    rooms = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and getattr(node.value, "id", None) == "_native":
+            rooms.add(node.attr)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "_native":
+            rooms.update(node.module.split(".")[1:2])
+    return rooms & set(NATIVE_LAYERS)
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if owner(m) in COUNTERPARTS))
+def test_each_package_uses_its_own_room_of_the_core_and_those_below(module: str) -> None:
+    own = COUNTERPARTS[owner(module)]
+    for room in sorted(native_rooms_used(module)):
+        assert room == own or NATIVE_LAYERS[room] < NATIVE_LAYERS[own], (
+            f"{module} uses redik._native.{room}, a room above or beside its own ({own})"
+        )
+
+
+def test_the_include_checker_sees_the_rooms_below() -> None:
+    """The checkers are real: known downward edges are seen, so an upward one would be too."""
+    assert "model" in native_includes(NATIVE / "tasks" / "task.hpp")
+    assert "collision" in native_includes(NATIVE / "limits" / "collisions.hpp")
+    assert "resolve" in native_rooms_used("redik.resolve.kernel")
+    assert "tasks" in native_rooms_used("redik.tasks.position")

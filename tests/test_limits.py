@@ -39,7 +39,12 @@ def stacks(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
 def test_saturated_increments_stay_in_bounds_and_keep_the_priorities(case, method, weighted) -> None:
     jacobians, wanted, dims, weighting, lower, upper = case
     step = resolved(
-        jacobians, wanted, dims, methods.METHOD_CODES[method], weighting if weighted else NONE, box=(lower, upper)
+        jacobians,
+        wanted,
+        dims,
+        methods.METHOD_CODES[method],
+        weighting if weighted else NONE,
+        box=(lower, upper),
     )
     increments, nullities = step.increments[1:], step.nullities
     assert np.isfinite(step.step_norm)

@@ -52,7 +52,9 @@ def test_least_squares_is_the_damped_pseudoinverse_with_a_null_basis(
 def test_rank_revealing_qr_factorises_the_transpose(matrix: np.ndarray) -> None:
     tol = 1e-10 * max(np.linalg.norm(matrix), 1e-300)
     q, r, perm, rank = linalg.rank_revealing(matrix, tol)
-    np.testing.assert_allclose(q @ r, matrix.T[:, perm], atol=1e-12 * max(1.0, np.abs(matrix).max(initial=0.0)))
+    np.testing.assert_allclose(
+        q @ r, matrix.T[:, perm], atol=1e-12 * max(1.0, np.abs(matrix).max(initial=0.0))
+    )
     np.testing.assert_allclose(q.T @ q, np.eye(len(q)), atol=1e-12)
     diagonal = np.abs(np.diag(r))
     assert np.all(diagonal[:-1] >= diagonal[1:] - 1e-12 * max(1.0, diagonal.max(initial=0.0)))

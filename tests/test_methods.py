@@ -236,7 +236,12 @@ def test_singular_and_empty_levels_stay_finite(method: str) -> None:
     jacobians = np.vstack([np.zeros((2, 4)), np.eye(4), np.ones((1, 4))])
     wanted = np.array([1.0, -1.0, 1.0, 2.0, 3.0, 4.0, 5.0])
     step = resolved(jacobians, wanted, np.array([2, 4, 1]), CODES[method])
-    increments, ranks, nullities, finite = step.increments[1:], step.ranks, step.nullities, np.isfinite(step.step_norm)
+    increments, ranks, nullities, finite = (
+        step.increments[1:],
+        step.ranks,
+        step.nullities,
+        np.isfinite(step.step_norm),
+    )
     assert finite
     assert list(ranks) == [0, 4, 0]
     assert list(nullities) == [4, 0, 0]

@@ -1,4 +1,4 @@
-"""The compiled reach phase: one pipeline with the solvers' step, on every zoo arm and a free-flyer; its seeds."""
+"""The compiled reach phase: one pipeline with the solvers' step, on every zoo arm and a free-flyer."""
 
 from __future__ import annotations
 
@@ -33,13 +33,15 @@ def test_the_reach_measures_its_errors_as_pinocchio_does_on_every_zoo_arm(zoo_ar
         q = robot.random_configuration(rng)
         placement = robot.frame_placement(q, arm.tip)
         position, rotation = reach.errors(q)
-        assert position == pytest.approx(np.linalg.norm(placement.translation - target.translation), abs=1e-12)
+        assert position == pytest.approx(
+            np.linalg.norm(placement.translation - target.translation), abs=1e-12
+        )
         angle = np.linalg.norm(pin.log3(target.rotation.T @ placement.rotation))
         assert rotation == pytest.approx(angle, abs=1e-9)
 
 
 def test_a_trial_step_is_the_solvers_step_at_the_trials_damping(panda: redik.Robot) -> None:
-    """One pipeline: the reach's first trial from q is Stack([pose], damping=sqrt(0.01 E), limits=True)'s step."""
+    """One pipeline: the reach's first trial from q is the limited step of Stack([pose]) at its damping."""
     rng = np.random.default_rng(1)
     checked = 0
     while checked < 5:

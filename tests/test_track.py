@@ -103,7 +103,9 @@ def test_an_acceleration_limit_reads_the_previous_step(panda: redik.Robot) -> No
     previous = np.vstack([np.zeros(panda.nv), result.dq[:-1]])
     lower = np.maximum(-speed, previous - change)
     upper = np.minimum(speed, previous + change)
-    at_bound = np.isclose(result.dq, lower, rtol=0, atol=1e-15) | np.isclose(result.dq, upper, rtol=0, atol=1e-15)
+    at_bound = np.isclose(result.dq, lower, rtol=0, atol=1e-15) | np.isclose(
+        result.dq, upper, rtol=0, atol=1e-15
+    )
     np.testing.assert_array_equal(result.saturated, at_bound)
     assert result.saturated[0].any() and result.saturated[1:].any()
 

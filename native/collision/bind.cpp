@@ -32,7 +32,7 @@ void bind_collision(nb::module_& m) {
     m.attr("TOLERANCE") = World::TOLERANCE;
     m.def("coal_work", [] {
         const CoalWork work = coal_work();
-        return nb::make_tuple(work.pairs, work.seconds);
+        return std::make_tuple(work.pairs, work.seconds);
     }, "(pairs measured, seconds spent in coal) by every coal pass of this process since the last reset.");
     m.def("reset_coal_work", &reset_coal_work, "Start counting coal's work afresh.");
     m.attr("SLACK") = World::SLACK;
@@ -100,7 +100,7 @@ void bind_collision(nb::module_& m) {
                 w.read(state, within, pairs, distances);
                 w.witness(state, kinematics.joint_jacobians(), pairs, point1, point2, normal, gradient);
             }
-            return nb::make_tuple(pairs, distances, point1, point2, normal, gradient);
+            return std::make_tuple(pairs, distances, point1, point2, normal, gradient);
         }, "state"_a, "kinematics"_a, "within"_a,
              "The pairs closer than within (m) at the pass's configuration: their indices, distances, witness "
              "points (r, 3) on each body, normals (r, 3) and gradients dd/dq (r, nv). Pairs whose capsule bound is "

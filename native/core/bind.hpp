@@ -43,6 +43,7 @@ NumPy<T> numpy_view(T* values, std::initializer_list<size_t> shape) {
 void bind_model(nb::module_& m);
 void bind_resolve(nb::module_& m);
 void bind_tasks(nb::module_& m);
+void bind_trajectory(nb::module_& m);
 void bind_limits(nb::module_& m);
 void bind_collision(nb::module_& m);
 void bind_solvers(nb::module_& m);

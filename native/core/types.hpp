@@ -46,6 +46,15 @@ struct Placement {
     }
 };
 
+// A target at one time, what a trajectory gives and a task follows: a point (d) or a placement, and its
+// velocity ((d), or (dp/dt, w) (6) for a placement).
+struct Sample {
+    bool placed = false;
+    Vector point;
+    Placement placement;
+    Vector velocity;
+};
+
 // Errors of redik's own: the bindings raise them as redik.errors.InvalidInput and NumericalError.
 struct InvalidInput : std::invalid_argument {
     using std::invalid_argument::invalid_argument;

@@ -115,7 +115,7 @@ void bind_limits(nb::module_& m) {
             rows.clear(kinematics.robot().nv());
             const std::unique_ptr<LimitState> state = limit.state();
             limit.rows(kinematics, rows, state.get());
-            return nb::make_tuple(rows.rows.matrix, rows.rows.bounds, rows.names);
+            return std::make_tuple(rows.rows.matrix, rows.rows.bounds, rows.names);
         }, "kinematics"_a, "The rows (G (r, nv), h (r,), names) that the limit puts on a step at the pass's q.")
         .def("admit", [](const Limit& limit, Kinematics& kinematics, const Vector& dq, nb::object landing) {
             require(dq.size() == kinematics.robot().nv(), "dq must be (nv,)");

@@ -1,4 +1,7 @@
 // redik._native.model: the robot, one kinematics pass, and the SE(3) logarithm.
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/tuple.h>
+
 #include "../core/bind.hpp"
 #include "kinematics.hpp"
 #include "lie.hpp"
@@ -95,12 +98,12 @@ void bind_model(nb::module_& m) {
         Vector6 log;
         Matrix6 jacobian;
         log6_and_jacobian(placement_of(placement, "placement"), log, jacobian);
-        return nb::make_tuple(log, jacobian);
+        return std::make_tuple(log, jacobian);
     }, "placement"_a, "log6 (6,) and Jlog6 (6, 6) of a homogeneous transform (4, 4).");
-    m.def("rigid_inverse", [](const Matrix4& placement) -> nb::object {
+    m.def("rigid_inverse", [](const Matrix4& placement) -> std::optional<Matrix4> {
         Placement out;
-        if (!rigid(placement, out)) return nb::none();
-        return nb::cast(Matrix4(out.inverse().homogeneous()));
+        if (!rigid(placement, out)) return std::nullopt;
+        return Matrix4(out.inverse().homogeneous());
     }, "placement"_a, "The inverse of a finite rigid transform (4, 4), or None if it is not one.");
     m.def("pose_error", [](const Matrix4& target_inverse, const Matrix4& placement, const ConstMatrixRef& world) {
         require(world.rows() == 6, "the world-aligned Jacobian must be (6, nv)");
@@ -108,7 +111,7 @@ void bind_model(nb::module_& m) {
         Matrix jacobian(6, world.cols());
         pose_error(placement_of(target_inverse, "target_inverse"), placement_of(placement, "placement"), world,
                    residual, jacobian);
-        return nb::make_tuple(residual, jacobian);
+        return std::make_tuple(residual, jacobian);
     }, "target_inverse"_a, "placement"_a, "jacobian_world"_a,
           "log6(T^-1 M) (6,) and Jlog6(T^-1 M) J_local (6, nv), from the world-aligned frame Jacobian.");
     m.def("pose_residual_rate", [](const Matrix4& target_inverse, const Matrix4& placement, const Vector6& velocity) {

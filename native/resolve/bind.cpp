@@ -98,12 +98,12 @@ void bind_resolve(nb::module_& m) {
 
     m.def("rank_revealing", [](const ConstMatrixRef& a, double tol) {
         RankRevealing f = rank_revealing(a, tol);
-        return nb::make_tuple(f.q, f.r, f.perm, f.rank);
+        return std::make_tuple(f.q, f.r, f.perm, f.rank);
     }, "m"_a, "tol"_a, "Rank-revealing QR of m.T (c, r): m.T[:, perm] = Q R; returns Q, R, perm and the rank.");
     m.def("least_squares", [](const ConstMatrixRef& a, const ConstVectorRef& b, double damping, double tol) {
         require(b.size() == a.rows(), "b must have one entry per row of m");
         LeastSquares out = least_squares(a, b, damping, tol);
-        return nb::make_tuple(out.x, out.null, out.rank);
+        return std::make_tuple(out.x, out.null, out.rank);
     }, "m"_a, "b"_a, "damping"_a, "tol"_a,
           "Minimum-norm damped least squares of m x = b: x (c,), a null basis (c, c - rank) and the rank.");
     m.def("cholesky_solve", [](const ConstMatrixRef& a, const ConstMatrixRef& b) {
@@ -118,7 +118,7 @@ void bind_resolve(nb::module_& m) {
     m.def("weighted_pseudoinverse", [](const ConstMatrixRef& jacobian, const ConstVectorRef& wanted,
                                        const ConstMatrixRef& weighting, double damping, double tol) {
         LeastSquares out = weighted_pseudoinverse(jacobian, wanted, weighting, weighting.size() > 0, damping, tol);
-        return nb::make_tuple(out.x, out.null, out.rank);
+        return std::make_tuple(out.x, out.null, out.rank);
     }, "jacobian"_a, "wanted"_a, "weighting"_a, "damping"_a, "tol"_a,
           "The primary increment dq_P = J_PA^+ dp of eqs. (3) and (9): jacobian (m, n) is J_P, wanted (m,) dp. "
           "Returns dq_P (n,), an orthonormal basis Z (n, D) of the null space of J_P and its rank. The weighted "
@@ -127,7 +127,7 @@ void bind_resolve(nb::module_& m) {
     m.def("best_projection", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& null,
                                 const ConstVectorRef& wanted, double damping, double tol) {
         LeastSquares out = best_projection(jacobian, null, wanted, damping, tol);
-        return nb::make_tuple(out.x, out.null, out.rank);
+        return std::make_tuple(out.x, out.null, out.rank);
     }, "jacobian"_a, "null"_a, "wanted"_a, "damping"_a, "tol"_a,
           "Best projection of a wanted increment into the null space, eqs. (24), (25) and (29): jacobian (l, n) is "
           "J_S, null (n, D) an orthonormal basis of the null space of the levels above, wanted (l,) is "
@@ -141,19 +141,19 @@ void bind_resolve(nb::module_& m) {
           "projector (n, n) N_PA, wanted (l,) ds - J_S dq_P.");
     m.def("reduce_null", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol) {
         LeastSquares out = reduce_null(jacobian, null, tol);
-        return nb::make_tuple(out.null, out.rank);
+        return std::make_tuple(out.null, out.rank);
     }, "jacobian"_a, "null"_a, "tol"_a, "The null space left below a level: a basis of {Z x : J Z x = 0} and rank(J Z), what best_projection "
           "returns beside its increment, for the two methods that do not factor J Z themselves.");
     m.def("primary_decomposition", [](const ConstMatrixRef& jacobian, const ConstMatrixRef& weighting,
                                       double damping, double rtol) {
         Decomposition d = primary_decomposition(jacobian, weighting, weighting.size() > 0, damping, rtol);
-        return nb::make_tuple(d.pseudoinverse, d.null, d.projector);
+        return std::make_tuple(d.pseudoinverse, d.null, d.projector);
     }, "jacobian"_a, "weighting"_a, "damping"_a, "rtol"_a, "J_PA^+ (n, m), an orthonormal null basis Z (n, D) and N_PA (n, n) of a primary Jacobian: the three "
           "matrices the paper builds on, column by column from weighted_pseudoinverse; for analysis, not the step.");
     m.def("most_critical", [](const ConstVectorRef& total, const Mask& saturated, const Box& box) {
         require(saturated.size() == total.size() && box.lower.size() == total.size(), "total, saturated, box (n,)");
         const Critical c = most_critical(total, saturated, box);
-        return nb::make_tuple(c.index, c.bound);
+        return std::make_tuple(c.index, c.bound);
     }, "total"_a, "saturated"_a, "box"_a,
           "The SNS choice: the free joint whose increment overshoots its bound the most, and that bound; (-1, 0).");
     m.def("damped_step", [](const ConstMatrixRef& jacobian, const ConstVectorRef& residual, double damping,

@@ -72,7 +72,7 @@ void bind_solvers(nb::module_& m) {
         .def_prop_ro("history", [](const Outcome& o) {
             const History& h = o.history;
             const Index nq = o.q.size(), lower = h.costs.empty() ? 0 : h.costs[0].size();
-            return nb::make_tuple(rows_of(h.q, nq), vector_of(h.primary), rows_of(h.costs, lower), vector_of(h.step),
+            return std::make_tuple(rows_of(h.q, nq), vector_of(h.primary), rows_of(h.costs, lower), vector_of(h.step),
                                   rows_of(h.stationarity, lower));
         }, "(q (r + 1, nq), primary (r + 1,), level costs (r + 1, k - 1), step (r + 1,), stationarity).");
 

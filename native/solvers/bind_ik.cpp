@@ -58,9 +58,9 @@ class Ik {
     std::mutex mutex_;
 };
 
-nb::tuple solved_tuple(Solved&& solved, Index nq) {
+auto solved_tuple(Solved&& solved, Index nq) {
     Attempt& a = solved.attempt;
-    return nb::make_tuple(a.q, a.converged, rows_of(solved.iterates.q, nq),
+    return std::make_tuple(a.q, a.converged, rows_of(solved.iterates.q, nq),
                           Eigen::Map<const Vector>(solved.iterates.norms.data(),
                                                    static_cast<Index>(solved.iterates.norms.size())).eval(),
                           solved.iterations, solved.restarts, solved.position_error, solved.rotation_error);
@@ -116,7 +116,7 @@ void bind_ik(nb::module_& m) {
             Attempt attempt = ik.with_workspaces([&](Workspaces& w) {
                 return ik.reach().descend(w, q, max_iter, &iterates);
             });
-            return nb::make_tuple(attempt.q, attempt.energy, attempt.steps, attempt.converged,
+            return std::make_tuple(attempt.q, attempt.energy, attempt.steps, attempt.converged,
                                   rows_of(iterates.q, q.size()));
         }, "q"_a, "max_iter"_a, "One attempt from q: (q, E, trial steps, converged, accepted iterates).")
         .def("errors", [](Ik& ik, const Vector& q) {
@@ -130,7 +130,7 @@ void bind_ik(nb::module_& m) {
                 return ik.reach().serve(w, stepping, q, max_iter);
             });
             const Index lower = out.cost_rows.empty() ? 0 : out.cost_rows[0].size();
-            return nb::make_tuple(out.q, out.steps, out.converged, rows_of(out.q_rows, q.size()),
+            return std::make_tuple(out.q, out.steps, out.converged, rows_of(out.q_rows, q.size()),
                                   Eigen::Map<const Vector>(out.norm_rows.data(),
                                                            static_cast<Index>(out.norm_rows.size())).eval(),
                                   rows_of(out.cost_rows, lower));
@@ -171,7 +171,7 @@ void bind_ik(nb::module_& m) {
                     rotation[b] = solved.rotation_error;
                 });
             }
-            return nb::make_tuple(q, converged, iterations, used, position, rotation);
+            return std::make_tuple(q, converged, iterations, used, position, rotation);
         }, "starts"_a, "targets"_a, "seeds"_a, "settings"_a,
              "solve() of every start towards its target (a point (3,) or a placement (4, 4)), shared out over "
              "threads without the GIL, no iterates kept: (q (n, nq), converged, iterations, restarts, position "

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "stack.hpp"
-#include "trajectory.hpp"
+#include "../trajectory/trajectory.hpp"
 
 namespace redik {
 

@@ -11,14 +11,6 @@
 
 namespace redik {
 
-// A trajectory at one time: a point (d) or a placement, and its velocity ((d) or (dp/dt, w), 6).
-struct Sample {
-    bool placed = false;
-    Vector point;
-    Placement placement;
-    Vector velocity;
-};
-
 class Task {
   public:
     Task(std::shared_ptr<const Robot> robot, Index dim, std::string name)

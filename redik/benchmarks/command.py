@@ -191,7 +191,8 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "pinocchio": pinocchio.__version__,
         "numpy": numpy.__version__,
-        "kernels": f"C++ ({_native.compiler})",
+        "core": f"C++ ({_native.COMPILER}), Pinocchio {_native.PINOCCHIO_VERSION}, "
+        f"coal {_native.COAL_VERSION}, Eigen {_native.EIGEN_VERSION}",
     }
 
 

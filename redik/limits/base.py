@@ -60,7 +60,9 @@ class Limit:
             raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
         self.robot = robot
 
-    def bound(self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray) -> None:
+    def bound(
+        self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray
+    ) -> None:
         """Narrow the box ``lower <= dq <= upper`` (nv,) in place to what this limit allows at q.
 
         ``previous`` (nv,) is the increment of the step before, zeros when
@@ -80,7 +82,7 @@ class Limit:
         return 1.0
 
     def project(self, q: np.ndarray) -> None:
-        """Bring a new configuration q (nq,) back within the limit, in place, after rounding. Default: none."""
+        """Bring a new q (nq,) back within the limit, in place, after rounding. Default: nothing to do."""
 
     def compiled(self) -> _native.limits.Limit:
         """The limit as the compiled loop asks it: a callback to the four methods above."""
@@ -100,13 +102,17 @@ class NativeLimit(Limit):
         self, kinematics: Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray | None
     ) -> None:
         """Narrow the box as the compiled limit does (``previous`` None: at rest)."""
-        rest = np.zeros(self.robot.nv) if previous is None else _checks.vector(previous, self.robot.nv, "previous")
+        rest = (
+            np.zeros(self.robot.nv)
+            if previous is None
+            else _checks.vector(previous, self.robot.nv, "previous")
+        )
         self.native.bound(kinematics.native, lower, upper, rest)
 
     def inequalities(self, kinematics: Kinematics) -> Inequalities | None:
         """The compiled limit's rows at q, or ``None`` for none."""
         matrix, lower, names = self.native.rows(kinematics.native)
-        return Inequalities(matrix, lower, [tuple(name) for name in names]) if len(lower) else None
+        return Inequalities(matrix, lower, names) if len(lower) else None
 
     def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
         """The fraction of dq that the compiled limit admits."""
@@ -122,7 +128,11 @@ class _Bridge:
 
     @staticmethod
     def bound(
-        limit: Limit, native: _native.model.Kinematics, lower: np.ndarray, upper: np.ndarray, previous: np.ndarray
+        limit: Limit,
+        native: _native.model.Kinematics,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        previous: np.ndarray,
     ) -> None:
         limit.bound(Kinematics.borrow(limit.robot, native), lower, upper, previous)
 
@@ -137,7 +147,11 @@ class _Bridge:
             )
         matrix = _checks.real_array(rows[0], f"{limit!r}.inequalities matrix", "a (r, nv) array")
         lower = _checks.real_array(rows[1], f"{limit!r}.inequalities lower", "an (r,) array")
-        return np.atleast_2d(matrix).astype(float), lower.reshape(-1).astype(float), [tuple(n) for n in rows[2]]
+        return (
+            np.atleast_2d(matrix).astype(float),
+            lower.reshape(-1).astype(float),
+            [tuple(n) for n in rows[2]],
+        )
 
     @staticmethod
     def admit(limit: Limit, native: _native.model.Kinematics, dq: np.ndarray, landing: Landing) -> object:

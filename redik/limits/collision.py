@@ -120,6 +120,8 @@ class Collisions(NativeLimit):
         geometry: the robot's collision geometry (default: ``robot.collision_model``).
     """
 
+    native: _native.limits.Collisions
+
     def __init__(
         self,
         robot: Robot,
@@ -171,7 +173,7 @@ class Collisions(NativeLimit):
         if a pair is closer than the margin, unless ``allow_start_in_collision``.
         """
         matrix, lower, names = self.native.rows(kinematics.native)
-        return Inequalities(matrix, lower, [tuple(name) for name in names])
+        return Inequalities(matrix, lower, names)
 
     def check_start(self, kinematics: Kinematics) -> None:
         """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.

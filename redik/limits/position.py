@@ -32,6 +32,8 @@ class PositionLimit(NativeLimit):
     :attr:`redik.Step.relaxed` until the joint is back.
     """
 
+    native: _native.limits.PositionLimit
+
     def __init__(self, robot: Robot) -> None:
         super().__init__(robot)
         self.native = _native.limits.PositionLimit(robot.native)

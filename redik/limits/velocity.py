@@ -31,6 +31,8 @@ class VelocityLimit(NativeLimit):
     The settings are read-only: make a new limit to change them.
     """
 
+    native: _native.limits.VelocityLimit
+
     def __init__(
         self,
         robot: Robot,
@@ -40,7 +42,11 @@ class VelocityLimit(NativeLimit):
     ) -> None:
         super().__init__(robot)
         period = _checks.number(dt, "dt", positive=True)
-        speeds = robot.native.velocity_limit if velocity is None else _checks.weights(velocity, robot.nv, "velocity")
+        speeds = (
+            robot.native.velocity_limit
+            if velocity is None
+            else _checks.weights(velocity, robot.nv, "velocity")
+        )
         accelerations = (
             np.zeros(0) if acceleration is None else _checks.weights(acceleration, robot.nv, "acceleration")
         )

@@ -46,7 +46,7 @@ class Source:
 
 
 class Workspace(threading.local):
-    """One thread's scratch space for a robot: a compiled kinematics pass and solver state no other thread touches.
+    """One thread's scratch space for a robot: a compiled kinematics pass and state no other thread touches.
 
     Being a ``threading.local``, each thread that reads an attribute gets its
     own, built on its first access.
@@ -355,7 +355,7 @@ def live(token: str) -> Robot | None:
 
 
 def compiled_model(model: pin.Model, name: str) -> _native.model.Robot:
-    """The compiled core's copy of a model: rebuilt from ``model.saveToString()``, checked to place every frame alike.
+    """The compiled core's copy of a model, from ``model.saveToString()``, checked to place every frame alike.
 
     The text crosses from the Pinocchio that Python imports to the one compiled
     into redik; the two agree on its format when they are of one release, and

@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedundancyWarning
-from ..limits import PositionLimit
+from ..limits import Limit, PositionLimit
 from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from ..tasks import PoseTask, PositionTask, Task
@@ -172,8 +172,9 @@ def ik(
     goal = goal_of(target)
     lower_levels = _secondary_tasks(robot, secondary)
     # Options are built only when asked for: building them costs a tenth of a solve.
+    extra: tuple[Limit, ...] = ()
     if options is None and not keywords:
-        walk_options, extra = _DEFAULT_OPTIONS, ()
+        walk_options = _DEFAULT_OPTIONS
     else:
         user_options = Options.build(options, keywords)
         user_limits = () if isinstance(user_options.limits, bool) else user_options.limits

@@ -214,7 +214,7 @@ def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
 
 
 def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
-    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 4, 4) or (n, 3), and whether poses."""
+    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 4, 4) or (n, 3), and if poses."""
     if isinstance(targets, pin.SE3):
         raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
     items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else []

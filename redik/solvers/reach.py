@@ -124,7 +124,9 @@ class Reach:
         self.limits = list(limits)
         """The limits beyond the position limits (which every reach keeps)."""
         self.task: PoseTask | PositionTask = (
-            PoseTask(robot, frame_id, pin.SE3.Identity()) if pose else PositionTask(robot, frame_id, np.zeros(3))
+            PoseTask(robot, frame_id, pin.SE3.Identity())
+            if pose
+            else PositionTask(robot, frame_id, np.zeros(3))
         )
         """The primary, whose target :meth:`aim` moves."""
         self.native = _native.solvers.Reach(self.task.native, [limit.compiled() for limit in limits], tol)
@@ -158,12 +160,12 @@ class Reach:
     def solve_batch(
         self,
         starts: np.ndarray,
-        targets: Sequence[np.ndarray],
+        targets: np.ndarray | Sequence[np.ndarray],
         seeds: np.ndarray,
         budget: tuple[int, int],
         threads: int = 0,
     ) -> Solutions:
-        """:meth:`solve` for each row of ``starts`` (n, nq) towards its target (a point (3,) or a placement (4, 4)).
+        """:meth:`solve` for each row of ``starts`` (n, nq) to its target, a point (3,) or a placement (4, 4).
 
         ``budget`` is ``(max_iter, restarts)``. The solves share out over
         ``threads`` threads (0: those of :func:`redik.solvers.batch.set_threads`)
@@ -171,7 +173,10 @@ class Reach:
         """
         settings = _settings(*budget)
         settings.threads = threads
-        aims = [np.asarray(target, dtype=float).reshape(3, 1) if np.size(target) == 3 else target for target in targets]
+        aims = [
+            np.asarray(target, dtype=float).reshape(3, 1) if np.size(target) == 3 else target
+            for target in targets
+        ]
         q, converged, iterations, restarts_used, position, rotation = self.native.solve_batch(
             list(starts), aims, [int(seed) for seed in seeds], settings
         )
@@ -187,7 +192,9 @@ def _settings(max_iter: int, restarts: int) -> _native.solvers.ReachSettings:
     return settings
 
 
-def cached_reach(robot: Robot, frame: str | int, tol: float, pose: bool, limits: Sequence[Limit] = ()) -> Reach:
+def cached_reach(
+    robot: Robot, frame: str | int, tol: float, pose: bool, limits: Sequence[Limit] = ()
+) -> Reach:
     """The :class:`Reach` of a robot's frame, built on first use and kept with the robot (per thread).
 
     The key holds the types of ``frame`` and ``tol`` beside their values, so

@@ -167,11 +167,18 @@ def solve(
     if starts > 1:
         generator = _checks.generator(rng)
         seeds = [q, *(robot.random_configuration(generator) for _ in range(starts - 1))]
-        outcomes = _native.solvers.run_batch(stack.native, seeds, run_settings(max_iter, tol, control, record=False))
+        outcomes = _native.solvers.run_batch(
+            stack.native, seeds, run_settings(max_iter, tol, control, record=False)
+        )
         q = seeds[best_of(outcomes, tol)]
     outcome = stack.native.run(q, run_settings(max_iter, tol, control, record=True))
     return Result(
-        outcome.q, outcome.converged, outcome.iterations, History.of(outcome), stack.method, outcome.evaluations
+        outcome.q,
+        outcome.converged,
+        outcome.iterations,
+        History.of(outcome),
+        stack.method,
+        outcome.evaluations,
     )
 
 

@@ -113,7 +113,7 @@ class Stack:
         return Step(self.native.step(configuration, last))
 
     def integrate(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        """``q (+) dq`` brought back within every limit (rounding only), for a validated q (nq,) and dq (nv,)."""
+        """``q (+) dq`` brought back within every limit (rounding only), for checked q (nq,) and dq (nv,)."""
         return self.native.integrate(q, dq)
 
 

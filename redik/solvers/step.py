@@ -1,4 +1,4 @@
-"""The record of one step: the joint increment, how it splits between the levels, and the limits that acted."""
+"""The record of one step: the joint increment, its split between the levels, and the limits that acted."""
 
 from __future__ import annotations
 
@@ -116,4 +116,3 @@ class Step:
             f"saturated={np.flatnonzero(self._saturated).tolist()}, active={list(self.active)}, "
             f"scale={self.scale}, relaxed={list(self.relaxed)})"
         )
-

@@ -89,7 +89,9 @@ class Controller:
             if type(task).residual_rate is Task.residual_rate:
                 raise InvalidInput(f"{task!r} (level {level}) has no target that a trajectory can move")
         self.native = _native.solvers.Controller(
-            stack.native, self.dt, [(level, _compiled(source, stack.tasks[level])) for level, source in self._followed]
+            stack.native,
+            self.dt,
+            [(level, _compiled(source, stack.tasks[level])) for level, source in self._followed],
         )
         """The compiled controller."""
         self._last: Step | None = None
@@ -141,14 +143,14 @@ class Controller:
         return np.array(getattr(self._last, name))
 
 
-def _compiled(source: TrajectoryLike, task: Task) -> _native.solvers.Trajectory:
+def _compiled(source: TrajectoryLike, task: Task) -> _native.trajectory.Trajectory:
     """A trajectory as the compiled controller samples it: its own, or a callback to a callable."""
     if isinstance(source, Trajectory) and type(source).sample is Trajectory.sample:
         return source.native
     start, end = source.span if isinstance(source, Trajectory) else (-math.inf, math.inf)
     bridge = _Bridge(task)
     bridge.source = source
-    return _native.solvers.PythonTrajectory(bridge, _Bridge.sample, start, end)
+    return _native.trajectory.PythonTrajectory(bridge, _Bridge.sample, start, end)
 
 
 class _Bridge:
@@ -164,7 +166,9 @@ class _Bridge:
         assert source is not None
         sample = source(time)
         if not isinstance(sample, (tuple, list)) or len(sample) != 2:
-            raise InvalidInput(f"the trajectory of {task!r} must return (target, velocity), got {sample!r} at t={time}")
+            raise InvalidInput(
+                f"the trajectory of {task!r} must return (target, velocity), got {sample!r} at t={time}"
+            )
         target, velocity = sample
         try:
             task.target = target  # type: ignore[attr-defined]
@@ -173,7 +177,9 @@ class _Bridge:
             raise InvalidInput(f"the trajectory of {task!r} at t={time}: {exc}") from exc
         if isinstance(target, pin.SE3):
             return True, target.homogeneous, checked
-        return False, np.asarray(task.target, dtype=float).reshape(-1, 1), checked
+        point: np.ndarray = task.target  # type: ignore[attr-defined]  # the target as the task checked it
+        return False, point.reshape(-1, 1), checked
+
 
 def _by_level(stack: Stack, trajectory: object) -> dict[int, TrajectoryLike]:
     if trajectory is None:

@@ -12,7 +12,7 @@ batches on one thread).
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import NamedTuple
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -22,6 +22,8 @@ from .. import _checks, _native
 from ..errors import InvalidInput
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
+
+_T = TypeVar("_T", bound="Task")
 
 
 class TaskValue(NamedTuple):
@@ -45,7 +47,7 @@ class Task(ABC):
     its reported cost.
     """
 
-    def __new__(cls, robot: Robot, *args: object, **kwargs: object) -> Task:
+    def __new__(cls: type[_T], robot: Robot, *args: object, **kwargs: object) -> _T:
         """Check the robot, every task's first argument, before a subclass reads frames from it."""
         if not isinstance(robot, Robot):
             raise InvalidInput(f"robot must be a redik.Robot (from redik.load), got {type(robot).__name__}")
@@ -114,7 +116,7 @@ class Task(ABC):
         return 0.5 * float(residual @ (self._weight * residual))
 
     def compiled(self) -> _native.tasks.Task:
-        """The task as the compiled loop evaluates it: a callback to :meth:`write` and :meth:`residual_rate`."""
+        """The task as the compiled loop evaluates it: calls to :meth:`write` and :meth:`residual_rate`."""
         return _native.tasks.PythonTask(self.robot.native, self.dim, repr(self), self, _Bridge)
 
     def __repr__(self) -> str:
@@ -138,7 +140,7 @@ class NativeTask(Task):
         raise NotImplementedError
 
     def _sync(self) -> None:
-        """Read back into Python attributes what the compiled task may have changed: a target a controller moved."""
+        """Read back into the Python attributes what the compiled task changed: a moved target."""
 
     def __copy__(self) -> NativeTask:
         copy = type(self).__new__(type(self), self.robot)
@@ -171,7 +173,9 @@ class _Bridge:
     """How the compiled loop calls a task written in Python: on the kinematics pass it holds."""
 
     @staticmethod
-    def write(task: Task, native: _native.model.Kinematics, residual: np.ndarray, jacobian: np.ndarray) -> None:
+    def write(
+        task: Task, native: _native.model.Kinematics, residual: np.ndarray, jacobian: np.ndarray
+    ) -> None:
         task.write(Kinematics.borrow(task.robot, native), residual, jacobian)
 
     @staticmethod

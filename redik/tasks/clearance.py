@@ -53,6 +53,8 @@ class ClearanceTask(NativeTask):
         weight: the positive weight w.
     """
 
+    native: _native.tasks.ClearanceTask
+
     def __init__(
         self,
         robot: Robot,
@@ -74,7 +76,7 @@ class ClearanceTask(NativeTask):
         super().__init__(robot, 1, weight)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.ClearanceTask:
         return _native.tasks.ClearanceTask(self.pairs.world, self.influence, repr(self))
 
     def __repr__(self) -> str:

@@ -23,6 +23,8 @@ class ContactTask(NativeTask):
     in the null space of the contacts.
     """
 
+    native: _native.tasks.ContactTask
+
     def __init__(
         self, robot: Robot, frames: Sequence[str | int], q: ArrayLike, weight: ArrayLike | None = None
     ) -> None:
@@ -38,7 +40,7 @@ class ContactTask(NativeTask):
         super().__init__(robot, 6 * len(self.poses), weight)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.ContactTask:
         frames = [pose.frame_id for pose in self.poses]
         return _native.tasks.ContactTask(
             self.robot.native, frames, [p.homogeneous for p in self.placements], repr(self)

@@ -32,6 +32,8 @@ class JointCentringTask(NativeTask):
     ``1 / (q_i^max - q_i^min)`` at the joint's tangent coordinate.
     """
 
+    native: _native.tasks.JointCentringTask
+
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
         index = robot.limit_index
         lower, upper = robot.lower[index], robot.upper[index]
@@ -48,7 +50,7 @@ class JointCentringTask(NativeTask):
         self._inverse_range = 1.0 / (upper - lower)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.JointCentringTask:
         return _native.tasks.JointCentringTask(
             self.robot.native,
             self._coordinates.tolist(),

@@ -51,6 +51,8 @@ class ManipulabilityTask(NativeTask):
     and ``ds/dq = -(dw/dq) / (w + eps)^2``.
     """
 
+    native: _native.tasks.ManipulabilityTask
+
     def __init__(
         self, robot: Robot, frame: str | int, rows: str = "full", weight: ArrayLike | None = None
     ) -> None:
@@ -63,7 +65,7 @@ class ManipulabilityTask(NativeTask):
         super().__init__(robot, 1, weight)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.ManipulabilityTask:
         first, count = _ROWS[self.rows]
         return _native.tasks.ManipulabilityTask(self.robot.native, self.frame_id, first, count, repr(self))
 

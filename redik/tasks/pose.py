@@ -25,6 +25,8 @@ class PoseTask(NativeTask):
     and ``Jlog6`` (:mod:`redik.model.lie`).
     """
 
+    native: _native.tasks.PoseTask
+
     def __init__(
         self, robot: Robot, frame: str | int, target: pin.SE3, weight: ArrayLike | None = None
     ) -> None:
@@ -37,12 +39,17 @@ class PoseTask(NativeTask):
     def _sync(self) -> None:
         self._target = self.target
 
-    def _compile(self) -> _native.tasks.Task:
-        return _native.tasks.PoseTask(self.robot.native, self.frame_id, -1, self._target.homogeneous, repr(self))
+    def _compile(self) -> _native.tasks.PoseTask:
+        return _native.tasks.PoseTask(
+            self.robot.native, self.frame_id, -1, self._target.homogeneous, repr(self)
+        )
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement in the world: where a :class:`~redik.Controller` last moved it (a copy: assign a new one to move it)."""
+        """The target placement in the world, where a :class:`~redik.Controller` last moved it.
+
+        It is a copy: assign a new one to move the target.
+        """
         return pin.SE3(self.native.target)
 
     @target.setter

@@ -18,7 +18,11 @@ class PointTask(NativeTask):
     the same for all. The compiled task is ``native/tasks/point.cpp``.
     """
 
-    def __init__(self, robot: Robot, frame: int, target: ArrayLike, axes: str, weight: ArrayLike | None) -> None:
+    native: _native.tasks.PointTask
+
+    def __init__(
+        self, robot: Robot, frame: int, target: ArrayLike, axes: str, weight: ArrayLike | None
+    ) -> None:
         self.axes = axes
         rows = _checks.axis_indices(axes)
         super().__init__(robot, len(rows), weight)
@@ -27,7 +31,7 @@ class PointTask(NativeTask):
         self._target = _checks.vector(target, self.dim, "target")
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.PointTask:
         return _native.tasks.PointTask(self.robot.native, self._point, self._rows, self._target, repr(self))
 
     def _sync(self) -> None:
@@ -35,7 +39,7 @@ class PointTask(NativeTask):
 
     @property
     def target(self) -> np.ndarray:
-        """Target coordinates along ``axes``, shape (dim,): where a :class:`~redik.Controller` last moved it."""
+        """Target coordinates along ``axes`` (dim,): where a :class:`~redik.Controller` last moved them."""
         return np.array(self.native.target)
 
     @target.setter

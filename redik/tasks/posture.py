@@ -17,12 +17,14 @@ class PostureTask(NativeTask):
     joints and free-flyers are handled on their manifolds.
     """
 
+    native: _native.tasks.PostureTask
+
     def __init__(self, robot: Robot, q_ref: ArrayLike, weight: ArrayLike | None = None) -> None:
         super().__init__(robot, robot.nv, weight)
         self._q_ref = self.robot.configuration(q_ref, "q_ref")
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.PostureTask:
         return _native.tasks.PostureTask(self.robot.native, self._q_ref, repr(self))
 
     @property

@@ -29,6 +29,8 @@ class RelativePoseTask(NativeTask):
     The compiled task is the pose task's (``native/tasks/pose.cpp``) with a frame a.
     """
 
+    native: _native.tasks.PoseTask
+
     def __init__(
         self,
         robot: Robot,
@@ -48,14 +50,17 @@ class RelativePoseTask(NativeTask):
     def _sync(self) -> None:
         self._target = self.target
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.PoseTask:
         return _native.tasks.PoseTask(
             self.robot.native, self.frame_b_id, self.frame_a_id, self._target.homogeneous, repr(self)
         )
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement of frame b in frame a: where a :class:`~redik.Controller` last moved it (a copy: assign a new one to move it)."""
+        """The target placement of frame b in frame a, where a :class:`~redik.Controller` last moved it.
+
+        It is a copy: assign a new one to move the target.
+        """
         return pin.SE3(self.native.target)
 
     @target.setter

@@ -24,6 +24,8 @@ class StaticTorqueTask(NativeTask):
     taken analytically from Pinocchio's kinematic Hessian (``native/tasks/dynamics.cpp``).
     """
 
+    native: _native.tasks.StaticTorqueTask
+
     def __init__(
         self, robot: Robot, frame: str | int, force: ArrayLike, weight: ArrayLike | None = None
     ) -> None:
@@ -34,7 +36,7 @@ class StaticTorqueTask(NativeTask):
         self._wrench = _wrench(force)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.StaticTorqueTask:
         return _native.tasks.StaticTorqueTask(self.robot.native, self.frame_id, self._wrench, repr(self))
 
     @property
@@ -72,13 +74,15 @@ class GravityTorqueTask(NativeTask):
     robot's effort. Pinocchio's gravity and its derivatives, compiled.
     """
 
+    native: _native.tasks.GravityTorqueTask
+
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:
         refuse_mimics(robot, "GravityTorqueTask", "the derivatives of gravity")
         self._rows = actuated_rows(robot).tolist()
         super().__init__(robot, len(self._rows), weight)
         self.native = self._compile()
 
-    def _compile(self) -> _native.tasks.Task:
+    def _compile(self) -> _native.tasks.GravityTorqueTask:
         return _native.tasks.GravityTorqueTask(self.robot.native, self._rows, repr(self))
 
 

@@ -7,7 +7,6 @@ from collections.abc import Sequence
 import coal
 import meshcat.geometry as mg
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from ..errors import InvalidInput
 from ..model.collision import CollisionPairs, Obstacle
@@ -98,9 +97,22 @@ def shape_parts(obstacle: Obstacle) -> list[shapes.Part]:
         faces = np.array([[geometry.tri_indices(i)[k] for k in range(3)] for i in range(geometry.num_tris)])
         return [shapes.Part("mesh", mg.TriangularMeshGeometry(vertices, faces), paint)]
     if isinstance(geometry, coal.ConvexBase):
-        points = np.asarray(geometry.points())
-        return [shapes.Part("hull", mg.TriangularMeshGeometry(points, ConvexHull(points).simplices), paint)]
+        points, faces = hull_triangles(geometry)
+        return [shapes.Part("hull", mg.TriangularMeshGeometry(points, faces), paint)]
     raise InvalidInput(
         f"the viewer cannot draw {obstacle.name!r}: a coal {type(geometry).__name__} "
         "(it draws spheres, boxes, capsules, cylinders, cones, ellipsoids, meshes and convex hulls)"
     )
+
+
+def hull_triangles(geometry: coal.ConvexBase) -> tuple[np.ndarray, np.ndarray]:
+    """The vertices (n, 3) and triangles (m, 3) of a convex shape's hull, through coal's Qhull."""
+    points = np.asarray(geometry.points())
+    hull = geometry
+    if not isinstance(geometry, coal.Convex):  # a ConvexBase keeps no faces: take its points' hull
+        vertices = coal.StdVec_Vec3s()
+        vertices.extend(points)
+        hull = coal.ConvexBase.convexHull(vertices, True, "Qt")
+        points = np.asarray(hull.points())
+    faces = [hull.polygons(i) for i in range(hull.num_polygons)]
+    return points, np.array([[face[k] for k in range(3)] for face in faces], dtype=np.int64)

@@ -154,8 +154,9 @@ class CollisionPairs:
         bodies = []
         for index, item in enumerate(model.geometryObjects):
             pose = None if index < robot_objects else self.obstacles[index - robot_objects].native_pose
-            body = _native.collision.Body(shape_of(item.geometry, item.name), item.parentJoint,
-                                          item.placement.homogeneous, pose)
+            body = _native.collision.Body(
+                shape_of(item.geometry, item.name), item.parentJoint, item.placement.homogeneous, pose
+            )
             body.bound(segments[index, :3], segments[index, 3:], radii[index], boxes[index])
             bodies.append(body)
         self.world = _native.collision.World(robot.native, bodies, pairs, self.names, self.motion_bounds)
@@ -193,7 +194,7 @@ class CollisionPairs:
         return self.world.distances(self._state(), kinematics.native, chosen)
 
     def lower_bounds(self, kinematics: Kinematics) -> np.ndarray:
-        """(pairs,) each pair's bound on its distance from the bounding capsules (:mod:`.bounds`), no coal call."""
+        """(pairs,) each pair's distance bound from its bounding capsules (:mod:`.bounds`), no coal call."""
         self._check(kinematics)
         return self.world.lower_bounds(self._state(), kinematics.native)
 
@@ -207,8 +208,12 @@ class CollisionPairs:
         """
         self._check(kinematics)
         limit = within if within == np.inf else _checks.number(within, "within")
-        pair, distance, point1, point2, normal, gradient = self.world.near(self._state(), kinematics.native, limit)
-        return Distances(np.asarray(pair, dtype=np.int64), np.asarray(distance), point1, point2, normal, gradient)
+        pair, distance, point1, point2, normal, gradient = self.world.near(
+            self._state(), kinematics.native, limit
+        )
+        return Distances(
+            np.asarray(pair, dtype=np.int64), np.asarray(distance), point1, point2, normal, gradient
+        )
 
     def __getstate__(self) -> None:
         # coal's convex hulls and the compiled world do not pickle.
@@ -222,7 +227,7 @@ class CollisionPairs:
 
 
 def shape_of(geometry: coal.CollisionGeometry, name: str) -> _native.collision.Shape:
-    """What the compiled core needs to build a coal shape like ``geometry``: its kind, parameters and vertices.
+    """What the compiled core needs to build a coal shape like ``geometry``: kind, parameters, vertices.
 
     Raises:
         InvalidInput: a kind of coal geometry that redik's pairs do not measure (octrees, height fields).

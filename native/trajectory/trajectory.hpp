@@ -4,9 +4,10 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
-#include "../tasks/task.hpp"
+#include "../core/types.hpp"
 
 namespace redik {
 
