@@ -253,7 +253,7 @@ def markdown(report: dict[str, Any]) -> str:
         *(f"> **Warning:** {warning}" for warning in report.get("warnings", [])),
         *([""] if report.get("warnings") else []),
         f"{machine_info['cpu']}, {machine_info['cores']} cores; Python {machine_info['python']}, "
-        f"Pinocchio {machine_info['pinocchio']}, kernels {machine_info['kernels']}"
+        f"Pinocchio {machine_info['pinocchio']}; core {machine_info['core']}"
         + (" (quick run)" if report["quick"] else ""),
         "",
         "## Cold start (a new process: import redik, load('panda'), first step)",
