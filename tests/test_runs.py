@@ -75,28 +75,50 @@ def test_where_the_fixed_gains_circle_the_line_search_converges(case: dict) -> N
 
 
 @pytest.mark.parametrize("case", CRAWLS, ids=lambda case: f"target{case['target_index']}")
-def test_where_the_line_search_crawls_damping_makes_it_converge(case: dict) -> None:
-    """Far from the base the undamped search crawls to its cap or stalls; damped (0.1) it converges."""
+def test_where_an_undamped_search_crawls_the_adaptive_damping_converges(case: dict) -> None:
+    """Far from the base a search without damping crawls to its cap or stalls; the default one converges."""
     hand, torque = paper_tasks(case["target"])
     q0 = np.array(case["q0"])
-    settings = {"method": "best", "step_control": "line_search", "max_iter": 1000}
-    crawling = redik.solve(hand, torque, q0, **settings)
+    settings = {"method": "best", "max_iter": 1000}
+    crawling = redik.solve(hand, torque, q0, step_control=redik.LineSearch(adapt=False), **settings)
     assert not crawling.converged
     if case["undamped_end"] == "cap":
         assert crawling.iterations == 1000
         assert crawling.history.cost[-1] < crawling.history.cost[-100]  # still descending, slowly
     else:  # no trial down to alpha = min_step met Armijo's condition
         assert crawling.iterations < 1000
-    damped = redik.solve(hand, torque, q0, damping=0.1, **settings)
-    assert damped.converged and damped.iterations < 1000
-    assert np.linalg.norm(hand.residual(damped.q)) <= 1e-10
-    # Converged means stationary on the manifold: the projected gradient vanishes (relative).
-    residual, jacobian = torque.residual(damped.q), torque.jacobian(damped.q)
-    gradient = np.linalg.norm(jacobian.T @ (torque.weight * residual))
-    assert damped.history.stationarity[-1] <= redik.LineSearch().stationarity * gradient
-    assert np.all(np.diff(damped.history.cost) < 0.0)
+    fixed = redik.solve(hand, torque, q0, step_control=redik.LineSearch(adapt=False), damping=0.1, **settings)
+    adaptive = redik.solve(hand, torque, q0, step_control="line_search", **settings)
     minimum = torque_extremum(np.array(case["target"]))
-    assert np.linalg.norm(torque.residual(damped.q)) >= minimum.torque_norm - 1e-9
+    for damped in (fixed, adaptive):
+        assert damped.converged and damped.iterations < 1000
+        assert np.linalg.norm(hand.residual(damped.q)) <= 1e-10
+        # Converged means stationary on the manifold: the projected gradient vanishes (relative).
+        residual, jacobian = torque.residual(damped.q), torque.jacobian(damped.q)
+        gradient = np.linalg.norm(jacobian.T @ (torque.weight * residual))
+        assert damped.history.stationarity[-1] <= redik.LineSearch().stationarity * gradient
+        assert np.all(np.diff(damped.history.cost) < 0.0)
+        assert np.linalg.norm(torque.residual(damped.q)) >= minimum.torque_norm - 1e-9
+
+
+def test_the_adaptive_damping_is_no_damping_where_full_steps_hold() -> None:
+    """Near the base full steps hold: the adaptive search takes the undamped search's steps, bit for bit."""
+    hand, torque = paper_tasks()
+    undamped = redik.solve(hand, torque, PAPER_Q0, step_control=redik.LineSearch(adapt=False))
+    adaptive = redik.solve(hand, torque, PAPER_Q0, step_control="line_search")
+    assert adaptive.converged and undamped.converged
+    steps = min(len(adaptive.history.q), len(undamped.history.q))
+    # The first steps agree while mu is 0; the runs may part once a step is shortened.
+    np.testing.assert_array_equal(adaptive.history.q[:2], undamped.history.q[:2])
+    assert steps >= 2
+    assert np.linalg.norm(torque.residual(adaptive.q)) == pytest.approx(
+        np.linalg.norm(torque.residual(undamped.q)), abs=1e-9
+    )
+
+
+def test_adapt_must_be_a_bool() -> None:
+    with pytest.raises(redik.InvalidInput, match="adapt must be True or False"):
+        redik.LineSearch(adapt="yes")  # type: ignore[arg-type]
 
 
 def test_gradient_projection_stops_where_its_direction_climbs() -> None:

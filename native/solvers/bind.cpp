@@ -45,22 +45,21 @@ void bind_solvers(nb::module_& m) {
         .def_ro("jacobians", &StepResult::jacobians, "(L, nv) the task Jacobians at q.")
         .def_ro("residuals", &StepResult::residuals, "(L,) the task residuals at q.");
 
+    nb::class_<LineSearch>(m, "LineSearch", "The line search's constants (redik.LineSearch documents them).")
+        .def(nb::init<>())
+        .def_rw("armijo", &LineSearch::armijo)
+        .def_rw("shrink", &LineSearch::shrink)
+        .def_rw("min_step", &LineSearch::min_step)
+        .def_rw("corrector_iter", &LineSearch::corrector_iter)
+        .def_rw("stationarity", &LineSearch::stationarity)
+        .def_rw("adapt", &LineSearch::adapt, "Whether the lower levels' damping adapts.");
     nb::class_<RunSettings>(m, "RunSettings", "How a run iterates and when it stops.")
         .def(nb::init<>())
         .def_rw("max_iter", &RunSettings::max_iter)
         .def_rw("tol", &RunSettings::tol)
         .def_rw("line_search", &RunSettings::line_search)
-        .def_rw("record", &RunSettings::record)
-        .def_prop_rw("armijo", [](const RunSettings& s) { return s.search.armijo; },
-                     [](RunSettings& s, double v) { s.search.armijo = v; })
-        .def_prop_rw("shrink", [](const RunSettings& s) { return s.search.shrink; },
-                     [](RunSettings& s, double v) { s.search.shrink = v; })
-        .def_prop_rw("min_step", [](const RunSettings& s) { return s.search.min_step; },
-                     [](RunSettings& s, double v) { s.search.min_step = v; })
-        .def_prop_rw("corrector_iter", [](const RunSettings& s) { return s.search.corrector_iter; },
-                     [](RunSettings& s, Index v) { s.search.corrector_iter = v; })
-        .def_prop_rw("stationarity", [](const RunSettings& s) { return s.search.stationarity; },
-                     [](RunSettings& s, double v) { s.search.stationarity = v; });
+        .def_rw("search", &RunSettings::search, "The line search's constants, read when line_search is set.")
+        .def_rw("record", &RunSettings::record);
 
     nb::class_<Outcome>(m, "Outcome", "How a run ended, with its history.")
         .def_ro("q", &Outcome::q)

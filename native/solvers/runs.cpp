@@ -35,24 +35,32 @@ Outcome fixed(Workspace& workspace, const Vector& q0, const RunSettings& setting
     }
 }
 
+// The adaptive damping of a line search: lambda = mu |J_S|_F, mu in {0} u [MU_MIN, MU_MAX], relative to the
+// secondary's own scale so that the rule does not depend on the task's units.
+constexpr double MU_MIN = 1e-3, MU_MAX = 1e3, MU_FALL = 0.25, MU_RISE = 4.0, MU_RESCUE = 16.0;
+
 class Search {
   public:
-    Search(Workspace& workspace, const RunSettings& settings) : w_(workspace), s_(settings) {}
+    Search(Workspace& workspace, const RunSettings& settings)
+        : w_(workspace), s_(settings), zero_(Vector::Zero(workspace.definition().robot->nv())) {
+        const Definition& d = w_.definition();
+        first_ = d.resolution.dims[0];
+        rows_ = d.resolution.dims[1];
+        weights_ = d.resolution.weights.segment(first_, rows_);
+        damping_ = d.resolution.damping;
+    }
 
     Outcome operator()(const Vector& q0) {
-        const Definition& d = w_.definition();
-        const Index first = d.resolution.dims[0], rows = d.resolution.dims[1];
-        const Vector weights = d.resolution.weights.segment(first, rows);
         Vector q = corrected(q0, std::max(s_.max_iter, s_.search.corrector_iter));
-        const StepResult* reply = &w_.step(q, Vector::Zero(d.robot->nv()));
-        ++evaluations_;
+        w_.prepare(q, zero_);
+        const StepResult* reply = &resolved(0.0);
         Index iterations = 0;
-        double accepted = 1.0;
+        double accepted = 1.0, mu = 0.0;
         while (true) {
             if (s_.record) out_.history.add(q, *reply);
             const double primary = reply->resolved.residual_norms[0], cost = reply->resolved.costs[1];
-            const Vector weighted = weights.cwiseProduct(reply->residuals.segment(first, rows));
-            const Matrix jacobian = reply->jacobians.middleRows(first, rows);
+            const Vector weighted = weights_.cwiseProduct(reply->residuals.segment(first_, rows_));
+            const Matrix jacobian = reply->jacobians.middleRows(first_, rows_);
             const double gradient = (jacobian.transpose() * weighted).norm();
             const bool converged =
                 primary <= s_.tol && reply->resolved.stationarity[1] <= s_.search.stationarity * gradient;
@@ -61,20 +69,34 @@ class Search {
             const Vector lower = reply->resolved.increments.row(0).transpose() - dq_primary;
             const double slope = weighted.dot(jacobian * lower);
             if (!(slope < 0.0)) return finish(q, false, iterations, primary, cost);
-            // Each search starts from twice the last accepted alpha (at most 1): where the cost is strongly
-            // curved, the full step would be halved down to it again at every iteration.
-            double alpha = std::min(1.0, accepted / s_.search.shrink);
+            // Undamped, each search starts from twice the last accepted alpha (at most 1): where the cost is
+            // strongly curved, the full step would be halved down to it again at every iteration. Adapting,
+            // it starts from 1, since whether the full step holds is what moves the damping.
+            double alpha = s_.search.adapt ? 1.0 : std::min(1.0, accepted / s_.search.shrink);
             Vector trial;
-            while (true) {
+            bool found = false;
+            while (alpha >= s_.search.min_step) {
                 trial = corrected(w_.integrate(q, dq_primary + alpha * lower), s_.search.corrector_iter);
-                reply = &w_.step(trial, Vector::Zero(d.robot->nv()));
+                const StepResult& values = w_.prepare(trial, zero_);
                 ++evaluations_;
-                if (reply->resolved.residual_norms[0] <= std::max(s_.tol, primary) &&
-                    reply->resolved.costs[1] <= cost + s_.search.armijo * alpha * slope)
+                if (holds(values, primary, cost + s_.search.armijo * alpha * slope)) {
+                    found = true;
                     break;
+                }
                 alpha *= s_.search.shrink;
-                if (alpha < s_.search.min_step) return finish(q, false, iterations, primary, cost);
             }
+            if (!found) {
+                // Stalled: a damped direction may still descend, until the damping leaves no step.
+                if (!s_.search.adapt || mu >= MU_MAX) return finish(q, false, iterations, primary, cost);
+                mu = std::min(MU_MAX, std::max(MU_MIN, mu * MU_RESCUE));
+                w_.prepare(q, zero_);
+                ++evaluations_;
+                reply = &resolved(mu);
+                continue;
+            }
+            if (s_.search.adapt) mu = alpha == 1.0 ? (mu * MU_FALL < MU_MIN ? 0.0 : mu * MU_FALL)
+                                                   : std::min(MU_MAX, std::max(MU_MIN, mu * MU_RISE));
+            reply = &resolved(mu);
             q = std::move(trial);
             accepted = alpha;
             ++iterations;
@@ -82,6 +104,20 @@ class Search {
     }
 
   private:
+    // Whether a prepared trial keeps the primary (no worse, or within tol) and lowers the cost to `bound`.
+    bool holds(const StepResult& values, double primary, double bound) const {
+        const auto r = values.residuals.head(first_);
+        const auto s = values.residuals.segment(first_, rows_);
+        return r.norm() <= std::max(s_.tol, primary) && 0.5 * s.dot(weights_.cwiseProduct(s)) <= bound;
+    }
+
+    // The step at the prepared configuration, damped by mu |J_S|_F (never below the stack's damping).
+    const StepResult& resolved(double mu) {
+        const StepResult& prepared = w_.last();
+        const double lambda = mu * prepared.jacobians.middleRows(first_, rows_).norm();
+        return w_.resolve_prepared(nullptr, std::max(damping_, lambda));
+    }
+
     // Gauss-Newton steps of the primary alone, to the precision the arithmetic allows: a corrector that
     // stopped at tol would leave the cost uncertain by |grad c| tol, more than Armijo asks near a minimum.
     Vector corrected(Vector q, Index budget) {
@@ -101,7 +137,7 @@ class Search {
         out_.q = q;
         out_.converged = converged;
         out_.iterations = iterations;
-        out_.evaluations = evaluations_;
+        out_.evaluations = evaluations_ + 1;  // the first step's
         out_.primary = primary;
         out_.cost = cost;
         return std::move(out_);
@@ -109,6 +145,10 @@ class Search {
 
     Workspace& w_;
     const RunSettings& s_;
+    const Vector zero_;
+    Index first_ = 0, rows_ = 0;
+    Vector weights_;
+    double damping_ = 0.0;
     Index evaluations_ = 0;
     Outcome out_;
 };

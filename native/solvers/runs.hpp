@@ -15,6 +15,9 @@ struct LineSearch {
     double min_step = 1e-8;
     Index corrector_iter = 10;
     double stationarity = 1e-6;
+    // A damping of the step that adapts (a Levenberg-Marquardt rule): it falls after a full step and rises
+    // after a shortened one, so that it grows where J_S Z is nearly singular and the step would crawl.
+    bool adapt = true;
 };
 
 struct RunSettings {

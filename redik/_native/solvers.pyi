@@ -69,34 +69,10 @@ class StepResult:
     def residuals(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
         """(L,) the task residuals at q."""
 
-class RunSettings:
-    """How a run iterates and when it stops."""
+class LineSearch:
+    """The line search's constants (redik.LineSearch documents them)."""
 
     def __init__(self) -> None: ...
-
-    @property
-    def max_iter(self) -> int: ...
-
-    @max_iter.setter
-    def max_iter(self, arg: int, /) -> None: ...
-
-    @property
-    def tol(self) -> float: ...
-
-    @tol.setter
-    def tol(self, arg: float, /) -> None: ...
-
-    @property
-    def line_search(self) -> bool: ...
-
-    @line_search.setter
-    def line_search(self, arg: bool, /) -> None: ...
-
-    @property
-    def record(self) -> bool: ...
-
-    @record.setter
-    def record(self, arg: bool, /) -> None: ...
 
     @property
     def armijo(self) -> float: ...
@@ -127,6 +103,49 @@ class RunSettings:
 
     @stationarity.setter
     def stationarity(self, arg: float, /) -> None: ...
+
+    @property
+    def adapt(self) -> bool:
+        """Whether the lower levels' damping adapts."""
+
+    @adapt.setter
+    def adapt(self, arg: bool, /) -> None: ...
+
+class RunSettings:
+    """How a run iterates and when it stops."""
+
+    def __init__(self) -> None: ...
+
+    @property
+    def max_iter(self) -> int: ...
+
+    @max_iter.setter
+    def max_iter(self, arg: int, /) -> None: ...
+
+    @property
+    def tol(self) -> float: ...
+
+    @tol.setter
+    def tol(self, arg: float, /) -> None: ...
+
+    @property
+    def line_search(self) -> bool: ...
+
+    @line_search.setter
+    def line_search(self, arg: bool, /) -> None: ...
+
+    @property
+    def search(self) -> LineSearch:
+        """The line search's constants, read when line_search is set."""
+
+    @search.setter
+    def search(self, arg: LineSearch, /) -> None: ...
+
+    @property
+    def record(self) -> bool: ...
+
+    @record.setter
+    def record(self, arg: bool, /) -> None: ...
 
 class Outcome:
     """How a run ended, with its history."""

@@ -45,6 +45,12 @@ _NORMS = (
 def _gains(gains: Gains, separator: str = ", ") -> str:
     damped = f"{separator}damping {gains.damping:g}" if gains.damping else ""
     if gains.step_control == "line_search":
+        if not gains.adapt:
+            return (
+                f"line search{separator}"
+                + (f"damping {gains.damping:g}" if gains.damping else "undamped")
+                + " (fixed)"
+            )
         return "line search" + damped
     return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}" + damped
 
@@ -297,8 +303,11 @@ def workspace(study: WorkspaceStudy) -> Figure:
     for index, stats in enumerate(statistics):
         values = np.sort(study.cost_ratio(index).ravel())
         style = _style(stats.gains.method)
-        if stats.gains.method == "best" and (stats.gains.ks < 0.1 or stats.gains.damping):
-            style = {**style, "ls": "--"}
+        if stats.gains.method == "best" and (stats.gains.ks < 0.1 or not stats.gains.adapt):
+            style = {
+                **style,
+                "ls": "-." if stats.gains.step_control == "line_search" and not stats.gains.damping else "--",
+            }
         ratios.step(
             values,
             np.arange(1, values.size + 1) / values.size,

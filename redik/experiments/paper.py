@@ -14,6 +14,7 @@ under the 1/2 convention, which is therefore the one its gains refer to.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -54,15 +55,22 @@ class Gains:
     """``"fixed"``: the paper's eq. (35) at these gains; ``"line_search"``: the gains start a line search."""
     damping: float = 0.0
     """The ``damping`` option of the solver (lambda of damped least squares)."""
+    adapt: bool = True
+    """With the line search: whether its damping adapts (``False``: the stack's ``damping`` throughout)."""
 
     @property
     def label(self) -> str:
-        """Short name such as ``best@0.5/0.25``, ``best+line_search`` or ``best+line_search+damping0.1``."""
+        """Short name: ``best@0.5/0.25``, ``best+line_search`` or ``best+line_search(fixed)+damping0.1``."""
         if self.step_control == "line_search":
-            label = f"{self.method}+line_search"
+            label = f"{self.method}+line_search" + ("" if self.adapt else "(fixed)")
         else:
             label = f"{self.method}@{self.kp:g}/{self.ks:g}"
         return label + (f"+damping{self.damping:g}" if self.damping else "")
+
+    @property
+    def control(self) -> Literal["fixed"] | redik.LineSearch:
+        """The solver's ``step_control``."""
+        return redik.LineSearch(adapt=self.adapt) if self.step_control == "line_search" else "fixed"
 
 
 #: Fig. 3: approach (a) at the paper's two gain pairs.
@@ -109,9 +117,15 @@ PRINTED: tuple[PrintedConfiguration, ...] = (
 )
 
 
+@functools.cache
+def paper_robot() -> redik.Robot:
+    """The paper's 4R arm (Fig. 2), loaded once per process: the study builds its tasks hundreds of times."""
+    return redik.load("planar_4r")
+
+
 def paper_tasks(target: ArrayLike = TARGET) -> tuple[redik.PositionTask, redik.StaticTorqueTask]:
     """The primary task p(q) = target and the secondary task tau = J_P^T f on the 4R."""
-    robot = redik.load("planar_4r")
+    robot = paper_robot()
     hand = redik.PositionTask(robot, "ee", target=target, axes="xy")
     torque = redik.StaticTorqueTask(robot, "ee", force=FORCE)
     return hand, torque

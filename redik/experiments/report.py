@@ -173,7 +173,7 @@ def write_report(
         ("fig6.png", figures.fig6(paper)),
     ):
         figure.savefig(out / name, dpi=110)
-    studies = {}
+    studies: dict[str, WorkspaceStudy] = {}
     for name, setting, what in (
         ("workspace", QUICK if quick else FULL, "the paper's fixed gains"),
         ("workspace_line_search", QUICK_LINE_SEARCH if quick else FULL_LINE_SEARCH, "a line search"),
@@ -182,7 +182,10 @@ def write_report(
             f"the workspace study with {what}: {setting.targets} targets x {setting.starts} starts x "
             f"{len(setting.gains)} method settings"
         )
-        studies[name] = run_study(setting, executor=executor, progress=progress)
+        # The line search's study reuses the ground truth of the first: the same targets.
+        studies[name] = run_study(
+            setting, executor=executor, progress=progress, truth=studies.get("workspace")
+        )
     stage("the workspace maps and summary.json")
     for name, study in studies.items():
         figures.workspace(study).savefig(out / f"{name}.png", dpi=110)

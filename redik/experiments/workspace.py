@@ -48,12 +48,14 @@ PAPER_GAINS: tuple[Gains, ...] = (
     Gains("best", 0.05, 0.025),
 )
 #: Each method with the line search of :mod:`redik.solvers.runs`, started at the
-#: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial; then
-#: best projection's again with damping 0.1, which bounds the steps where J_S Z is nearly
-#: singular (far from the base), where the undamped search crawls.
+#: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial, its damping
+#: adapting (the default); then best projection's with a damping that does not adapt: none,
+#: which crawls where J_S Z is nearly singular (far from the base), and 0.1, which bounds the
+#: steps there at the price of shorter ones everywhere.
 LINE_SEARCH_GAINS: tuple[Gains, ...] = (
     *(Gains(method, 1.0, 1.0, "line_search") for method in ("best", "gradient", "priority")),
-    Gains("best", 1.0, 1.0, "line_search", damping=0.1),
+    Gains("best", 1.0, 1.0, "line_search", adapt=False),
+    Gains("best", 1.0, 1.0, "line_search", damping=0.1, adapt=False),
 )
 #: A run within this share of the global minimum has found it.
 GLOBAL_TOLERANCE = 0.01
@@ -187,11 +189,18 @@ def fixed_point_radius(
     return float(np.abs(np.linalg.eigvals(np.stack(columns, axis=1))).max())
 
 
-def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRuns:
+#: The ground truth of some targets: min |tau| (targets,) and where it is attained (targets, 4).
+GroundTruth = tuple[np.ndarray, np.ndarray]
+
+
+def solve_targets(
+    setting: WorkspaceSetting, indices: Sequence[int], truth: GroundTruth | None = None
+) -> TargetRuns:
     """The ground truth and every run at some of the study's targets (one work unit).
 
     A module-level function of picklable arguments, so that any executor
-    (processes, Dask, Ray) can run it.
+    (processes, Dask, Ray) can run it. ``truth``, the ground truth of these
+    targets if a study of the same targets found it already, is not searched again.
     """
     targets = spread_targets(setting.targets, setting.margin)
     hand, torque = paper_tasks()
@@ -200,21 +209,22 @@ def solve_targets(setting: WorkspaceSetting, indices: Sequence[int]) -> TargetRu
     iterations, converged = np.empty(shape, dtype=np.int64), np.empty(shape, dtype=bool)
     evaluations = np.empty(shape, dtype=np.int64)
     final_q = np.empty((*shape, 4))
-    minimum, minimiser = np.empty(len(indices)), np.empty((len(indices), 4))
+    if truth is None:
+        extrema = torque_extrema(targets[list(indices)], FORCE[:2], PAPER_LINKS)
+        truth = np.array([e.torque_norm for e in extrema]), np.array([e.q for e in extrema])
+    minimum, minimiser = (np.array(part, dtype=float) for part in truth)
     spectral_radius = np.empty((len(setting.gains), len(indices)))
-    truths = torque_extrema(targets[list(indices)], FORCE[:2], PAPER_LINKS)
-    for t, truth in enumerate(truths):
-        minimum[t], minimiser[t] = truth.torque_norm, truth.q
+    for t in range(len(indices)):
         hand.target = targets[indices[t]]
         for g, gains in enumerate(setting.gains):
-            spectral_radius[g, t] = fixed_point_radius(hand, torque, truth.q, gains)
+            spectral_radius[g, t] = fixed_point_radius(hand, torque, minimiser[t], gains)
     # Every run of the unit, one batch per method: target t's starts are rows t * starts ...
     seeds = np.concatenate([initial_guesses(setting, index) for index in indices])
     unit_targets = [targets[index] for index in indices for _ in range(setting.starts)]
     for g, gains in enumerate(setting.gains):
         batch = redik.solve_batch(
             hand, torque, seeds, targets=unit_targets, method=gains.method, kp=gains.kp, ks=gains.ks,
-            max_iter=setting.max_iter, step_control=gains.step_control, damping=gains.damping,
+            max_iter=setting.max_iter, step_control=gains.control, damping=gains.damping,
         )  # fmt: skip
         for row, q in enumerate(batch.q):
             t, s = divmod(row, setting.starts)
@@ -272,6 +282,8 @@ class MethodStatistics:
             "kp": self.gains.kp,
             "ks": self.gains.ks,
             "step_control": self.gains.step_control,
+            "damping": self.gains.damping,
+            "adapt": self.gains.adapt,
             "global_rate": self.global_rate,
             "median_iterations": self.median_iterations,
             "median_evaluations": self.median_evaluations,
@@ -349,6 +361,13 @@ class WorkspaceStudy:
         return float((gap <= tol).mean()), float((gap[both] <= tol).mean())
 
 
+def _truth_of(study: WorkspaceStudy | None, unit: list[int]) -> GroundTruth | None:
+    """The ground truth of a unit's targets in a study of the same targets, or None."""
+    if study is None:
+        return None
+    return study.runs.minimum[unit], study.runs.minimiser[unit]
+
+
 def _merge(parts: list[TargetRuns]) -> TargetRuns:
     parts = sorted(parts, key=lambda part: int(part.indices[0]))
     by_target = ("indices", "minimum", "minimiser")
@@ -413,7 +432,10 @@ def _end_with_parent(parent: int) -> None:
 
 
 def run_study(
-    setting: WorkspaceSetting = FULL, executor: Executor | None = None, progress: bool = True
+    setting: WorkspaceSetting = FULL,
+    executor: Executor | None = None,
+    progress: bool = True,
+    truth: WorkspaceStudy | None = None,
 ) -> WorkspaceStudy:
     """Run the study, one work unit of ``setting.chunk`` targets per task.
 
@@ -424,12 +446,16 @@ def run_study(
             :class:`concurrent.futures.Executor` (a Dask ``client.get_executor()``,
             a Ray or thread pool) to run them elsewhere. It is not shut down.
         progress: show a tqdm progress bar over targets.
+        truth: a study of the same targets, whose ground truth this one reuses
+            instead of searching it again (the minima do not depend on the methods).
     """
     from tqdm import tqdm
 
     if setting.targets < 1 or setting.starts < 1 or setting.chunk < 1:
         raise redik.InvalidInput(f"targets, starts and chunk must be >= 1, got {setting}")
     targets = spread_targets(setting.targets, setting.margin)
+    if truth is not None and not np.array_equal(truth.targets, targets):
+        raise redik.InvalidInput("truth must be a study of the same targets (targets and margin)")
     # The outermost targets first: the targets go outwards with their index, and the far ones
     # take several times longer (more limit cycles run to the cap), so a pool that gets them
     # last ends with one worker busy and the others idle. The results are merged by index.
@@ -440,7 +466,7 @@ def run_study(
     begin = time.perf_counter()
     with contextlib.nullcontext(executor) if executor is not None else worker_pool() as pool:
         futures: dict[Future[TargetRuns], int] = {
-            pool.submit(solve_targets, setting, unit): len(unit) for unit in units
+            pool.submit(solve_targets, setting, unit, _truth_of(truth, unit)): len(unit) for unit in units
         }
         parts = []
         with tqdm(total=setting.targets, unit="target", desc="workspace", disable=not progress) as bar:

@@ -27,23 +27,35 @@ about 4.9), so fixed gains can overshoot into limit cycles. Each iteration here:
    directional derivative, with the primary no worse than before (or within tol).
 
 It stops, converged, when the primary is met and the secondary's projected
-gradient ``|Z^T J_S^T W s|`` (:data:`~redik.resolve._kernel.STATIONARITY`) is at
+gradient ``|Z^T J_S^T W s|`` (``Resolved.stationarity``) is at
 most ``stationarity`` times the unprojected ``|J_S^T W s|``: the cost's gradient
 points out of the manifold, so no motion that keeps the primary lowers it to
 first order. It stops unconverged when ``dq_N`` is no descent direction
 (gradient projection's ``N J_S^+ ds`` need not be one: ``J_S N J_S^+`` is an
-oblique projector) or when alpha falls below ``min_step``.
+oblique projector) or when alpha falls below ``min_step`` (with the damping
+adapting: once it has reached its largest value).
 
-Where ``J_S Z`` is nearly singular the Gauss-Newton step is many radians long
-and the search halves it far down at every iteration: the run crawls. The
-``damping`` option bounds it and moves no fixed point (the damped step vanishes
-where the projected gradient does): in the workspace study, ``damping=0.1``
-converges all 1000 runs of best projection, against 887 undamped.
+Where ``J_S Z`` is nearly singular the Gauss-Newton step is many radians long,
+and a search that kept it would halve it far down at every iteration: the run
+would crawl. So the step's damping (of every level's pseudoinverse) adapts, as in
+Levenberg-Marquardt:
+lambda = mu |J_S|_F, with mu falling (x 1/4, to 0 below 1e-3) after a step
+accepted in full and rising (x 4, from at least 1e-3) after a shortened one,
+and rising x 16 when no trial is accepted at all, before the run gives up
+(mu at most 1e3). The damped step vanishes where the projected gradient does,
+so the damping moves no fixed point; it bends the direction towards the
+projected gradient where ``J_S Z`` is ill-conditioned, and is gone again where
+full steps hold. The stack's own ``damping`` stays the floor of lambda, and the
+corrector keeps it; ``LineSearch(adapt=False)`` keeps it throughout instead.
+The workspace study (``redik paper``, ``workspace_line_search.png``) compares the
+adaptive search with undamped and ``damping=0.1`` fixed ones.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import numpy as np
 
 from .. import _checks, _native
 from ..errors import InvalidInput
@@ -62,6 +74,9 @@ class LineSearch:
             unprojected one. 1e-6: a first-order decrease of the cost still
             possible there is about 1e-12 of it, near what rounding resolves
             once the corrector's error is counted.
+        adapt: whether the step's damping adapts to the search (see the
+            module's docstring); ``False`` keeps the stack's ``damping``
+            throughout.
     """
 
     armijo: float = 1e-4
@@ -69,6 +84,7 @@ class LineSearch:
     min_step: float = 1e-8
     corrector_iter: int = 10
     stationarity: float = 1e-6
+    adapt: bool = True
 
     def __post_init__(self) -> None:
         for name in ("armijo", "shrink", "min_step", "stationarity"):
@@ -76,6 +92,8 @@ class LineSearch:
             if not value < 1.0:
                 raise InvalidInput(f"{name} must lie in (0, 1), got {value}")
         _checks.count(self.corrector_iter, "corrector_iter", minimum=1)
+        if not isinstance(self.adapt, (bool, np.bool_)):
+            raise InvalidInput(f"adapt must be True or False, got {self.adapt!r}")
 
 
 def run_settings(
@@ -88,9 +106,11 @@ def run_settings(
     settings.record = record
     settings.line_search = control is not None
     if control is not None:
-        settings.armijo = control.armijo
-        settings.shrink = control.shrink
-        settings.min_step = control.min_step
-        settings.corrector_iter = control.corrector_iter
-        settings.stationarity = control.stationarity
+        search = settings.search
+        search.armijo = control.armijo
+        search.shrink = control.shrink
+        search.min_step = control.min_step
+        search.corrector_iter = control.corrector_iter
+        search.stationarity = control.stationarity
+        search.adapt = control.adapt
     return settings
