@@ -160,3 +160,18 @@ def test_a_three_level_solve_meets_the_top_levels_in_order(method: str) -> None:
     assert st.redundancy == 2 and st.ranks == (2, 1, 1)
     # The torques are stationary along the one self-motion the two levels above leave.
     assert np.linalg.norm(st.levels[2]) < 1e-7
+
+
+def test_a_step_is_a_read_only_record_that_later_steps_leave_alone() -> None:
+    robot = redik.load(PLANAR_4R)
+    hand = redik.PositionTask(robot, "ee", [0.5, 1.5], axes="xy")
+    stack = redik.Stack([hand, redik.StaticTorqueTask(robot, "ee", force=PAPER_FORCE)])
+    first = stack.step(np.array([0.3, 0.5, 0.4, 0.2]))
+    kept = {name: np.array(getattr(first, name)) for name in ("dq", "levels", "costs", "saturated")}
+    stack.step(np.array([1.0, -0.5, 0.9, -1.2]))
+    for name, values in kept.items():
+        array = getattr(first, name)
+        np.testing.assert_array_equal(array, values, err_msg=name)
+        assert not array.flags.writeable, name
+    with pytest.raises(ValueError, match="read-only"):
+        first.dq[0] = 1.0

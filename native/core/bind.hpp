@@ -39,6 +39,23 @@ NumPy<T> numpy_view(T* values, std::initializer_list<size_t> shape) {
     return NumPy<T>(values, shape, owner);
 }
 
+// A read-only NumPy view of an Eigen vector or matrix held by the Python object `owner` (a bound result), which
+// the view keeps alive: a record's arrays handed out without a copy.
+template <class Derived>
+nb::ndarray<nb::numpy, const typename Derived::Scalar> numpy_read_only(const Eigen::PlainObjectBase<Derived>& m,
+                                                                       nb::handle owner) {
+    using Scalar = const typename Derived::Scalar;
+    if constexpr (Derived::ColsAtCompileTime == 1) {
+        const size_t shape[1] = {static_cast<size_t>(m.size())};
+        return nb::ndarray<nb::numpy, Scalar>(m.data(), 1, shape, owner);
+    } else {
+        static_assert(!Derived::IsRowMajor, "column-major matrices only");
+        const size_t shape[2] = {static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())};
+        const int64_t strides[2] = {1, static_cast<int64_t>(m.rows())};
+        return nb::ndarray<nb::numpy, Scalar>(m.data(), 2, shape, owner, strides);
+    }
+}
+
 // The rooms, each bound into its own submodule of redik._native.
 void bind_model(nb::module_& m);
 void bind_resolve(nb::module_& m);

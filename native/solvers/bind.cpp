@@ -29,21 +29,30 @@ void bind_solvers(nb::module_& m) {
         .value("INERTIA", Weighting::INERTIA)
         .value("MATRIX", Weighting::MATRIX);
 
+    // A step's record: its arrays are read-only views of it, made on access (a Step copies nothing).
+    const auto view = [](auto member) {
+        return [member](nb::handle self) { return numpy_read_only(member(*nb::inst_ptr<StepResult>(self)), self); };
+    };
     nb::class_<StepResult>(m, "StepResult", "One step, and the task values it was taken from.")
-        .def_prop_ro("increments", [](const StepResult& s) { return s.resolved.increments; },
+        .def_prop_ro("increments", view([](const StepResult& s) -> const Matrix& { return s.resolved.increments; }),
                      "(k + 1, nv) the total increment, then each level's.")
-        .def_prop_ro("residual_norms", [](const StepResult& s) { return s.resolved.residual_norms; })
-        .def_prop_ro("costs", [](const StepResult& s) { return s.resolved.costs; })
-        .def_prop_ro("ranks", [](const StepResult& s) { return s.resolved.ranks; })
-        .def_prop_ro("nullities", [](const StepResult& s) { return s.resolved.nullities; })
-        .def_prop_ro("stationarity", [](const StepResult& s) { return s.resolved.stationarity; })
-        .def_prop_ro("saturated", [](const StepResult& s) { return s.resolved.saturated; })
+        .def_prop_ro("residual_norms",
+                     view([](const StepResult& s) -> const Vector& { return s.resolved.residual_norms; }))
+        .def_prop_ro("costs", view([](const StepResult& s) -> const Vector& { return s.resolved.costs; }))
+        .def_prop_ro("ranks", view([](const StepResult& s) -> const Eigen::VectorXi& { return s.resolved.ranks; }))
+        .def_prop_ro("nullities",
+                     view([](const StepResult& s) -> const Eigen::VectorXi& { return s.resolved.nullities; }))
+        .def_prop_ro("stationarity",
+                     view([](const StepResult& s) -> const Vector& { return s.resolved.stationarity; }))
+        .def_prop_ro("saturated", view([](const StepResult& s) -> const Mask& { return s.resolved.saturated; }))
         .def_prop_ro("step_norm", [](const StepResult& s) { return s.resolved.step_norm; })
         .def_ro("scale", &StepResult::scale, "The fraction of the resolved step taken.")
         .def_ro("active", &StepResult::active, "The rows met as equalities, by the names of their bodies.")
         .def_ro("relaxed", &StepResult::relaxed, "The bounds the limits could not hold at this step.")
-        .def_ro("jacobians", &StepResult::jacobians, "(L, nv) the task Jacobians at q.")
-        .def_ro("residuals", &StepResult::residuals, "(L,) the task residuals at q.");
+        .def_prop_ro("jacobians", view([](const StepResult& s) -> const Matrix& { return s.jacobians; }),
+                     "(L, nv) the task Jacobians at q.")
+        .def_prop_ro("residuals", view([](const StepResult& s) -> const Vector& { return s.residuals; }),
+                     "(L,) the task residuals at q.");
 
     nb::class_<LineSearch>(m, "LineSearch", "The line search's constants (redik.LineSearch documents them).")
         .def(nb::init<>())

@@ -25,26 +25,26 @@ class StepResult:
     """One step, and the task values it was taken from."""
 
     @property
-    def increments(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]:
+    def increments(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]:
         """(k + 1, nv) the total increment, then each level's."""
 
     @property
-    def residual_norms(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def residual_norms(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]: ...
 
     @property
-    def costs(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def costs(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]: ...
 
     @property
-    def ranks(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+    def ranks(self) -> Annotated[NDArray[numpy.int32], dict(writable=False)]: ...
 
     @property
-    def nullities(self) -> Annotated[NDArray[numpy.int32], dict(shape=(None,), order='C')]: ...
+    def nullities(self) -> Annotated[NDArray[numpy.int32], dict(writable=False)]: ...
 
     @property
-    def stationarity(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]: ...
+    def stationarity(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]: ...
 
     @property
-    def saturated(self) -> Annotated[NDArray[numpy.bool_], dict(shape=(None,), order='C')]: ...
+    def saturated(self) -> Annotated[NDArray[numpy.bool_], dict(writable=False)]: ...
 
     @property
     def step_norm(self) -> float: ...
@@ -62,11 +62,11 @@ class StepResult:
         """The bounds the limits could not hold at this step."""
 
     @property
-    def jacobians(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None, None), order='F')]:
+    def jacobians(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]:
         """(L, nv) the task Jacobians at q."""
 
     @property
-    def residuals(self) -> Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C')]:
+    def residuals(self) -> Annotated[NDArray[numpy.float64], dict(writable=False)]:
         """(L,) the task residuals at q."""
 
 class LineSearch:

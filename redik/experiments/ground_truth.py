@@ -40,7 +40,7 @@ PAPER_LINKS: tuple[float, float, float, float] = (1.0, 0.9, 0.8, 0.7)
 # window point, and halves the window when the center is already the best, down
 # to _FINAL_SPACING rad. After a change of chart it starts again from
 # _RESTART_SPACING.
-_ZOOM_POINTS = 9
+_ZOOM_POINTS = 5
 _FINAL_SPACING = 1e-10
 _MAX_ZOOMS = 2000
 _RESTART_SPACING = 1e-3
