@@ -2,6 +2,8 @@ site_name: redik
 site_description: Inverse kinematics of redundant manipulators on Pinocchio, with the best null-space projection of Lenarcic
 repo_url: https://github.com/redik/redik
 strict: true
+# The check of the built site (.ci/run), not a page.
+exclude_docs: check_site.py
 theme:
   name: material
   features:
