@@ -1,7 +1,7 @@
 """Input validation shared by the public API.
 
 Each helper returns a clean float64 array or number, or raises
-:class:`~redik.errors.InvalidInput` naming the argument, what was expected and
+[`InvalidInput`][redik.errors.InvalidInput] naming the argument, what was expected and
 what was given.
 """
 
@@ -143,7 +143,7 @@ def seed(rng: object, name: str = "rng") -> None:
 
 
 def generator(rng: object, name: str = "rng") -> np.random.Generator:
-    """A numpy random Generator from ``None``, a seed or a Generator (see :func:`seed`)."""
+    """A numpy random Generator from ``None``, a seed or a Generator (see `seed`)."""
     seed(rng, name)
     return np.random.default_rng(rng)  # type: ignore[arg-type]
 

@@ -2,7 +2,7 @@
 
 A command that would compute for minutes and then fail to write its result
 checks where it writes first: each helper tries the path for real (creates
-the folder, opens the file) and raises :class:`~redik.errors.InvalidInput`
+the folder, opens the file) and raises [`InvalidInput`][redik.errors.InvalidInput]
 naming the option, the path and the reason.
 """
 

@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status.
 
-    A :class:`~redik.RedikError` or an ``OSError`` ends the command with one
+    A [`RedikError`][redik.RedikError] or an ``OSError`` ends the command with one
     line on stderr and status 2; Ctrl-C and SIGTERM end it with status 130
     (after ``with`` blocks and ``finally`` clauses have run: worker pools and
     meshcat servers stop with it).

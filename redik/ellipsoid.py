@@ -56,7 +56,7 @@ def secondary_ellipsoid(
     """The secondary manipulability ellipsoid of ``secondary`` under ``primary`` at q.
 
     ``secondary_ellipsoid(P, S, q)`` or ``secondary_ellipsoid([P, S], q)``, the
-    two forms of :func:`~redik.step`.
+    two forms of [`step`][redik.solvers.calls.step].
     """
     tasks, q = stack_arguments(primary, secondary, q)
     if len(tasks) != 2:

@@ -24,7 +24,7 @@ def plot_tracking(
     """Three panels over time: the primary's tracking error, a lower level, the saturated joints.
 
     Args:
-        results: one :class:`~redik.TrackResult`, or several by label (one per
+        results: one [`TrackResult`][redik.TrackResult], or several by label (one per
             method, say), drawn on the same axes.
         secondary: the level whose residual norm ``|s|`` the middle panel shows
             (1, the secondary, by default): for a torque task, the norm of the

@@ -1,10 +1,10 @@
-r"""Trajectories: a target and its velocity at each time, for :class:`~redik.Controller` to track.
+r"""Trajectories: a target and its velocity at each time, for [`Controller`][redik.Controller] to track.
 
-A trajectory is called with a time t and returns a :class:`Sample`, the
+A trajectory is called with a time t and returns a [`Sample`][redik.trajectory.Sample], the
 target at t and its velocity. A point target is a vector (d,) with its
 velocity (d,); a placement target is a ``pinocchio.SE3`` with the velocity
 ``(dp/dt, w)`` (6,): the velocity of its origin and its angular velocity,
-both in world axes (in frame a's axes for a :class:`~redik.RelativePoseTask`).
+both in world axes (in frame a's axes for a [`RelativePoseTask`][redik.RelativePoseTask]).
 Any callable ``t -> (target, velocity)`` does as well as these classes;
 these also know the span of times they cover and refuse a time outside it.
 
@@ -42,10 +42,10 @@ class Sample(NamedTuple):
 
 
 class Trajectory(ABC):
-    """A target moving in time over the span ``[start, end]`` of :attr:`span`.
+    """A target moving in time over the span ``[start, end]`` of [`span`][redik.trajectory.Trajectory.span].
 
     The trajectories of this module are compiled (``native/solvers/trajectory.cpp``):
-    a :class:`~redik.Controller` samples them with no Python in its update. Any
+    a [`Controller`][redik.Controller] samples them with no Python in its update. Any
     other callable ``t -> (target, velocity)`` works too, called back at each update.
     """
 
@@ -65,7 +65,7 @@ class Trajectory(ABC):
         """The target and its velocity at ``time``.
 
         Raises:
-            InvalidInput: ``time`` is not a finite number within :attr:`span`.
+            InvalidInput: ``time`` is not a finite number within [`span`][redik.trajectory.Trajectory.span].
         """
         # A float within the span (NaN never is) needs no further check: a controller's every call.
         if type(time) is float and self._start <= time <= self._end:
@@ -84,7 +84,7 @@ class Trajectory(ABC):
 
 
 TrajectoryLike: TypeAlias = "Trajectory | Callable[[float], tuple[Any, ArrayLike]]"
-"""A :class:`Trajectory` or any callable ``t -> (target, velocity)``."""
+"""A [`Trajectory`][redik.trajectory.Trajectory] or any callable ``t -> (target, velocity)``."""
 
 
 def _point_or_placement(value: object, name: str) -> Target:
@@ -151,7 +151,7 @@ class Linear(Waypoints):
 
     Points move along the segment; placements along the SE(3) screw motion
     between them, at a constant twist. The velocity jumps from zero at
-    ``start_time``; :class:`Waypoints` starts and stops smoothly.
+    ``start_time``; [`Waypoints`][redik.trajectory.Waypoints] starts and stops smoothly.
     """
 
     def __init__(
@@ -180,7 +180,7 @@ class Circle(Trajectory):
     world axis that is most nearly in it (x, else y), ``v = normal x u``, so
     that the point turns counter-clockwise about ``normal``. With
     ``orientation`` (a 3x3 rotation) the samples are placements of that
-    fixed orientation, for a :class:`~redik.PoseTask`.
+    fixed orientation, for a [`PoseTask`][redik.PoseTask].
 
     Args:
         center: the centre (3,).

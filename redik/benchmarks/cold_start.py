@@ -2,7 +2,7 @@
 
 Each measurement is a fresh interpreter (a subprocess) running the newcomer's
 first script: ``import redik``, ``redik.load("panda")``, then one
-:func:`redik.step` of a pose task with a static-torque secondary. The compiled
+[`redik.step`][redik.solvers.calls.step] of a pose task with a static-torque secondary. The compiled
 kernels come built with the package, so nothing is compiled at run time; what a
 first run can still lack is Python's bytecode cache. The *empty cache* runs
 point ``PYTHONPYCACHEPREFIX`` at a new empty folder, so that every Python

@@ -7,20 +7,20 @@ posture, the hand asked to move 5 cm towards the sphere. Two geometries of
 the same arm: example-robot-data's ``panda_collision`` (capsules and
 spheres, the fast one) and ``panda`` (the convex hulls of its meshes).
 
-* **redik**: :meth:`Stack.step <redik.Stack.step>` of a
-  :class:`~redik.PoseTask` primary and a :class:`~redik.PostureTask`
-  secondary with :class:`~redik.Collisions` (margin 2 cm, influence 10 cm):
+* **redik**: [`Stack.step`][redik.solvers.stack.Stack.step] of a
+  [`PoseTask`][redik.PoseTask] primary and a [`PostureTask`][redik.PostureTask]
+  secondary with [`Collisions`][redik.Collisions] (margin 2 cm, influence 10 cm):
   the tasks, the velocity damper's rows (coal measures the pairs that the
   bounding capsules cannot place beyond the influence distance), the
   active-set step, and the guarantee's coal check at the landing
-  configuration (:meth:`Collisions.admit <redik.Collisions.admit>`).
+  configuration ([`Collisions.admit`][redik.limits.base.NativeLimit.admit]).
 * **Pink**: ``pink.solve_ik`` with a ``FrameTask`` and a ``PostureTask`` on
   the same targets and a ``SelfCollisionBarrier`` over the same pairs (the
   obstacles are objects of the same geometry model), with daqp; its
   ``Configuration.update`` runs Pinocchio's collision and distance passes.
   The barrier holds the pairs within the influence distance at this posture.
 * **coal pass**: the signed distances of every pair at once
-  (:meth:`CollisionPairs.signed_distances <redik.model.collision.CollisionPairs.signed_distances>`),
+  ([`CollisionPairs.signed_distances`][redik.model.collision.distances.CollisionPairs.signed_distances]),
   for scale.
 
 The share of the collision step spent in coal is measured apart, over
@@ -28,7 +28,7 @@ steps at the same configuration: the time inside its coal passes (counted by
 the compiled collision room, ``redik._native.collision.coal_work``) over the
 time of the steps, with the pairs those passes measured.
 
-Timed interleaved (:mod:`redik.benchmarks.timing`). Run
+Timed interleaved (`redik.benchmarks.timing`). Run
 ``python -m redik.benchmarks.collision`` or ``redik bench``.
 """
 
@@ -84,7 +84,7 @@ def obstacles(robot: Robot, q: np.ndarray) -> list[Obstacle]:
 
 
 def panda_scene(geometry: str = "capsules") -> Scene:
-    """The scene of the module documentation, with one of :data:`GEOMETRIES`."""
+    """The scene of the module documentation, with one of `GEOMETRIES`."""
     robot = load(GEOMETRIES[geometry], tip=PANDA_TIP)
     q = REFERENCE.copy()
     collisions = Collisions(robot, obstacles(robot, q), margin=MARGIN, influence=INFLUENCE)
@@ -181,7 +181,7 @@ def summary(figures: dict[str, Timing | float]) -> dict[str, object]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Print the figures of :func:`step_times` for both geometries."""
+    """Print the figures of `step_times` for both geometries."""
     parser = argparse.ArgumentParser(prog="python -m redik.benchmarks.collision", description=__doc__)
     parser.add_argument("--rounds", type=int, default=15, help="interleaved timing rounds (default 15)")
     parser.add_argument("--no-peers", action="store_true", help="skip Pink")

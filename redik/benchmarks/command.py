@@ -2,7 +2,7 @@
 
 Prints a Markdown report and writes ``bench.json``, ``step_times.png`` and
 ``scaling.png`` into ``--out``. Timings interleave their subjects (see
-:mod:`redik.benchmarks.timing`), so the ratios hold even where the absolute
+`redik.benchmarks.timing`), so the ratios hold even where the absolute
 times drift.
 """
 
@@ -375,7 +375,7 @@ def markdown(report: dict[str, Any]) -> str:
 
 
 def collision_markdown(figures: dict[str, Any]) -> str:
-    """The collision stage's figures (:func:`redik.benchmarks.collision.markdown`)."""
+    """The collision stage's figures (`redik.benchmarks.collision.markdown`)."""
     from .collision import markdown as collision_table
 
     return collision_table("capsules", figures)

@@ -1,8 +1,8 @@
 """The standard IK benchmark: random reachable poses on every arm of the zoo.
 
-Protocol. For each arm of :data:`redik.zoo.ARMS`, draw ``targets``
+Protocol. For each arm of `redik.zoo.ARMS`, draw ``targets``
 configurations uniformly within the joint limits, take the full 6-D pose of
-the tip by forward kinematics, and call :func:`redik.ik` once per pose from a
+the tip by forward kinematics, and call [`redik.ik`][redik.solvers.ik.ik] once per pose from a
 seed drawn uniformly within the limits (restarts draw their own seeds from
 ``rng``). A solve counts as a success only if ``ik`` reports success *and* an
 independent check agrees: the returned q lies within the limits and its
@@ -13,7 +13,7 @@ thread is recorded beside it, since other processes on a shared machine
 inflate the wall-clock tail.
 
 Run it with ``python -m redik.benchmarks.ik`` (``--help`` for the options);
-:func:`run` is the function that ``redik bench`` calls.
+`run` is the function that ``redik bench`` calls.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ class ArmResult:
     """The benchmark on one arm."""
 
     arm: str
-    """Name in :data:`redik.zoo.ARMS`."""
+    """Name in `redik.zoo.ARMS`."""
     nq: int
     nv: int
     redundancy: int

@@ -1,10 +1,10 @@
-"""Batched IK: solves per second of :func:`~redik.ik_batch` on the Panda, against separate ``ik`` calls.
+"""Batched IK: solves per second of [`ik_batch`][redik.solvers.ik_batch.ik_batch] on the Panda, against separate ``ik`` calls.
 
 The targets and seeds follow the IK benchmark's protocol
-(:func:`redik.benchmarks.ik.draw`): poses of random configurations, seeds
-drawn within the limits. :func:`throughput` times whole ``ik_batch`` calls
+(`redik.benchmarks.ik.draw`): poses of random configurations, seeds
+drawn within the limits. `throughput` times whole ``ik_batch`` calls
 (the median of a few) in this process, where the compiled loop shares out
-over the cores, and over worker processes; it runs :func:`redik.ik` on a
+over the cores, and over worker processes; it runs [`redik.ik`][redik.solvers.ik.ik] on a
 sample of the same targets, one after another, for the single path's rate
 measured alongside, and checks that each of those results is the batch's to
 the bit.

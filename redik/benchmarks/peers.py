@@ -99,7 +99,7 @@ class IKComparison:
 
 
 def rtb_ik(targets: int = 1000, seed: int = 0, tol: float = 1e-6) -> IKComparison:
-    """Robotics Toolbox's ``ik_LM`` and ``redik.ik`` on the Panda targets of :mod:`redik.benchmarks.ik`.
+    """Robotics Toolbox's ``ik_LM`` and ``redik.ik`` on the Panda targets of `redik.benchmarks.ik`.
 
     Each target is solved by both from the same seed, one right after the
     other, the first of the two alternating from target to target, so that

@@ -1,7 +1,7 @@
 """Step timings: redik's step against Pinocchio's floor, per method, and against the number of joints.
 
 The scene is the one of the performance issue: a Panda (tip ``panda_hand_tcp``)
-with a :class:`~redik.PoseTask` primary and a :class:`~redik.StaticTorqueTask`
+with a [`PoseTask`][redik.PoseTask] primary and a [`StaticTorqueTask`][redik.StaticTorqueTask]
 secondary (a 20 N load), at a random configuration within the limits.
 
 Pinocchio's floor is the Pinocchio work such a step cannot avoid, called
@@ -100,7 +100,7 @@ def _stack_step(stack: Stack, q: np.ndarray) -> Callable[[], object]:
 
 
 def step_times(scene: Scene, rounds: int = 15) -> dict[str, Timing]:
-    """Interleaved timings of :func:`step_subjects`."""
+    """Interleaved timings of `step_subjects`."""
     return measure(step_subjects(scene), rounds=rounds)
 
 

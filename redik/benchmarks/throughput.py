@@ -1,10 +1,10 @@
 """Batched solving: seed-steps per second on the Panda scene, against the single path.
 
 A seed-step is one evaluation of one problem: kinematics, both tasks and the
-decomposition. :func:`throughput` counts them over a whole
-:func:`~redik.solve_batch` call (``sum(iterations + 1)``) and divides by its
+decomposition. `throughput` counts them over a whole
+[`solve_batch`][redik.solve_batch] call (``sum(iterations + 1)``) and divides by its
 wall-clock time, for the median of a few repeated calls; it runs
-:func:`~redik.solve` on a sample of the same seeds, for the single path's rate
+[`solve`][redik.solvers.solve.solve] on a sample of the same seeds, for the single path's rate
 measured alongside, and checks that each of its results is bit for bit the
 batch's.
 """
@@ -62,7 +62,7 @@ class Throughput:
 def throughput(
     scene: Scene, seeds: int = 2000, workers: int = 1, check: int = 100, repeats: int = 3
 ) -> Throughput:
-    """Time ``repeats`` batches of random seeds; run ``check`` of them through :func:`~redik.solve`."""
+    """Time ``repeats`` batches of random seeds; run ``check`` of them through [`solve`][redik.solvers.solve.solve]."""
     rng = np.random.default_rng(1)
     starts = np.array([scene.robot.random_configuration(rng) for _ in range(seeds)])
     # Warm-up: the compiled kernels load, and with workers the processes start.

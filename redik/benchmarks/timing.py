@@ -1,7 +1,7 @@
 """Timing on a shared, noisy machine: interleaved blocks, medians, ratios from one run.
 
 Absolute times on these machines drift by tens of percent from one minute
-to the next. :func:`measure` therefore times every subject in short blocks,
+to the next. `measure` therefore times every subject in short blocks,
 taking turns, so that all of them see the same conditions, and reports the
 median per-call time of each; ratios between subjects of one call are what
 a report should lean on.

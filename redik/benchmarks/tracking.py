@@ -1,9 +1,9 @@
-"""Controller timing: one :meth:`redik.Controller.update` on the Panda, against Pinocchio's floor.
+"""Controller timing: one [`redik.Controller.update`][redik.solvers.track.Controller.update] on the Panda, against Pinocchio's floor.
 
-The scene is the step benchmark's (:func:`redik.benchmarks.step.panda_scene`):
-a :class:`~redik.PoseTask` primary and a :class:`~redik.StaticTorqueTask`
+The scene is the step benchmark's (`redik.benchmarks.step.panda_scene`):
+a [`PoseTask`][redik.PoseTask] primary and a [`StaticTorqueTask`][redik.StaticTorqueTask]
 secondary, here with the pose following a 10 cm circle at 1 kHz
-(:class:`redik.trajectory.Circle`). An update is a step plus the trajectory's
+([`redik.trajectory.Circle`][redik.trajectory.Circle]). An update is a step plus the trajectory's
 sample, the moved target and the feed-forward term; the issue's budget for
 it is 30 µs, so that a 10 kHz loop leaves room for the user's code.
 """
@@ -59,5 +59,5 @@ def controller_subjects(scene: Scene) -> dict[str, Callable[[], object]]:
 
 
 def controller_times(scene: Scene, rounds: int = 15) -> dict[str, Timing]:
-    """Interleaved timings of :func:`controller_subjects`."""
+    """Interleaved timings of `controller_subjects`."""
     return measure(controller_subjects(scene), rounds=rounds)

@@ -1,6 +1,6 @@
 """Matplotlib figures of the study: Figs. 3-6 of the paper and the workspace study.
 
-Each function returns a :class:`matplotlib.figure.Figure` (no pyplot state);
+Each function returns a `matplotlib.figure.Figure` (no pyplot state);
 the caller saves or shows it. Colours are fixed per method in every figure:
 (a) best projection blue, (b) gradient projection red, task priority black
 and dotted, drawn over (a), which it equals for A = I.

@@ -1,10 +1,10 @@
 """The Panda's hand on a line past a sphere on its elbow's path: notebook 03 and ``redik view --obstacles``.
 
 The hand of the capsule Panda (example-robot-data's ``panda_collision``)
-follows a 30 cm line, one :meth:`Stack.step <redik.Stack.step>` per target
+follows a 30 cm line, one [`Stack.step`][redik.solvers.stack.Stack.step] per target
 point, while the redundancy serves the static torques of a 20 N load in the
-hand (:class:`~redik.StaticTorqueTask`). The sphere is set where the elbow
-goes without an obstacle, half-way along. With :class:`~redik.Collisions`
+hand ([`StaticTorqueTask`][redik.StaticTorqueTask]). The sphere is set where the elbow
+goes without an obstacle, half-way along. With [`Collisions`][redik.Collisions]
 every pair (the SRDF self-pairs and the sphere) keeps a 2 cm margin; coal
 measures every pair after every step, whatever the run constrains, so that
 all runs are judged alike.
@@ -74,12 +74,12 @@ def targets(robot: redik.Robot, steps: int = STEPS) -> np.ndarray:
 
 
 def load_torques(robot: redik.Robot) -> redik.StaticTorqueTask:
-    """The secondary: the static torques of :data:`LOAD` in the hand."""
+    """The secondary: the static torques of [`LOAD`][redik.experiments.obstacles.LOAD] in the hand."""
     return redik.StaticTorqueTask(robot, TIP, force=list(LOAD))
 
 
 def sphere_on_the_elbow_path(robot: redik.Robot, steps: int = STEPS) -> redik.Obstacle:
-    """The sphere, set :data:`LIFT` above where the elbow passes half-way along without an obstacle."""
+    """The sphere, set [`LIFT`][redik.experiments.obstacles.LIFT] above where the elbow passes half-way along without an obstacle."""
     primary = redik.PositionTask(robot, TIP, robot.frame_placement(Q0, TIP).translation)
     stack = redik.Stack([primary, load_torques(robot)], ks=TORQUE_GAIN, limits=True)
     q, path = Q0.copy(), []
@@ -151,10 +151,10 @@ def obstacles_view(viewer: redik.Viewer, passing: Passing | None = None, steps: 
 
     The segments join the witness points of the pairs within the influence
     distance at every frame, red at the margin, green at the influence
-    distance. The still (:attr:`Scene.still`) is the step at which the arm
+    distance. The still (`Scene.still`) is the step at which the arm
     comes closest to the sphere; a ghost shows the run without avoidance at
     the same step, in the sphere. ``passing`` holds the sphere and the two
-    runs (default: :func:`passing_runs` of the best projection, ``steps`` long).
+    runs (default: [`passing_runs`][redik.experiments.obstacles.passing_runs] of the best projection, ``steps`` long).
 
     Raises:
         InvalidInput: the viewer's robot is not the capsule Panda with the hand's frame as its tip.

@@ -156,7 +156,7 @@ def workspace_summary(study: WorkspaceStudy) -> dict[str, Any]:
 def write_report(
     out: str | Path, *, quick: bool = False, executor: Executor | None = None, progress: bool = True
 ) -> dict[str, Any]:
-    """Run the paper's study and the workspace study; write :data:`OUTPUTS` into ``out``.
+    """Run the paper's study and the workspace study; write `OUTPUTS` into ``out``.
 
     Returns the summary that summary.json holds.
     """

@@ -1,6 +1,6 @@
 """The paper's Fig. 5 in the browser view: ``redik view robots/planar_4r.urdf --paper``.
 
-The study owns its view: this module draws on a :class:`~redik.Viewer` with
+The study owns its view: this module draws on a [`Viewer`][redik.Viewer] with
 the viewer's public API, so the viewer knows nothing of the paper.
 """
 

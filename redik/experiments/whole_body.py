@@ -1,11 +1,11 @@
 """Talos on both feet reaches with its right hand: ``redik view talos --whole-body`` and notebook 05.
 
 Four levels, highest first: both soles held where they stand
-(:class:`~redik.ContactTask`), the centre of mass held over the support
-(:class:`~redik.ComTask` along x and y), the right hand following waypoints
-(:class:`~redik.PositionTask` and :class:`redik.trajectory.Waypoints`), and the
+([`ContactTask`][redik.ContactTask]), the centre of mass held over the support
+([`ComTask`][redik.ComTask] along x and y), the right hand following waypoints
+([`PositionTask`][redik.PositionTask] and [`redik.trajectory.Waypoints`][redik.trajectory.Waypoints]), and the
 joint torques against gravity lowered with what is left
-(:class:`~redik.GravityTorqueTask`). The controller runs at 200 Hz within the
+([`GravityTorqueTask`][redik.GravityTorqueTask]). The controller runs at 200 Hz within the
 position limits and the URDF's joint speeds.
 """
 
@@ -69,8 +69,8 @@ def standing_reach(
 
     Args:
         robot: Talos (``redik.load("talos")``), or any robot with the frames
-            :data:`FEET` and :data:`HAND` on a floating base.
-        q0: the standing start, such as :func:`half_sitting`.
+            `FEET` and `HAND` on a floating base.
+        q0: the standing start, such as [`half_sitting`][redik.experiments.whole_body.half_sitting].
         reaches: offsets of the waypoints from the hand's start, m.
         method: the null-space method of every level below the contacts.
         effort: whether to add the gravity torques as the lowest level.
@@ -99,8 +99,8 @@ def farthest(reach: Reach, q0: np.ndarray) -> int:
 def whole_body_view(viewer: redik.Viewer, reach: Reach | None = None) -> Scene:
     """A run replayed, with its waypoints and two ghosts: the start and the farthest lean.
 
-    ``reach`` is a run of :func:`standing_reach` from :func:`half_sitting`;
-    by default, the best projection's through :data:`REACHES`.
+    ``reach`` is a run of [`standing_reach`][redik.experiments.whole_body.standing_reach] from [`half_sitting`][redik.experiments.whole_body.half_sitting];
+    by default, the best projection's through [`REACHES`][redik.experiments.whole_body.REACHES].
 
     Raises:
         InvalidInput: the viewer's robot is not Talos (it lacks the feet and hand frames).

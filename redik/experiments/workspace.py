@@ -5,7 +5,7 @@ workspace and different initial estimations were examined ... [the proposed
 approach's] potential to locate the absolute optimum was consistently greater
 than that of the standard approach". This study measures that claim. For each
 target p0 it finds the true global minimum of |tau| on the self-motion
-manifold with :mod:`~redik.experiments.ground_truth` (independent of the
+manifold with [`ground_truth`][redik.experiments.ground_truth] (independent of the
 methods), then runs every method from the same random initial guesses with
 the paper's gains and compares where each one stops.
 
@@ -47,7 +47,7 @@ PAPER_GAINS: tuple[Gains, ...] = (
     Gains("priority", 0.5, 0.25),
     Gains("best", 0.05, 0.025),
 )
-#: Each method with the line search of :mod:`redik.solvers.runs`, started at the
+#: Each method with the line search of [`redik.solvers.runs`][redik.solvers.runs], started at the
 #: Gauss-Newton step (kp = ks = 1) and corrected onto the manifold at every trial; then
 #: best projection's again with damping 0.1, which bounds the steps where J_S Z is nearly
 #: singular (far from the base), where the undamped search crawls.
@@ -106,7 +106,7 @@ def spread_targets(count: int, margin: float = 0.02, links: ArrayLike = PAPER_LI
 
     A sunflower pattern: the k-th point at the golden angle from the last, at
     the radius that leaves the same area to every point, between the inner
-    and outer radius of :func:`~redik.experiments.ground_truth.reach`, each
+    and outer radius of [`reach`][redik.experiments.ground_truth.reach], each
     moved ``margin`` times the outer radius inwards (the inner one only if
     it is a boundary, > 0).
     """
@@ -306,7 +306,7 @@ class WorkspaceStudy:
         return self.cost_ratio(gains) <= 1.0 + GLOBAL_TOLERANCE
 
     def statistics(self) -> list[MethodStatistics]:
-        """One :class:`MethodStatistics` per entry of ``setting.gains``."""
+        """One [`MethodStatistics`][redik.experiments.workspace.MethodStatistics] per entry of ``setting.gains``."""
         return [
             MethodStatistics(
                 gains,
@@ -385,7 +385,7 @@ def default_executor(workers: int | None = None) -> ProcessPoolExecutor:
 
 @contextlib.contextmanager
 def worker_pool(workers: int | None = None) -> Iterator[ProcessPoolExecutor]:
-    """A :func:`default_executor` for the ``with`` block, whose workers end with it.
+    """A [`default_executor`][redik.experiments.workspace.default_executor] for the ``with`` block, whose workers end with it.
 
     When the block ends by an exception (Ctrl-C among them), the running work
     units are not waited for: the workers are terminated.
@@ -418,10 +418,10 @@ def run_study(
     """Run the study, one work unit of ``setting.chunk`` targets per task.
 
     Args:
-        setting: the size of the study (:data:`FULL` or :data:`QUICK`, or your own).
+        setting: the size of the study (`FULL` or `QUICK`, or your own).
         executor: where the work units run. By default a process pool over the
             machine's cores, shut down at the end; pass any
-            :class:`concurrent.futures.Executor` (a Dask ``client.get_executor()``,
+            `concurrent.futures.Executor` (a Dask ``client.get_executor()``,
             a Ray or thread pool) to run them elsewhere. It is not shut down.
         progress: show a tqdm progress bar over targets.
     """

@@ -1,8 +1,8 @@
 """Limits: constraints on every step, resolved above the tasks.
 
-Each limit is an object with one interface (:class:`Limit`), passed as
-``limits=[...]`` to :class:`~redik.Stack`, :func:`~redik.step`,
-:func:`~redik.solve`, :func:`~redik.solve_batch` and :func:`~redik.ik`
+Each limit is an object with one interface ([`Limit`][redik.limits.base.Limit]), passed as
+``limits=[...]`` to [`Stack`][redik.Stack], [`step`][redik.solvers.calls.step],
+[`solve`][redik.solvers.solve.solve], [`solve_batch`][redik.solve_batch] and [`ik`][redik.solvers.ik.ik]
 (``limits=True`` is short for ``[PositionLimit(robot)]``).
 """
 

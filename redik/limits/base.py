@@ -1,10 +1,10 @@
 """The interface every limit implements: one protocol of four steps, each with a default.
 
 At every step the solvers ask each limit, in order, to narrow the box of joint
-increments (:meth:`Limit.bound`), for rows ``G dq >= h`` (:meth:`Limit.inequalities`),
+increments ([`Limit.bound`][redik.limits.base.Limit.bound]), for rows ``G dq >= h`` ([`Limit.inequalities`][redik.limits.base.Limit.inequalities]),
 then, once the step is resolved, for the fraction of it that may be taken
-(:meth:`Limit.admit`); each new configuration is brought back within it
-(:meth:`Limit.project`). A limit overrides what it needs; the defaults do
+([`Limit.admit`][redik.limits.base.Limit.admit]); each new configuration is brought back within it
+([`Limit.project`][redik.limits.base.Limit.project]). A limit overrides what it needs; the defaults do
 nothing. The built-in limits are compiled (``native/limits/``); a limit written
 in Python is called back from the compiled loop, and what it returns is checked.
 """
@@ -40,18 +40,18 @@ Landing = Callable[[float], np.ndarray]
 class Limit:
     """A constraint on each step dq (nv,), resolved above every task.
 
-    :meth:`bound` narrows the box ``lower <= dq <= upper`` that the step must
+    [`bound`][redik.limits.base.Limit.bound] narrows the box ``lower <= dq <= upper`` that the step must
     stay in; the solvers intersect the boxes of all their limits and saturate
-    the step at the result (:mod:`redik.resolve.saturation`): a joint that
+    the step at the result ([`redik.resolve.saturation`][redik.resolve.saturation]): a joint that
     would leave the box is fixed at its bound and the other joints make up for
     it, level by level, so that the primary keeps its priority. A limit that
-    is not a box gives linear :meth:`inequalities` instead, which the solvers
-    resolve above every task by an active set (:mod:`redik.resolve.active_set`),
-    and may :meth:`admit` only part of the resolved step.
+    is not a box gives linear [`inequalities`][redik.limits.base.Limit.inequalities] instead, which the solvers
+    resolve above every task by an active set ([`redik.resolve.active_set`][redik.resolve.active_set]),
+    and may [`admit`][redik.limits.base.Limit.admit] only part of the resolved step.
 
     A subclass written in Python is called back at each step, with the GIL;
     its answers are checked (a box left empty or NaN, rows of the wrong shape
-    or not finite, a fraction outside [0, 1] raise :class:`~redik.InvalidInput`
+    or not finite, a fraction outside [0, 1] raise [`InvalidInput`][redik.InvalidInput]
     naming the limit).
     """
 
@@ -76,7 +76,7 @@ class Limit:
     def admit(self, kinematics: Kinematics, dq: np.ndarray, landing: Landing) -> float:
         """The fraction in [0, 1] of the resolved step dq (nv,) at q that this limit lets the solver take.
 
-        Called after :meth:`inequalities` at the same q; ``landing(f)`` is
+        Called after [`inequalities`][redik.limits.base.Limit.inequalities] at the same q; ``landing(f)`` is
         where the fraction f of the step leads. Default 1: the whole step.
         """
         return 1.0
@@ -93,7 +93,7 @@ class Limit:
 
 
 class NativeLimit(Limit):
-    """A built-in limit: every step of the protocol is its compiled twin's, :attr:`native`."""
+    """A built-in limit: every step of the protocol is its compiled twin's, [`native`][redik.limits.base.NativeLimit.native]."""
 
     native: _native.limits.Limit
     """The compiled limit, set by each built-in limit's constructor."""

@@ -1,58 +1,57 @@
 r"""Collision avoidance as a hard constraint: the velocity damper of Faverjon and Tournassoud (1987).
 
-Inside the influence distance :math:`d_i`, each pair's distance may fall no
+Inside the influence distance $d_i$, each pair's distance may fall no
 faster than in proportion to what is left of it above the safety margin
-:math:`d_s`:
+$d_s$:
 
 .. math:: \dot d \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s} \qquad (d < d_i),
 
 so a pair slows down as it approaches the margin and stops at it. Over one
 step dq, with the analytic gradient of d
-(:mod:`redik.model.collision.distances`), this is one linear inequality row
+([`redik.model.collision.distances`][redik.model.collision.distances]), this is one linear inequality row
 
 .. math:: \frac{\partial d}{\partial q}\, dq \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s},
 
-per pair closer than :math:`d_i`. To first order the step then ends at
-:math:`d' - d_s \ge (d - d_s)(1 - \xi / (d_i - d_s)) \ge 0` when
-:math:`\xi \le d_i - d_s`: no pair crosses the margin. A pair already within
+per pair closer than $d_i$. To first order the step then ends at
+$d' - d_s \ge (d - d_s)(1 - \xi / (d_i - d_s)) \ge 0$ when
+$\xi \le d_i - d_s$: no pair crosses the margin. A pair already within
 the margin gets a positive bound, which pushes it out. The solvers resolve
-the rows above every task (:mod:`redik.resolve.active_set`).
+the rows above every task ([`redik.resolve.active_set`][redik.resolve.active_set]).
 
 **The guarantee.** The rows are first order, and only for the pairs within
-:math:`d_i`; a step can still take a pair below the margin, by the
-curvature of d, or by carrying a pair from beyond :math:`d_i` past the
-margin in one long step. So :meth:`Collisions.admit` shortens the resolved
+$d_i$; a step can still take a pair below the margin, by the
+curvature of d, or by carrying a pair from beyond $d_i$ past the
+margin in one long step. So [`Collisions.admit`][redik.limits.base.NativeLimit.admit] shortens the resolved
 step (every level by the same factor, so the step keeps its direction and
 its priorities) in two ways:
 
 1. *Far pairs, by a bound.* No pair's distance changes by more than
-   ``L @ |dq|`` over a step (:attr:`CollisionPairs.motion_bounds
-   <redik.model.collision.CollisionPairs.motion_bounds>`, the joints' lever
+   ``L @ |dq|`` over a step ([`CollisionPairs.motion_bounds`][redik.model.collision.distances.CollisionPairs.motion_bounds], the joints' lever
    arms). The step is shortened until no pair without a row can cover its
-   distance to the margin: a pair beyond :math:`d_i` can approach by at most
+   distance to the margin: a pair beyond $d_i$ can approach by at most
    its gap. This costs a matrix product, no coal call.
 2. *The other pairs, by coal.* coal then measures, at the configuration
    the step leads to, every pair that the bound does not certify (those
-   that could cover their gap: the pairs within :math:`d_i`, mostly); while
+   that could cover their gap: the pairs within $d_i$, mostly); while
    one there is closer than the margin (than its distance at q, for a pair
    that was already inside), the step is halved, at most ``HALVINGS``
    times, then not taken at all.
 
-So from a configuration with every pair at least :math:`d_s` apart, every
+So from a configuration with every pair at least $d_s$ apart, every
 configuration that a solver reaches is too, as coal measures it.
 
 **What coal measures.** At q, coal measures only the pairs whose bounds
-could be within :math:`d_i` (bounding capsules and box faces,
-:mod:`redik.model.collision.bounds`); every other pair is beyond
-:math:`d_i`, so it has no row, and its lower bound :math:`\ell \le d`
+could be within $d_i$ (bounding capsules and box faces,
+[`redik.model.collision.bounds`][redik.model.collision.bounds]); every other pair is beyond
+$d_i$, so it has no row, and its lower bound $\ell \le d$
 stands in for d. Where that could change a
-decision of the guarantee (a pair whose :math:`\ell - d_s` the motion bound
+decision of the guarantee (a pair whose $\ell - d_s$ the motion bound
 ``L @ |dq|`` reaches), coal measures the pair at q too. Elsewhere the bound
 decides as d would: the pair is certified, since ``L @ |dq| < ℓ - d_s <= d - d_s``.
 So the rows, the errors and every step are those of a full coal pass.
 
 **coal's tolerance.** GJK and EPA stop when the distance is known to
-:data:`~redik.model.collision.distances.TOLERANCE` (1e-12) relative to it, and
+`TOLERANCE` (1e-12) relative to it, and
 the guarantee holds for the distances coal returns. They are the true ones to
 that tolerance for strictly convex shapes and polytopes alike, with one
 exception measured: near-parallel capsules, where coal's distance can be
@@ -60,7 +59,7 @@ larger than the true one by up to 7.2e-7 m. The margin is therefore certain
 to a micron; choose it a micron larger than the clearance that must hold.
 
 The limit is compiled (``native/limits/collisions.cpp``), on the compiled
-pairs of :class:`~redik.model.collision.CollisionPairs`; each run measures in
+pairs of [`CollisionPairs`][redik.model.collision.CollisionPairs]; each run measures in
 a state of its own, so a limit may be shared by threads.
 """
 
@@ -80,7 +79,7 @@ from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Inequalities, NativeLimit
 
-#: How many times :meth:`Collisions.admit` halves a step that coal finds too close, before taking none.
+#: How many times [`Collisions.admit`][redik.limits.base.NativeLimit.admit] halves a step that coal finds too close, before taking none.
 HALVINGS: int = _native.limits.Collisions.HALVINGS
 
 
@@ -89,17 +88,17 @@ class Collisions(NativeLimit):
 
     The pairs are the robot's with the obstacles and, with
     ``self_collisions``, its own self-collision pairs
-    (:class:`~redik.model.collision.CollisionPairs`). At each step the limit
+    ([`CollisionPairs`][redik.model.collision.CollisionPairs]). At each step the limit
     gives the linear rows ``G dq >= h`` of the velocity damper (module
     documentation) for the pairs within the influence distance, which the
-    solvers resolve above every task (:mod:`redik.resolve.active_set`), then
+    solvers resolve above every task ([`redik.resolve.active_set`][redik.resolve.active_set]), then
     shortens the step where the guarantee needs it. A step from a
     configuration with a pair closer than the margin raises
-    :class:`~redik.CollisionError`, unless ``allow_start_in_collision``.
+    [`CollisionError`][redik.CollisionError], unless ``allow_start_in_collision``.
 
     Args:
         robot: the robot.
-        obstacles: an :class:`~redik.Obstacle` or a list of them; moving one
+        obstacles: an [`Obstacle`][redik.Obstacle] or a list of them; moving one
             (setting its ``pose``) moves it for this limit.
         margin: the safety margin d_s in metres (>= 0): the clearance kept.
         influence: the influence distance d_i > d_s, in metres, inside which
@@ -116,7 +115,7 @@ class Collisions(NativeLimit):
         srdf: an SRDF whose disabled pairs to drop (default: the one
             example-robot-data ships for the robot, if any).
         convex: replace the robot's meshes by their convex hulls (see
-            :class:`~redik.model.collision.CollisionPairs`).
+            [`CollisionPairs`][redik.model.collision.CollisionPairs]).
         geometry: the robot's collision geometry (default: ``robot.collision_model``).
     """
 
@@ -167,16 +166,16 @@ class Collisions(NativeLimit):
     def inequalities(self, kinematics: Kinematics) -> Inequalities:
         r"""The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.
 
-        :math:`G_k = \partial d_k / \partial q` and
-        :math:`h_k = -\xi (d_k - d_s) / (d_i - d_s)` (module documentation),
-        in the order of ``pairs.names``. Raises :class:`~redik.CollisionError`
+        $G_k = \partial d_k / \partial q$ and
+        $h_k = -\xi (d_k - d_s) / (d_i - d_s)$ (module documentation),
+        in the order of ``pairs.names``. Raises [`CollisionError`][redik.CollisionError]
         if a pair is closer than the margin, unless ``allow_start_in_collision``.
         """
         matrix, lower, names = self.native.rows(kinematics.native)
         return Inequalities(matrix, lower, names)
 
     def check_start(self, kinematics: Kinematics) -> None:
-        """Raise :class:`~redik.CollisionError` if a pair is closer than the margin at the start q.
+        """Raise [`CollisionError`][redik.CollisionError] if a pair is closer than the margin at the start q.
 
         Unless ``allow_start_in_collision``: the margin is the clearance this
         limit guarantees from a start that has it. The solvers check every
@@ -186,7 +185,7 @@ class Collisions(NativeLimit):
         self.check_distances(self.pairs.signed_distances(kinematics))
 
     def check_distances(self, distance: np.ndarray) -> None:
-        """:meth:`check_start` on the distances (pairs,) that :meth:`CollisionPairs.signed_distances` gave."""
+        """[`check_start`][redik.limits.collision.Collisions.check_start] on the distances (pairs,) that [`CollisionPairs.signed_distances`][redik.model.collision.distances.CollisionPairs.signed_distances] gave."""
         if self.allow_start_in_collision:
             return
         self.pairs.world.check(self.margin, np.asarray(distance, dtype=float))

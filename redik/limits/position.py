@@ -1,10 +1,9 @@
 """Joint position limits: the box of joint increments that keeps a configuration within its range.
 
-:attr:`Robot.lower <redik.model.robot.Robot.lower>` and ``upper`` bound the
+`Robot.lower` and ``upper`` bound the
 configuration coordinates q (nq,), while a step dq lives in the tangent space
 (nv,). For revolute and prismatic joints one q coordinate moves one-for-one
-with one dq coordinate (:attr:`Robot.limit_index
-<redik.model.robot.Robot.limit_index>` records that correspondence). The
+with one dq coordinate (`Robot.limit_index` records that correspondence). The
 other joints (continuous, spherical, free-flyer) have no position limit, and
 their tangent coordinates are unbounded. The compiled limit is
 ``native/limits/joints.cpp``.
@@ -22,14 +21,14 @@ class PositionLimit(NativeLimit):
 
     At q, each bounded joint may move by at most ``upper - q`` and at least
     ``lower - q``. The solvers saturate every step at these bounds
-    (:mod:`redik.resolve.saturation`), so that ``q (+) dq`` stays within
+    ([`redik.resolve.saturation`][redik.resolve.saturation]), so that ``q (+) dq`` stays within
     ``robot.lower`` and ``robot.upper`` whenever q does, and clip the last
     rounding error off each new configuration.
 
     A joint that starts outside its range is not thrown back into it in one
     step: it may stay or move back, at the pace the other limits allow, but
     never further out, and each such step reports the bound in
-    :attr:`redik.Step.relaxed` until the joint is back.
+    [`redik.Step.relaxed`][redik.solvers.step.Step.relaxed] until the joint is back.
     """
 
     native: _native.limits.PositionLimit

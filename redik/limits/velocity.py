@@ -21,13 +21,13 @@ class VelocityLimit(NativeLimit):
             URDF gives no speed (0 or infinite) are not limited.
         acceleration: the largest joint accelerations (nv,) or one for all;
             default: none. It acts from the first step on: a run or a
-            :class:`~redik.Controller` starts at rest (a previous increment of
+            [`Controller`][redik.Controller] starts at rest (a previous increment of
             zero) unless the previous increment is given.
 
     An acceleration bound never empties the box that the limits before it
     leave (position, say): where the two do not meet, the joint is held at
     the nearest bound of that box, so position and speed limits come first,
-    and the step reports the acceleration limit in :attr:`redik.Step.relaxed`.
+    and the step reports the acceleration limit in [`redik.Step.relaxed`][redik.solvers.step.Step.relaxed].
     The settings are read-only: make a new limit to change them.
     """
 

@@ -1,13 +1,13 @@
 """Kinematics computed once per configuration and shared by every task.
 
-A :class:`Kinematics` runs the compiled core's forward kinematics and joint
+A [`Kinematics`][redik.model.kinematics.Kinematics] runs the compiled core's forward kinematics and joint
 Jacobians (Pinocchio's, ``native/model/kinematics.cpp``) when it is created,
 and everything else (frame placements, frame Jacobians, kinematic Hessians,
 gravity, inertia, the centre of mass) the first time a task asks for it. Tasks
 read from it; they never run Pinocchio's passes themselves, so two tasks on one
 configuration cost one kinematics pass. The compiled solvers step their tasks
 in a pass of their own, and hand it to a task written in Python as a
-Kinematics too (:meth:`Kinematics.borrow`): no second pass.
+Kinematics too ([`Kinematics.borrow`][redik.model.kinematics.Kinematics.borrow]): no second pass.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ class Kinematics:
     """The kinematic state of one robot at one configuration ``q``.
 
     The passes run in the calling thread's compiled pass
-    (:class:`~redik.model.robot.Workspace`), which holds one configuration at a
+    ([`Workspace`][redik.model.robot.Workspace]), which holds one configuration at a
     time. Each pass has a stamp of its own; if another configuration was
     computed in between, or the object is read from another thread, the stamps
     differ and the first access recomputes this one, so a stale object can be

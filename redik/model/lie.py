@@ -9,9 +9,9 @@ conventions:
 * ``Jlog6(M)`` is the derivative of ``log6(M exp6(d))`` at ``d = 0`` (local
   perturbation), the inverse of the right Jacobian of ``exp6``.
 
-:func:`pose_error` gives the residual and Jacobian of a pose task,
+[`pose_error`][redik.model.lie.pose_error] gives the residual and Jacobian of a pose task,
 ``log6(T^{-1} M)`` and ``Jlog6(T^{-1} M) J_local``, from the world-aligned frame
-Jacobian; :func:`pose_residual_rate` what a tracking controller feeds forward,
+Jacobian; [`pose_residual_rate`][redik.model.lie.pose_residual_rate] what a tracking controller feeds forward,
 
 .. math:: \dot r = -J_{log6}(E) \begin{bmatrix} R_M^T (\dot p_T + w_T \times (p_M - p_T)) \\
           R_M^T w_T \end{bmatrix}, \qquad E = T^{-1} M,

@@ -1,11 +1,11 @@
 """Loading robots: a URDF file, URDF text or an example-robot-data name, cut to a chain.
 
-:func:`load` tells the three kinds of source apart; :func:`load_string` takes
+[`load`][redik.model.loading.load] tells the three kinds of source apart; [`load_string`][redik.model.loading.load_string] takes
 URDF text only (ROS's ``robot_description``). Every URDF passes
-:func:`redik.model.validation.validate` before Pinocchio parses it, and what
+[`redik.model.validation.validate`][redik.model.validation.validate] before Pinocchio parses it, and what
 Pinocchio's C++ parser prints goes into the error when it fails. ``<mimic>``
-joints become Pinocchio mimic joints. Robots pickle as their :class:`Source`
-(registered with :mod:`copyreg` here), and :func:`restore` loads them again.
+joints become Pinocchio mimic joints. Robots pickle as their [`Source`][redik.model.robot.Source]
+(registered with `copyreg` here), and [`restore`][redik.model.loading.restore] loads them again.
 """
 
 from __future__ import annotations
@@ -88,7 +88,7 @@ def load(
             ``floating_base=True`` on a robot that already has one.
         RobotNotFound: ``source`` is neither a file nor a known robot name.
         URDFError: the file is missing, malformed, or fails validation
-            (:mod:`redik.model.validation`).
+            ([`redik.model.validation`][redik.model.validation]).
         FrameNotFound: ``tip`` or ``base`` is not a frame of the robot.
         ChainError: ``base`` and ``tip`` do not bound a serial chain.
     """
@@ -127,7 +127,7 @@ def load_string(
     """Load a robot from URDF text, such as ROS's ``robot_description`` parameter.
 
     ``package://`` mesh paths resolve in ``package_dirs``. The other arguments
-    and the errors are those of :func:`load`.
+    and the errors are those of [`load`][redik.model.loading.load].
     """
     if not isinstance(text, str):
         raise InvalidInput(f"text must be URDF text (a string), got {type(text).__name__}")
@@ -137,7 +137,7 @@ def load_string(
 def _source_arguments(
     tip: object, base: object, package_dirs: object, floating_base: object
 ) -> tuple[str | None, str | None, tuple[str, ...], bool]:
-    """The ``tip``, ``base``, ``package_dirs`` and ``floating_base`` of a :class:`Source`, checked."""
+    """The ``tip``, ``base``, ``package_dirs`` and ``floating_base`` of a [`Source`][redik.model.robot.Source], checked."""
     if not (tip is None or isinstance(tip, str)):
         raise InvalidInput(f"tip must be a frame name (a string), got {tip!r}")
     if not (base is None or isinstance(base, str)):
@@ -168,7 +168,7 @@ def restore(token: str, source: Source) -> Robot:
 
 
 def _from_state(token: str, state: dict[str, Any]) -> Robot:
-    """Unpickle a robot without a :class:`Source`: the live one, or one built from its model and geometry."""
+    """Unpickle a robot without a [`Source`][redik.model.robot.Source]: the live one, or one built from its model and geometry."""
     return live(token) or Robot(token=token, **state)
 
 
@@ -177,7 +177,7 @@ def _reduce(robot: Robot) -> tuple[Callable[..., Robot], tuple[object, ...]]:
 
     The source of a file holds the digest of the text it was built from, so
     that a process loading it again refuses a file changed since
-    (:func:`build`): it would have built another robot than the one in memory.
+    ([`build`][redik.model.loading.build]): it would have built another robot than the one in memory.
 
     A Robot built from a Pinocchio model has no source: it pickles its model and geometry.
     """
@@ -201,7 +201,7 @@ copyreg.pickle(Robot, _reduce)
 
 
 def build(source: Source, token: str | None = None) -> Robot:
-    """Load the robot that ``source`` describes (for :func:`load` and :func:`restore`)."""
+    """Load the robot that ``source`` describes (for [`load`][redik.model.loading.load] and [`restore`][redik.model.loading.restore])."""
     dirs = list(source.package_dirs)
     urdf_path: str | None
     digest = None
@@ -381,7 +381,7 @@ def _from_example_robot_data(
     Description | None,
     str | None,
 ]:
-    """What the example-robot-data loader builds, its URDF checked; ``digest``: as :func:`_read_as_loaded`."""
+    """What the example-robot-data loader builds, its URDF checked; ``digest``: as `_read_as_loaded`."""
     from example_robot_data.robots_loader import ROBOTS
 
     kind = ROBOTS[name]

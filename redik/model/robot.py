@@ -1,9 +1,9 @@
 """Robots: a Pinocchio model cut to the serial chain between a base and a tip.
 
-:func:`redik.load` (:mod:`redik.model.loading`) builds them. A :class:`Robot`
+[`redik.load`][redik.load] ([`redik.model.loading`][redik.model.loading]) builds them. A [`Robot`][redik.model.robot.Robot]
 may be used from many threads at once: each thread computes in a kinematics
-pass of its own (:class:`Workspace`). It pickles as where it came from (:class:`Source`),
-and is loaded again on unpickling (see :mod:`redik.model.loading`).
+pass of its own ([`Workspace`][redik.model.robot.Workspace]). It pickles as where it came from ([`Source`][redik.model.robot.Source]),
+and is loaded again on unpickling (see [`redik.model.loading`][redik.model.loading]).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Source:
-    """Where a robot came from: enough to load it again, which is what a :class:`Robot` pickles as."""
+    """Where a robot came from: enough to load it again, which is what a [`Robot`][redik.model.robot.Robot] pickles as."""
 
     kind: Literal["file", "text", "example"]
     """A URDF file, URDF text, or an example-robot-data robot."""
@@ -53,9 +53,9 @@ class Workspace(threading.local):
 
     Attributes:
         kinematics: the compiled pass (``redik._native.model.Kinematics``) that
-            :class:`~redik.model.kinematics.Kinematics` computes in; its ``stamp``
+            [`Kinematics`][redik.model.kinematics.Kinematics] computes in; its ``stamp``
             says which configuration it holds.
-        cache: what solvers build for this robot and keep (the stacks of :func:`redik.step`).
+        cache: what solvers build for this robot and keep (the stacks of [`redik.step`][redik.solvers.calls.step]).
     """
 
     def __init__(self, native: _native.model.Robot) -> None:
@@ -73,8 +73,8 @@ class Robot:
     Attributes:
         model: the Pinocchio model; joints outside the chain are locked.
         native: the model as the compiled core holds it.
-        workspace: the kinematics pass that :class:`~redik.model.kinematics.Kinematics`
-            fills, one per thread (:class:`Workspace`).
+        workspace: the kinematics pass that [`Kinematics`][redik.model.kinematics.Kinematics]
+            fills, one per thread ([`Workspace`][redik.model.robot.Workspace]).
         visual_model, collision_model: Pinocchio geometry, or ``None``.
         name: the example-robot-data name, the URDF file stem or the ``<robot name>``.
         tip, base: the frames that bound the chain (``None`` if not cut).
@@ -85,14 +85,14 @@ class Robot:
         lower, upper: joint position limits (nq,), read-only; ``-inf``/``inf`` where a
             coordinate is unbounded (continuous joints, free-flyer rotations).
         limit_index: (nv,) for each tangent coordinate, the q coordinate whose
-            limits bound it, ``-1`` where it is unbounded (see :mod:`redik.limits`).
+            limits bound it, ``-1`` where it is unbounded (see `redik.limits`).
         periodic: (nq,) which coordinates are revolute joints whose range spans
             a full turn, so that turning them by 2 pi changes no frame.
         mimic_joints: names of the joints that follow another (URDF ``<mimic>``).
 
     Raises:
-        InvalidInput: the model is one that :func:`redik.load` refuses as a
-            URDF (see :func:`check_model`), or an argument has the wrong type.
+        InvalidInput: the model is one that [`redik.load`][redik.load] refuses as a
+            URDF (see [`check_model`][redik.model.robot.check_model]), or an argument has the wrong type.
     """
 
     def __init__(
@@ -144,7 +144,7 @@ class Robot:
     def without_geometry(self) -> Robot:
         """A robot sharing this one's model but no visual or collision geometry.
 
-        It has no :class:`Source` (loading that again would bring the meshes
+        It has no [`Source`][redik.model.robot.Source] (loading that again would bring the meshes
         back), so it pickles its model: 23 kB for the Panda rather than 200 bytes.
         """
         return Robot(
@@ -274,14 +274,14 @@ class Robot:
 
 
 def check_model(model: object, name: str) -> None:
-    """Refuse a Pinocchio model that :func:`redik.load` would refuse as a URDF.
+    """Refuse a Pinocchio model that [`redik.load`][redik.load] would refuse as a URDF.
 
-    A URDF passes :mod:`redik.model.validation` before Pinocchio builds its
+    A URDF passes [`redik.model.validation`][redik.model.validation] before Pinocchio builds its
     model; a model built otherwise meets the same conditions here, for the
     same reasons: without a moving joint the first Jacobian crashes the
     interpreter, a NaN, a shear or a non-unit axis gives placements that are no
     rigid motions, limits the wrong way round or a negative mass give wrong
-    numbers without a word, and more than :data:`~redik.model.validation.MAX_DOF`
+    numbers without a word, and more than `MAX_DOF`
     degrees of freedom ask for Pinocchio data of many gigabytes.
 
     Raises:

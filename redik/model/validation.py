@@ -4,8 +4,8 @@ Pinocchio builds a model from almost any XML that names links and joints. A
 zero joint axis, a NaN in an origin, limits the wrong way round, a negative
 mass, a joint cycle left out of the tree, or a file with no moving joint all
 load silently, and then give wrong numbers or crash the interpreter on the
-first Jacobian. :func:`validate` refuses each of them with a
-:class:`~redik.errors.URDFError` that names the joint or link and the
+first Jacobian. [`validate`][redik.model.validation.validate] refuses each of them with a
+[`URDFError`][redik.errors.URDFError] that names the joint or link and the
 attribute, normalises non-unit axes, and returns the text Pinocchio is given.
 
 The checks must read the robot that Pinocchio reads. Python's XML parser
@@ -93,7 +93,7 @@ class Mimic:
 
 @dataclass(frozen=True)
 class Description:
-    """A URDF that passed :func:`validate`."""
+    """A URDF that passed [`validate`][redik.model.validation.validate]."""
 
     text: str
     """The URDF as Pinocchio must read it: non-unit axes normalised."""
@@ -171,7 +171,7 @@ def parse(text: str, where: str) -> ElementTree.Element:
 
     Raises:
         URDFError: the text is not well-formed, declares a ``<!DOCTYPE>`` or
-            nests deeper than :data:`MAX_DEPTH`.
+            nests deeper than `MAX_DEPTH`.
     """
     parser = ElementTree.XMLParser(target=_Builder(where))
     try:
@@ -183,7 +183,7 @@ def parse(text: str, where: str) -> ElementTree.Element:
 
 
 class _Builder(ElementTree.TreeBuilder):
-    """The element tree of a URDF, refusing a document type and nesting deeper than :data:`MAX_DEPTH`."""
+    """The element tree of a URDF, refusing a document type and nesting deeper than `MAX_DEPTH`."""
 
     def __init__(self, where: str) -> None:
         super().__init__()

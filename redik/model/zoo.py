@@ -1,7 +1,7 @@
 """The robot zoo: every serial arm of example-robot-data, with the frames that bound it.
 
 ``load_arm("panda")`` is ``load("panda", tip="panda_hand_tcp")``; the table
-:data:`ARMS` names the chain of each arm, from its ``base`` (``None``: the
+`ARMS` names the chain of each arm, from its ``base`` (``None``: the
 robot's root) to the ``tip`` that IK places. Mobile manipulators and
 humanoid upper bodies are cut to one arm: every other joint (torso, head,
 wheels, the other arm, fingers) is locked at the robot's reference posture.
@@ -63,10 +63,10 @@ ARMS: dict[str, Arm] = {
 
 
 def load_arm(name: str) -> Robot:
-    """Load an arm of the zoo by its name in :data:`ARMS`.
+    """Load an arm of the zoo by its name in `ARMS`.
 
     Raises:
-        InvalidInput: ``name`` is not in :data:`ARMS` (the error lists the closest names).
+        InvalidInput: ``name`` is not in `ARMS` (the error lists the closest names).
     """
     if name not in ARMS:
         raise InvalidInput(

@@ -1,11 +1,11 @@
 r"""Inequality rows on the step, resolved above every task by an active set that keeps the methods exact.
 
 A limit that is not a box on dq (the velocity damper of
-:class:`~redik.Collisions`) gives linear rows ``G dq >= h`` (r, nv). They are
+[`Collisions`][redik.Collisions]) gives linear rows ``G dq >= h`` (r, nv). They are
 hard constraints: met first, the tasks resolved in what they leave. An
 active set does this with the null-space methods unchanged:
 
-1. Resolve the stack (saturated at the box, :mod:`~redik.resolve.saturation`).
+1. Resolve the stack (saturated at the box, [`saturation`][redik.resolve.saturation]).
 2. If the step leaves the box, saturate the most critical joint (SNS) and go
    back to 1; else if it violates a row, make the most violated one (the
    largest distance ``(h_i - G_i dq) / |G_i|`` from dq to its half-space, in
@@ -22,23 +22,23 @@ active set does this with the null-space methods unchanged:
    Where ``p0`` violates a row too (an acceleration bound that keeps a joint
    moving towards an obstacle, say), shorten towards no motion instead, which
    meets every row with ``h <= 0``: the rows win over the box, and the step
-   says so in :attr:`redik.Step.relaxed`. (SNS's task scaling, kept for this
-   case only; :attr:`redik.Step.scale` gives the fraction.)
+   says so in [`redik.Step.relaxed`][redik.solvers.step.Step.relaxed]. (SNS's task scaling, kept for this
+   case only; [`redik.Step.scale`][redik.solvers.step.Step.scale] gives the fraction.)
 
-Under the active rows :math:`G_a`, with the weighting A,
+Under the active rows $G_a$, with the weighting A,
 
 .. math:: dq_C = G_{aA}^+ h_a, \qquad Z = \text{null}(G_a), \qquad
           dq_P = Z x, \quad x = (J_P Z)^+_{Z^T A Z} (dp - J_P dq_C),
 
 the primary's weighted pseudoinverse (eq. (3)) taken within Z, in the metric
-that A induces there: since :math:`dq_C` is A-orthogonal to Z, this is the
+that A induces there: since $dq_C$ is A-orthogonal to Z, this is the
 A-shortest step that meets the rows and then the primary as well as it
 can. The lower levels then go through the chosen method (eqs. (16), (28),
-(29)) in the null space of :math:`[G_a; J_P]`, exactly as without rows.
-:math:`dq_C` is counted in the primary's increment (as saturated joints
+(29)) in the null space of $[G_a; J_P]$, exactly as without rows.
+$dq_C$ is counted in the primary's increment (as saturated joints
 are), so that every lower level still moves only in the null space of the
 levels above. Without rows the step is the one of
-:func:`~redik.resolve.saturation.saturate`, bit for bit.
+`saturate`, bit for bit.
 
 Why an active set and not a QP: the rows are few (the pairs within the
 influence distance, a handful at a time) and rarely active, and the step

@@ -1,8 +1,8 @@
 r"""The damped least-squares (Levenberg-Marquardt) step of a single task, saturated at box bounds.
 
-:func:`damped_step` writes the minimiser of ``|J dq + r|^2 + lambda^2 |dq|^2``
+[`damped_step`][redik.resolve.damped.damped_step] writes the minimiser of ``|J dq + r|^2 + lambda^2 |dq|^2``
 for ``J`` (m, n) and ``r`` (m,), with the joints that would leave the box
-fixed at their bound one by one, as in :mod:`~redik.resolve.saturation`. It
+fixed at their bound one by one, as in [`saturation`][redik.resolve.saturation]. It
 solves the normal equations of the free joints F,
 
 .. math:: (J_F^T J_F + \lambda^2 I)\, dq_F = -J_F^T (r + J_S dq_S),

@@ -14,7 +14,7 @@ transpose, ``M^T P = Q R`` (Eigen's ``ColPivHouseholderQR``). It gives at once
   pivots, rather than dividing by them, keeps the result finite at a singularity.
 
 That is exactly what a pseudoinverse-based step needs; no singular vectors
-are required (see :mod:`redik.resolve.methods` for why eigenvectors are not
+are required (see [`redik.resolve.methods`][redik.resolve.methods] for why eigenvectors are not
 needed even by the best projection). These are the Python doors, for tests
 and analysis; the steps call the same code from the compiled loop.
 """

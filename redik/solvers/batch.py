@@ -1,16 +1,16 @@
 """Many solves at once: seeds or targets, their runs shared out over threads.
 
-:func:`solve_batch` runs :func:`~redik.solve` for B problems that share their
+[`solve_batch`][redik.solvers.batch.solve_batch] runs [`solve`][redik.solvers.solve.solve] for B problems that share their
 tasks and differ by the seed q0 and, optionally, by the primary's target.
-Every problem is the same compiled run as in :func:`~redik.solve`
-(:mod:`redik.solvers.runs`); one compiled call shares the problems out over the
+Every problem is the same compiled run as in [`solve`][redik.solvers.solve.solve]
+([`redik.solvers.runs`][redik.solvers.runs]); one compiled call shares the problems out over the
 cores, each thread stepping them in a kinematics pass of its own without the
 GIL, so each result is bit for bit the one the single path returns. A stack
 holding a task or a limit written in Python runs its problems on one thread,
 since each of its steps calls back into Python.
 
 ``workers=N`` splits the batch over N processes instead, and ``executor`` over
-any :class:`concurrent.futures.Executor` (a cluster's); the processes start on
+any `concurrent.futures.Executor` (a cluster's); the processes start on
 first use (a second or two: they import redik) and are kept for later batches.
 """
 
@@ -48,12 +48,12 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class BatchResult:
-    """The outcome of :func:`solve_batch`, one row per problem."""
+    """The outcome of [`solve_batch`][redik.solvers.batch.solve_batch], one row per problem."""
 
     q: np.ndarray
     """(B, nq) the last iterate of each problem."""
     converged: np.ndarray
-    """(B,) whether each problem converged (as in :class:`~redik.Result`)."""
+    """(B,) whether each problem converged (as in [`Result`][redik.Result])."""
     iterations: np.ndarray
     """(B,) the steps each problem took."""
     primary: np.ndarray
@@ -63,7 +63,7 @@ class BatchResult:
     method: Method
     """The null-space method used."""
     evaluations: np.ndarray
-    """(B,) the kinematics evaluations of each problem (see :attr:`redik.Result.evaluations`)."""
+    """(B,) the kinematics evaluations of each problem (see [`redik.Result.evaluations`][redik.solvers.solve.Result.evaluations])."""
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -83,17 +83,17 @@ def solve_batch(
     executor: Executor | None = None,
     **keywords: Unpack[OptionKeywords],
 ) -> BatchResult:
-    """:func:`~redik.solve` for many seeds, or many targets, at once.
+    """[`solve`][redik.solvers.solve.solve] for many seeds, or many targets, at once.
 
     ``q0`` is (B, nq), one seed per problem, or (nq,) for one seed shared by
     every target. ``targets`` (B items, optional) are assigned in turn to the
-    primary task's ``target`` (a point for a :class:`~redik.PositionTask`, a
-    ``pinocchio.SE3`` for a :class:`~redik.PoseTask`) of a copy of the
+    primary task's ``target`` (a point for a [`PositionTask`][redik.PositionTask], a
+    ``pinocchio.SE3`` for a [`PoseTask`][redik.PoseTask]) of a copy of the
     primary task; the task itself never changes. ``workers`` > 1 splits the
     batch over that many processes (``0``: one per core), kept for later
-    batches; ``executor`` (any :class:`concurrent.futures.Executor`, such as a
+    batches; ``executor`` (any `concurrent.futures.Executor`, such as a
     Dask client's ``get_executor()``) runs the same chunks elsewhere. Every
-    other argument is that of :func:`~redik.solve`, and the results equal
+    other argument is that of [`solve`][redik.solvers.solve.solve], and the results equal
     those of B separate calls, bit for bit.
     """
     tasks, q0 = stack_arguments(primary, secondary, q0)

@@ -1,8 +1,8 @@
-"""One step by a function call: :func:`step`, its two call forms, and the stacks it keeps.
+"""One step by a function call: [`step`][redik.solvers.calls.step], its two call forms, and the stacks it keeps.
 
 Every solver takes ``f(P, S, q)`` or the priority-stack form ``f([T1, T2, ...], q)``
-(:func:`stack_arguments`); :func:`step` builds a :class:`~redik.Stack` once per
-tasks and options and keeps it (:func:`cached_stack`).
+([`stack_arguments`][redik.solvers.calls.stack_arguments]); [`step`][redik.solvers.calls.step] builds a [`Stack`][redik.Stack] once per
+tasks and options and keeps it ([`cached_stack`][redik.solvers.calls.cached_stack]).
 """
 
 from __future__ import annotations
@@ -53,12 +53,12 @@ _CACHE_SIZE = 32
 
 
 def cached_stack(tasks: Sequence[Task], options: Options | None, keywords: OptionKeywords) -> Stack:
-    """A :class:`~redik.Stack` of these tasks and options, reused by later calls with the same.
+    """A [`Stack`][redik.Stack] of these tasks and options, reused by later calls with the same.
 
-    :func:`step` is often called in a loop with the same tasks; building the
+    [`step`][redik.solvers.calls.step] is often called in a loop with the same tasks; building the
     Stack (validation and the compiled stack) costs more than the step itself.
     Stacks are kept per robot and per thread (in the robot's
-    :class:`~redik.model.robot.Workspace`: they go with the robot), keyed by
+    [`Workspace`][redik.model.robot.Workspace]: they go with the robot), keyed by
     the identity of the tasks and of ``options`` and by the keyword arguments
     with the types of their values, down into lists (so that ``kp=True`` or
     ``ks=[True]`` never finds the Stack of ``kp=1`` or ``ks=[1]``, and is
@@ -123,10 +123,10 @@ def step(
         primary: the primary task, or the whole stack highest first.
         secondary: the secondary task (``None`` for none).
         q: the configuration (nq,).
-        options: a :class:`~redik.Options`; the keyword arguments (``method``,
+        options: a [`Options`][redik.Options]; the keyword arguments (``method``,
             ``kp``, ``ks``, ``weighting``, ``damping``, ``rtol``, ``limits``)
             build one, or change the given one.
-        **keywords: fields of :class:`~redik.Options`.
+        **keywords: fields of [`Options`][redik.Options].
     """
     tasks, q = stack_arguments(primary, secondary, q)
     return cached_stack(tasks, options, keywords).step(q)

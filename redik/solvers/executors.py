@@ -1,11 +1,11 @@
 """Where batched work runs: a pool of this machine's processes, or any ``concurrent.futures.Executor``.
 
-:func:`redik.ik_batch`, :func:`redik.solve_batch` and
-:func:`redik.experiments.workspace.run_study` take an ``executor``: anything
+[`redik.ik_batch`][redik.solvers.ik_batch.ik_batch], [`redik.solve_batch`][redik.solve_batch] and
+[`redik.experiments.workspace.run_study`][redik.experiments.workspace.run_study] take an ``executor``: anything
 with ``submit(fn, *args)`` returning a ``concurrent.futures.Future``. A Dask
 cluster has one, ``client.get_executor()`` (``pip install "redik[cluster]"``).
 Ray has none of its own: ``ray.util.multiprocessing.Pool`` offers ``map`` and
-``apply_async``, not ``submit``. :class:`RayExecutor` is the adaptor, a few
+``apply_async``, not ``submit``. [`RayExecutor`][redik.solvers.executors.RayExecutor] is the adaptor, a few
 lines over ``ray.remote``::
 
     import ray
@@ -71,8 +71,8 @@ _POOLS_LOCK = threading.Lock()
 def process_pool(workers: int) -> ProcessPoolExecutor:
     """A pool of ``workers`` processes of this machine, started on first use and kept for later batches.
 
-    The one registry of redik's pools, shared by :func:`redik.solve_batch` and
-    :func:`redik.ik_batch`, from any thread. The processes start by spawn, not
+    The one registry of redik's pools, shared by [`redik.solve_batch`][redik.solve_batch] and
+    [`redik.ik_batch`][redik.solvers.ik_batch.ik_batch], from any thread. The processes start by spawn, not
     fork (a forked child inherits the parent's locks and libraries' states), and
     each runs its compiled batches on one thread, since it is one core already.
     They end with the interpreter.

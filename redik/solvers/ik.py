@@ -1,6 +1,6 @@
 """Inverse kinematics of any serial arm: reach a pose inside the joint limits, then serve a secondary task.
 
-:func:`ik` documents the algorithm; :mod:`redik.benchmarks.ik` measures it on every arm of the zoo.
+[`ik`][redik.solvers.ik.ik] documents the algorithm; `redik.benchmarks.ik` measures it on every arm of the zoo.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ _DEFAULT_OPTIONS = Options().replace(limits=True)
 
 @dataclass(frozen=True)
 class IKResult(Result):
-    """The outcome of :func:`ik`: a :class:`~redik.Result` with the IK's own verdict.
+    """The outcome of [`ik`][redik.solvers.ik.ik]: a [`Result`][redik.Result] with the IK's own verdict.
 
     ``converged`` is ``success`` and, with a secondary task, the secondary
     walk stopping by its own criterion rather than its iteration budget.
@@ -74,13 +74,13 @@ def ik(
 
     **Reach** (the primary alone). Levenberg-Marquardt on the residual r of the
     pose, ``log6(T^{-1} M(q))`` with its exact Jacobian (as
-    :class:`~redik.PoseTask`), or of the point, ``p(q) - p_target`` (as
-    :class:`~redik.PositionTask`). Each trial step is the damped
+    [`PoseTask`][redik.PoseTask]), or of the point, ``p(q) - p_target`` (as
+    [`PositionTask`][redik.PositionTask]). Each trial step is the damped
     least-squares increment
 
     .. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
 
-    saturated at the joint limits (below; :func:`redik.resolve.damped.damped_step`).
+    saturated at the joint limits (below; [`redik.resolve.damped.damped_step`][redik.resolve.damped.damped_step]).
     A trial is accepted when it lowers E; ``lambda`` then halves, else it grows
     eightfold and the step is retried from the same point. The damping scales
     with E, so the iteration turns into Gauss-Newton, with its quadratic
@@ -94,7 +94,7 @@ def ik(
     target that only a singular configuration reaches, at the edge of the
     workspace; ``ik`` then restarts from a configuration drawn uniformly
     within the limits, up to ``restarts`` times. The whole phase, restarts included, is one compiled
-    call (:mod:`redik.solvers.reach`, which also says where its kinematics
+    call ([`redik.solvers.reach`][redik.solvers.reach], which also says where its kinematics
     come from).
 
     **Joint limits** are saturated in the null space (SNS; Flacco, De Luca and
@@ -106,22 +106,22 @@ def ik(
     frame. Every iterate, the first included (q0 is clipped, or wrapped), lies
     within ``robot.lower`` and ``robot.upper``; continuous joints are unbounded.
 
-    **Limits, as in** :func:`~redik.solve`. Every trial step is the step that
+    **Limits, as in** [`solve`][redik.solvers.solve.solve]. Every trial step is the step that
     the compiled stack of the primary alone takes under the limits, at the
     trial's damping: ``limits=`` means in ``ik`` what it means in ``solve``. A
-    :class:`~redik.VelocityLimit` bounds every trial step; with
-    :class:`~redik.Collisions` among the limits, each trial is resolved under
+    [`VelocityLimit`][redik.VelocityLimit] bounds every trial step; with
+    [`Collisions`][redik.Collisions] among the limits, each trial is resolved under
     the velocity damper's rows and shortened by its guarantee, so that every
     iterate keeps every pair at the margin (or, for a start allowed in
     collision, no closer than before), as coal measures it; restarts draw until
     a configuration clears every margin (at most 100 draws), and a start closer
-    than the margin raises :class:`~redik.CollisionError` unless allowed.
+    than the margin raises [`CollisionError`][redik.CollisionError] unless allowed.
 
     **Secondary** (only once the primary has converged). A predictor-corrector
     walk on the configurations that meet the primary: the predictor is the step
     of the stack ``[primary, *secondary]`` by the chosen ``method`` (best
     projection by default, eq. (29)), saturated at the limits
-    (:mod:`redik.resolve.saturation`) and capped by a trust radius on its largest
+    ([`redik.resolve.saturation`][redik.resolve.saturation]) and capped by a trust radius on its largest
     joint increment; the corrector is the reach phase, without restarts, from the
     predicted point. A step is accepted only if the corrected point meets the
     primary within ``tol`` and lowers the secondary costs (lexicographically,
@@ -132,10 +132,10 @@ def ik(
 
     Never raises for an unreachable target: the result then has
     ``success=False`` and the best q found (lowest residual of all attempts).
-    :func:`redik.ik_batch` solves many targets at once, with the same results.
+    [`redik.ik_batch`][redik.solvers.ik_batch.ik_batch] solves many targets at once, with the same results.
 
     Args:
-        robot: the robot (from :func:`redik.load`).
+        robot: the robot (from [`redik.load`][redik.load]).
         frame: the frame to place, by name or index.
         target: a ``pinocchio.SE3`` pose (a 6-D task) or a 3-D point for the
             frame's origin, in the world frame.
@@ -143,7 +143,7 @@ def ik(
             wrapped for full-turn joints). Default: the middle of every joint
             range (neutral for unbounded joints).
         secondary: a task, or a priority list of tasks, to serve with the
-            redundancy left once the target is met (see :mod:`redik.tasks`).
+            redundancy left once the target is met (see `redik.tasks`).
         tol: the target is met when the position error (m) and the rotation
             angle error (rad) are both at most ``tol``.
         max_iter: trial steps per attempt; also the number of predictor steps
@@ -154,9 +154,9 @@ def ik(
             seed, drawn at every call whether restarts are needed or not; ``None``
             fresh entropy.
         options: how the secondary walk resolves its predictor steps
-            (:class:`~redik.Options`: the method, the gains, the weighting...);
+            ([`Options`][redik.Options]: the method, the gains, the weighting...);
             the keyword arguments build one. The position limits always hold.
-        **keywords: fields of :class:`~redik.Options`.
+        **keywords: fields of [`Options`][redik.Options].
 
     Raises:
         FrameNotFound: ``frame`` is not a frame of the robot.
@@ -242,12 +242,12 @@ def goal_of(target: pin.SE3 | ArrayLike) -> pin.SE3 | np.ndarray:
 
 
 def counts(max_iter: int, restarts: int) -> tuple[int, int]:
-    """Check the reach phase's budgets (see :func:`ik`)."""
+    """Check the reach phase's budgets (see [`ik`][redik.solvers.ik.ik])."""
     return _checks.count(max_iter, "max_iter", minimum=1), _checks.count(restarts, "restarts")
 
 
 def restart_seed(rng: np.random.Generator | int | None) -> int:
-    """The 64-bit seed of a solve's restarts (see ``rng`` in :func:`ik`).
+    """The 64-bit seed of a solve's restarts (see ``rng`` in [`ik`][redik.solvers.ik.ik]).
 
     An integer is the seed itself (modulo 2^64); a Generator gives one draw
     (``integers(0, 2**64, dtype=uint64)``, so that n calls draw what one call

@@ -1,12 +1,12 @@
 """IK for many targets at once: a dataset of poses, a reachability map.
 
-:func:`ik_batch` gives, target by target, what :func:`redik.ik` gives: the
-same reach phase (:mod:`redik.solvers.reach`), from the same seeds, with the
+[`ik_batch`][redik.solvers.ik_batch.ik_batch] gives, target by target, what [`redik.ik`][redik.solvers.ik.ik] gives: the
+same reach phase ([`redik.solvers.reach`][redik.solvers.reach]), from the same seeds, with the
 same restarts. Where the robot's kinematics are compiled (the serial arms),
 the solves run in one compiled loop shared out over this process's cores,
 without the GIL; otherwise, or on request, they are split into work units
 that run in processes of this machine or in any ``concurrent.futures.Executor``
-(:mod:`redik.solvers.executors`: Dask, Ray).
+([`redik.solvers.executors`][redik.solvers.executors]: Dask, Ray).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ _SEEDS = 2**64
 
 @dataclass(frozen=True)
 class IKBatchResult:
-    """The outcome of :func:`ik_batch`, one row per target: what :class:`~redik.IKResult` says of each."""
+    """The outcome of [`ik_batch`][redik.solvers.ik_batch.ik_batch], one row per target: what [`IKResult`][redik.IKResult] says of each."""
 
     q: np.ndarray
     """(n, nq) the configuration found for each target."""
@@ -73,7 +73,7 @@ def ik_batch(
     workers: int = 1,
     executor: Executor | None = None,
 ) -> IKBatchResult:
-    """:func:`redik.ik` for many targets, with the results of separate calls.
+    """[`redik.ik`][redik.solvers.ik.ik] for many targets, with the results of separate calls.
 
     Target i gets exactly what ``ik(robot, frame, targets[i], q0[i], tol=tol,
     max_iter=max_iter, restarts=restarts, rng=generator)`` returns when the
@@ -82,32 +82,32 @@ def ik_batch(
     restarts and errors, to the bit. Each call draws one seed from the
     generator, so the seeds are drawn up front, one per target, and the
     solves can run in any order and place. There is no secondary task here:
-    call :func:`redik.ik` with the returned q as ``q0`` for that.
+    call [`redik.ik`][redik.solvers.ik.ik] with the returned q as ``q0`` for that.
 
     Where they run:
 
     * ``workers=1`` and no ``executor``: in this process. For a robot of
-      revolute and prismatic joints (every arm of :mod:`redik.zoo`) the solves
+      revolute and prismatic joints (every arm of [`redik.zoo`][redik.zoo]) the solves
       share out over the compiled kernels' threads (one per core, or what
-      :func:`redik.solvers.batch.set_threads` allows) without the GIL; other
+      [`redik.solvers.batch.set_threads`][redik.solvers.batch.set_threads] allows) without the GIL; other
       robots call Pinocchio through Python, one target after another.
     * ``workers=N`` (``0``: one per core): the targets are split into N work
       units, solved in N processes of this machine (started on first use and
       kept).
     * ``executor``: any ``concurrent.futures.Executor``, such as a Dask
-      ``client.get_executor()`` or a :class:`~redik.solvers.executors.RayExecutor`,
-      as :func:`redik.solve_batch` takes one: the targets are split into two
+      ``client.get_executor()`` or a [`RayExecutor`][redik.solvers.executors.RayExecutor],
+      as [`redik.solve_batch`][redik.solve_batch] takes one: the targets are split into two
       work units per core of this machine, each one submitted call, which
       receives the robot without its meshes. It is not shut down.
 
     Args:
-        robot: the robot (from :func:`redik.load`).
+        robot: the robot (from [`redik.load`][redik.load]).
         frame: the frame to place, by name or index.
         targets: n poses (a sequence of ``pinocchio.SE3``, or homogeneous
             transforms (n, 4, 4)) or n points (n, 3), in the world frame.
         q0: each target's first seed (n, nq), one seed for all (nq,), or None
             for the middle of every joint range; brought within the limits as
-            :func:`redik.ik` does.
+            [`redik.ik`][redik.solvers.ik.ik] does.
         tol: the target is met when the position error (m) and the rotation
             angle error (rad) are both at most ``tol``.
         max_iter: trial steps per attempt.
@@ -166,7 +166,7 @@ class _Problem:
 def solve_unit(
     robot: Robot, problem: _Problem, values: np.ndarray, starts: np.ndarray, seeds: np.ndarray
 ) -> Solutions:
-    """One work unit of :func:`ik_batch`, where an executor runs it: its rows, on one thread."""
+    """One work unit of [`ik_batch`][redik.solvers.ik_batch.ik_batch], where an executor runs it: its rows, on one thread."""
     reach = cached_reach(robot, problem.frame_id, problem.tol, problem.pose)
     # A work unit is one core's already: it spawns no threads of its own.
     return reach.solve_batch(starts, values, seeds, (problem.max_iter, problem.restarts), threads=1)
@@ -203,7 +203,7 @@ def _in_units(
 
 
 def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
-    """Refuse what an executor returns for a work unit unless it is the unit's :class:`Solutions`."""
+    """Refuse what an executor returns for a work unit unless it is the unit's [`Solutions`][redik.solvers.reach.Solutions]."""
     where = f"the executor's result for work unit {unit} (targets {chunk[0]} to {chunk[-1]})"
     if not isinstance(part, Solutions):
         raise InvalidInput(f"{where} is {type(part).__name__}, not the Solutions that solve_unit returns")
@@ -214,7 +214,7 @@ def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
 
 
 def _targets(targets: Sequence[pin.SE3] | ArrayLike) -> tuple[np.ndarray, bool]:
-    """The targets as :class:`~redik.solvers.reach.Reach` reads them, (n, 4, 4) or (n, 3), and if poses."""
+    """The targets as [`Reach`][redik.solvers.reach.Reach] reads them, (n, 4, 4) or (n, 3), and if poses."""
     if isinstance(targets, pin.SE3):
         raise InvalidInput("targets must be a sequence of poses or points; for one target, call redik.ik")
     items = list(targets) if isinstance(targets, Sequence) and not isinstance(targets, str) else []
@@ -252,7 +252,7 @@ def _as_array(targets: object) -> np.ndarray:
 
 
 def _starts(robot: Robot, q0: ArrayLike | None, count: int) -> np.ndarray:
-    """Each target's first seed (n, nq), checked as :func:`redik.ik` checks its own."""
+    """Each target's first seed (n, nq), checked as [`redik.ik`][redik.solvers.ik.ik] checks its own."""
     if q0 is None:
         return np.tile(_middle(robot), (count, 1))
     shape = np.shape(q0)
@@ -267,7 +267,7 @@ def _starts(robot: Robot, q0: ArrayLike | None, count: int) -> np.ndarray:
 
 
 def _seeds(rng: np.random.Generator | int | None, count: int) -> np.ndarray:
-    """One restart seed per target (n,): what ``count`` calls of :func:`redik.ik` would draw from ``rng``."""
+    """One restart seed per target (n,): what ``count`` calls of [`redik.ik`][redik.solvers.ik.ik] would draw from ``rng``."""
     if isinstance(rng, np.random.Generator):
         return rng.integers(0, _SEEDS, size=count, dtype=np.uint64)
     if rng is None:

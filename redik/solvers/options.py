@@ -1,7 +1,7 @@
 """One set of options for every solver, with one set of defaults.
 
-:class:`~redik.Stack`, :func:`~redik.step`, :func:`~redik.solve`,
-:func:`~redik.solve_batch` and :func:`~redik.ik` all take ``options=Options(...)``
+[`Stack`][redik.Stack], [`step`][redik.solvers.calls.step], [`solve`][redik.solvers.solve.solve],
+[`solve_batch`][redik.solve_batch] and [`ik`][redik.solvers.ik.ik] all take ``options=Options(...)``
 or the same names as keyword arguments, which build one. Keyword arguments are
 laid over ``options`` when both are given.
 """
@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 
 class OptionKeywords(TypedDict, total=False):
-    """The fields of :class:`Options`, as keyword arguments of the solvers."""
+    """The fields of [`Options`][redik.solvers.options.Options], as keyword arguments of the solvers."""
 
     method: Method
     kp: float
@@ -66,7 +66,7 @@ class Options:
             ``rtol ||J||_F`` counts as zero. Default 1e-10, well above the
             rounding of double precision (1e-16 times the conditioning of a
             step) and far below any singular value that a real task needs.
-        limits: constraints on every step (:mod:`redik.limits`), resolved above
+        limits: constraints on every step (`redik.limits`), resolved above
             every task; ``True`` is short for the robot's position limits,
             ``[PositionLimit(robot)]``. Default none.
     """

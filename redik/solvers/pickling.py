@@ -1,7 +1,7 @@
 """How the solvers' objects travel to other processes: a Stack as its tasks and options; a Controller not.
 
-Registered with :mod:`copyreg` here, so that the classes need not know how
-they pickle (as :mod:`redik.model.loading` does for robots). Both held
+Registered with `copyreg` here, so that the classes need not know how
+they pickle (as [`redik.model.loading`][redik.model.loading] does for robots). Both held
 compiled buffers that pickle refused with a raw ``TypeError``. The rules hold
 for ``copy.copy`` and ``copy.deepcopy`` too, which read the same registry.
 """

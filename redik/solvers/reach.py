@@ -1,12 +1,12 @@
 r"""The reach phase of IK, compiled: Levenberg-Marquardt on a frame's pose or point, with restarts.
 
-:func:`redik.ik` documents the algorithm. Everything of one solve runs in one
+[`redik.ik`][redik.solvers.ik.ik] documents the algorithm. Everything of one solve runs in one
 compiled call (``native/solvers/reach.cpp``): the trial steps, their
 kinematics, the restarts and their random configurations. Every trial step is
-a step of the compiled stack that a :func:`~redik.solve` of the primary alone
+a step of the compiled stack that a [`solve`][redik.solvers.solve.solve] of the primary alone
 would take: the same compiled pose or point task, the same position limits
 (full-turn joints wrapped by whole turns instead of stopped), the same
-:mod:`redik.limits` objects (a :class:`~redik.Collisions` among them gives its
+`redik.limits` objects (a [`Collisions`][redik.Collisions] among them gives its
 velocity damper's rows and its guarantee), resolved at the trial's damping.
 
 The restarts draw their configurations from SplitMix64 (Steele, Lea and
@@ -71,7 +71,7 @@ class Attempt(NamedTuple):
 
 
 class Solutions(NamedTuple):
-    """Many reach phases (:meth:`Reach.solve_batch`): one row per problem, as :class:`Solved` has it."""
+    """Many reach phases ([`Reach.solve_batch`][redik.solvers.reach.Reach.solve_batch]): one row per problem, as [`Solved`][redik.solvers.reach.Solved] has it."""
 
     q: np.ndarray
     """(n, nq)"""
@@ -88,7 +88,7 @@ class Solutions(NamedTuple):
 
 
 class Walk(NamedTuple):
-    """The secondary phase of :func:`redik.ik`: where it ended, and the iterates it accepted."""
+    """The secondary phase of [`redik.ik`][redik.solvers.ik.ik]: where it ended, and the iterates it accepted."""
 
     q: np.ndarray
     steps: int
@@ -105,7 +105,7 @@ class Reach:
     """Levenberg-Marquardt on the pose or the position of one frame, within the limits.
 
     Built once per robot, frame, kind of target, tolerance and limits
-    (:func:`cached_reach`); :meth:`aim` sets the target of the calls that follow.
+    ([`cached_reach`][redik.solvers.reach.cached_reach]); [`aim`][redik.solvers.reach.Reach.aim] sets the target of the calls that follow.
 
     Raises:
         ChainError: no joint of the robot moves the frame.
@@ -128,7 +128,7 @@ class Reach:
             if pose
             else PositionTask(robot, frame_id, np.zeros(3))
         )
-        """The primary, whose target :meth:`aim` moves."""
+        """The primary, whose target [`aim`][redik.solvers.reach.Reach.aim] moves."""
         self.native = _native.solvers.Reach(self.task.native, [limit.compiled() for limit in limits], tol)
 
     def aim(self, target: pin.SE3 | np.ndarray) -> None:
@@ -154,7 +154,7 @@ class Reach:
         return self.native.errors(q)
 
     def serve(self, stack: Stack, q: np.ndarray, max_iter: int) -> Walk:
-        """The secondary walk of :func:`redik.ik` from q, its predictor steps those of ``stack``."""
+        """The secondary walk of [`redik.ik`][redik.solvers.ik.ik] from q, its predictor steps those of ``stack``."""
         return Walk(*self.native.serve(stack.native, q, max_iter))
 
     def solve_batch(
@@ -165,11 +165,11 @@ class Reach:
         budget: tuple[int, int],
         threads: int = 0,
     ) -> Solutions:
-        """:meth:`solve` for each row of ``starts`` (n, nq) to its target, a point (3,) or a placement (4, 4).
+        """[`solve`][redik.solvers.reach.Reach.solve] for each row of ``starts`` (n, nq) to its target, a point (3,) or a placement (4, 4).
 
         ``budget`` is ``(max_iter, restarts)``. The solves share out over
-        ``threads`` threads (0: those of :func:`redik.solvers.batch.set_threads`)
-        without the GIL; no iterates are kept. Each row is what :meth:`solve` gives for it.
+        ``threads`` threads (0: those of [`redik.solvers.batch.set_threads`][redik.solvers.batch.set_threads])
+        without the GIL; no iterates are kept. Each row is what [`solve`][redik.solvers.reach.Reach.solve] gives for it.
         """
         settings = _settings(*budget)
         settings.threads = threads
@@ -195,7 +195,7 @@ def _settings(max_iter: int, restarts: int) -> _native.solvers.ReachSettings:
 def cached_reach(
     robot: Robot, frame: str | int, tol: float, pose: bool, limits: Sequence[Limit] = ()
 ) -> Reach:
-    """The :class:`Reach` of a robot's frame, built on first use and kept with the robot (per thread).
+    """The [`Reach`][redik.solvers.reach.Reach] of a robot's frame, built on first use and kept with the robot (per thread).
 
     The key holds the types of ``frame`` and ``tol`` beside their values, so
     that ``tol=True`` never finds the Reach of ``tol=1``, and the identity of

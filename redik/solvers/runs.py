@@ -3,15 +3,15 @@ r"""How one problem iterates: the paper's fixed-gain iteration, or a line search
 A *run* takes one problem from its start to its end in the compiled core
 (``native/solvers/runs.cpp``), every step a compiled step of the stack, with no
 Python per iteration for the built-in tasks and limits and with the GIL
-released. :func:`~redik.solve` runs one and :func:`~redik.solve_batch` many,
+released. [`solve`][redik.solvers.solve.solve] runs one and [`solve_batch`][redik.solve_batch] many,
 shared out over threads (``native/solvers/batch.cpp``): both run the same code,
 so they give the same results bit for bit.
 
-**Fixed gains** (:func:`fixed_run`), the paper's eq. (35): ``q <- q (+) dq`` with
+**Fixed gains** (`fixed_run`), the paper's eq. (35): ``q <- q (+) dq`` with
 ``dq`` the method's step at the gains kp, ks, until the primary residual and
 the step both fall to ``tol``.
 
-**Line search** (:func:`line_search_run`). Along best projection the linearised
+**Line search** (`line_search_run`). Along best projection the linearised
 secondary cost is a parabola whose minimum is at ks = 1 exactly (the paper's
 Fig. 6), but after the true step the best ks is elsewhere (at the paper's q0,
 about 4.9), so fixed gains can overshoot into limit cycles. Each iteration here:
@@ -27,7 +27,7 @@ about 4.9), so fixed gains can overshoot into limit cycles. Each iteration here:
    directional derivative, with the primary no worse than before (or within tol).
 
 It stops, converged, when the primary is met and the secondary's projected
-gradient ``|Z^T J_S^T W s|`` (:data:`~redik.resolve._kernel.STATIONARITY`) is at
+gradient ``|Z^T J_S^T W s|`` (`STATIONARITY`) is at
 most ``stationarity`` times the unprojected ``|J_S^T W s|``: the cost's gradient
 points out of the manifold, so no motion that keeps the primary lowers it to
 first order. It stops unconverged when ``dq_N`` is no descent direction

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from typing_extensions import Unpack
 
 StepControl = Literal["fixed", "line_search"] | LineSearch
-"""How :func:`solve` steps: ``"fixed"`` (the paper's gains), ``"line_search"`` or a :class:`LineSearch`."""
+"""How [`solve`][redik.solvers.solve.solve] steps: ``"fixed"`` (the paper's gains), ``"line_search"`` or a [`LineSearch`][redik.solvers.runs.LineSearch]."""
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ class History:
     step: np.ndarray
     """(r + 1,) norm of the step resolved at each iterate (before a line search shortens it)."""
     level_stationarity: np.ndarray
-    """(r + 1, k - 1) each lower level's projected gradient (:attr:`redik.Step.stationarity`)."""
+    """(r + 1, k - 1) each lower level's projected gradient ([`redik.Step.stationarity`][redik.solvers.step.Step.stationarity])."""
 
     @classmethod
     def of(cls, outcome: _native.solvers.Outcome) -> History:
@@ -62,13 +62,13 @@ class History:
 
 @dataclass(frozen=True)
 class Result:
-    """The outcome of :func:`solve`."""
+    """The outcome of [`solve`][redik.solvers.solve.solve]."""
 
     q: np.ndarray
     """(nq,) the last iterate."""
     converged: bool
     """Fixed gains: the primary residual and the step both fell to ``tol``. Line search: the
-    primary is within ``tol`` and the secondary is stationary (:class:`LineSearch`)."""
+    primary is within ``tol`` and the secondary is stationary ([`LineSearch`][redik.solvers.runs.LineSearch])."""
     iterations: int
     """Number of steps taken."""
     history: History
@@ -131,28 +131,28 @@ def solve(
     rng: np.random.Generator | int | None = None,
     **keywords: Unpack[OptionKeywords],
 ) -> Result:
-    """Iterate :func:`~redik.step` from q0 until it stops moving.
+    """Iterate [`step`][redik.solvers.calls.step] from q0 until it stops moving.
 
     ``solve(P, S, q0)`` or, for a priority stack, ``solve([T1, T2, ...], q0)``;
-    ``options`` and the keyword arguments are those of :func:`~redik.step`
-    (:class:`~redik.Options`).
+    ``options`` and the keyword arguments are those of [`step`][redik.solvers.calls.step]
+    ([`Options`][redik.Options]).
 
     With ``step_control="fixed"`` (the paper's eq. (35)) each step is the
     method's at the gains kp, ks, and converged means that the primary
     residual norm and the step norm are both at most ``tol``: q is a fixed
-    point of the iteration. With ``"line_search"`` (or a :class:`LineSearch`)
+    point of the iteration. With ``"line_search"`` (or a [`LineSearch`][redik.solvers.runs.LineSearch])
     the secondary's step is scaled until its true cost decreases (Armijo),
     every trial corrected back onto the primary's manifold, and converged
     means that the primary is within ``tol`` and the secondary stationary
-    there (:mod:`redik.solvers.runs` gives the algorithm). An unreachable
+    there ([`redik.solvers.runs`][redik.solvers.runs] gives the algorithm). An unreachable
     target never converges, and the result still holds the (finite) last
     iterate. With limits every step is saturated at them (see
-    :class:`~redik.Stack`), so that with position limits every iterate after
+    [`Stack`][redik.Stack]), so that with position limits every iterate after
     q0 lies within them. The whole run is one compiled call.
 
     ``starts`` > 1 runs as many seeds, q0 and ``starts - 1`` configurations
     drawn uniformly within the limits from ``rng``, together (as
-    :func:`~redik.solve_batch` does), and returns the best: the lowest
+    [`solve_batch`][redik.solve_batch] does), and returns the best: the lowest
     secondary cost among the runs that meet the primary within ``tol``
     (converged ones first), or the lowest primary residual if none does.
     """

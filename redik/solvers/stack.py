@@ -28,22 +28,22 @@ class Stack:
 
     ``Stack([P, S], method="best")`` (or ``Stack([P, S], options)``) checks
     its arguments once and builds the compiled stack (``native/solvers/stack.cpp``);
-    :meth:`step` is then one compiled call: one kinematics pass, every task,
+    [`step`][redik.solvers.stack.Stack.step] is then one compiled call: one kinematics pass, every task,
     the limits and the resolution, with no Python in between for the built-in
-    tasks and limits. Use it in control loops; :func:`~redik.step` and
-    :func:`~redik.solve` build one per call. The options are those of
-    :class:`~redik.Options`.
+    tasks and limits. Use it in control loops; [`step`][redik.solvers.calls.step] and
+    [`solve`][redik.solvers.solve.solve] build one per call. The options are those of
+    [`Options`][redik.Options].
 
     With limits (``limits=True`` for the position limits, or a list of
-    :mod:`redik.limits` objects), every step is saturated at the box of
-    increments that all of them allow (:mod:`redik.resolve.saturation`),
+    `redik.limits` objects), every step is saturated at the box of
+    increments that all of them allow ([`redik.resolve.saturation`][redik.resolve.saturation]),
     so that with position limits ``q (+) dq`` stays within ``robot.lower``
     and ``robot.upper`` whenever q does. A limit with rows, such as
-    :class:`~redik.Collisions`, has them resolved above every task by an
-    active set (:mod:`redik.resolve.active_set`), and may shorten the step
-    (:attr:`Step.scale`): with collisions, ``q (+) dq`` keeps every pair at
+    [`Collisions`][redik.Collisions], has them resolved above every task by an
+    active set ([`redik.resolve.active_set`][redik.resolve.active_set]), and may shorten the step
+    ([`Step.scale`][redik.solvers.step.Step.scale]): with collisions, ``q (+) dq`` keeps every pair at
     the margin whenever q does, as coal measures it. What a limit could not
-    hold at a step is named in :attr:`Step.relaxed`.
+    hold at a step is named in [`Step.relaxed`][redik.solvers.step.Step.relaxed].
 
     A Stack may be shared by threads: they take turns in its compiled stack.
     """
@@ -83,7 +83,7 @@ class Stack:
         self.resolution = Resolution(
             self.dims.tolist(), self.weights, self.gains, method_code(self.method), self.damping, self.rtol
         )
-        """What every step resolves with (:mod:`redik.resolve.kernel`)."""
+        """What every step resolves with ([`redik.resolve.kernel`][redik.resolve.kernel])."""
         self.native = _native.solvers.Stack(
             self.robot.native,
             [task.compiled() for task in self.tasks],
@@ -100,12 +100,12 @@ class Stack:
         return bool(self.native.compiled)
 
     def step(self, q: ArrayLike, previous: ArrayLike | None = None) -> Step:
-        """The :class:`Step` at configuration q; ``previous`` (nv,) is the last increment (None: at rest).
+        """The [`Step`][redik.solvers.step.Step] at configuration q; ``previous`` (nv,) is the last increment (None: at rest).
 
         Raises:
             NumericalError: a task residual or Jacobian holds NaN or inf, or
                 the step came out not finite.
-            CollisionError: a :class:`~redik.Collisions` pair is closer than
+            CollisionError: a [`Collisions`][redik.Collisions] pair is closer than
                 its margin at q.
         """
         configuration = self.robot.configuration(q, copy=False)

@@ -8,7 +8,7 @@ from .. import _native
 
 
 class Step:
-    """One step of a :class:`~redik.Stack`, copied out of the compiled core's result.
+    """One step of a [`Stack`][redik.Stack], copied out of the compiled core's result.
 
     The named parts are views of one array of increments, made on access.
     """
@@ -37,8 +37,8 @@ class Step:
         self.active: tuple[tuple[str, str], ...] = tuple(result.active)
         """The inequality rows that the step met as equalities, by the names of their two bodies.
 
-        For :class:`~redik.Collisions`, the pairs held at their velocity
-        damper's bound (:mod:`redik.resolve.active_set`); empty without such
+        For [`Collisions`][redik.Collisions], the pairs held at their velocity
+        damper's bound ([`redik.resolve.active_set`][redik.resolve.active_set]); empty without such
         limits, or when no row was reached."""
         self.relaxed: tuple[str, ...] = tuple(result.relaxed)
         """The bounds that the limits could not hold at this step, by name (empty: all held).
@@ -46,10 +46,10 @@ class Step:
         A joint that started outside its position limits (it moves back at the
         pace the other limits allow), an acceleration bound that the position
         or speed limits overrule, a box that collision rows overrule
-        (:mod:`redik.resolve.active_set`)."""
+        ([`redik.resolve.active_set`][redik.resolve.active_set])."""
         self.scale: float = float(result.scale)
         """The fraction of the resolved step that the limits admitted (1: all of it; see
-        :meth:`redik.limits.Limit.admit` and :mod:`redik.resolve.active_set`); every increment
+        [`redik.limits.Limit.admit`][redik.limits.base.Limit.admit] and [`redik.resolve.active_set`][redik.resolve.active_set]); every increment
         here is already shortened by it."""
 
     @property
@@ -94,7 +94,7 @@ class Step:
 
     @property
     def stationarity(self) -> np.ndarray:
-        """(k,) each level's projected gradient norm ``|Z^T J^T W s|`` (:mod:`redik.resolve.kernel`).
+        """(k,) each level's projected gradient norm ``|Z^T J^T W s|`` ([`redik.resolve.kernel`][redik.resolve.kernel]).
 
         Zero for a lower level that has reached a stationary point of its cost
         on what the levels above leave free; for the primary, ``|J_P^T W r_P|``.
@@ -106,7 +106,7 @@ class Step:
         """(nv,) bool: the joints that the saturation fixed at a bound of dq (all False without limits).
 
         A saturated joint's increment is its bound, and it is not redundancy:
-        :attr:`redundancy` does not count it.
+        [`redundancy`][redik.solvers.step.Step.redundancy] does not count it.
         """
         return self._saturated
 

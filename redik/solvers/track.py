@@ -9,13 +9,13 @@ period ``dt``. A level whose target follows a trajectory wants the increment
 the usual resolved-rate law with the target's feed-forward velocity: for a
 point, ``-dr/dt`` is the target's velocity (``dp = v_d dt - kp r_P``); for a
 pose, the target's twist seen from the frame through ``Jlog6``
-(:meth:`redik.Task.residual_rate`). The primary is met through the weighted
+([`redik.Task.residual_rate`][redik.tasks.base.Task.residual_rate]). The primary is met through the weighted
 pseudoinverse, the lower levels through the chosen method, exactly as in a
-step of :class:`~redik.Stack`, whose options (method, gains, weighting,
+step of [`Stack`][redik.Stack], whose options (method, gains, weighting,
 limits) the controller keeps. The feed-forward term is an input of the
-compiled step (:mod:`redik.resolve.kernel`), and each update is one compiled
+compiled step ([`redik.resolve.kernel`][redik.resolve.kernel]), and each update is one compiled
 call (``native/solvers/controller.cpp``): the trajectories of
-:mod:`redik.trajectory` are sampled there too, a callable written in Python is
+[`redik.trajectory`][redik.trajectory] are sampled there too, a callable written in Python is
 called back.
 """
 
@@ -40,22 +40,22 @@ from .step import Step
 
 
 class Controller:
-    """Resolved-rate tracking at a fixed period: one :class:`~redik.Step` per :meth:`update`.
+    """Resolved-rate tracking at a fixed period: one [`Step`][redik.Step] per [`update`][redik.solvers.track.Controller.update].
 
     For a loop driven by the user's clock or simulator: at each period, call
     ``step = controller.update(q, t)`` and command ``step.dq / dt`` (or move
-    to ``q (+) step.dq``). :func:`track` runs that loop. Each update sets the
+    to ``q (+) step.dq``). [`track`][redik.solvers.track.track] runs that loop. Each update sets the
     ``target`` of every followed task to the trajectory's, and hands the
     previous update's increment to the limits (an acceleration limit reads
-    it; the first update, and the first after :meth:`reset`, start at rest).
+    it; the first update, and the first after [`reset`][redik.solvers.track.Controller.reset], start at rest).
     A Controller may be shared by threads: their updates take turns.
 
     Args:
         stack: the tasks and options (method, gains, weighting, limits).
-        dt: the control period in seconds, > 0; a :class:`~redik.VelocityLimit`
+        dt: the control period in seconds, > 0; a [`VelocityLimit`][redik.VelocityLimit]
             of the stack must have the same.
         trajectory: the trajectory of the primary's target (a
-            :class:`redik.trajectory.Trajectory` or a callable
+            [`redik.trajectory.Trajectory`][redik.trajectory.Trajectory] or a callable
             ``t -> (target, velocity)``), or a mapping from tasks of the stack
             to their trajectories; ``None`` leaves every target where it is.
 
@@ -112,8 +112,8 @@ class Controller:
         """The step to take at configuration q (nq,) and time t, targets moved to where they are at t.
 
         The step's residual norms and costs are those of the tasks themselves
-        (for a followed level, its tracking error), as :attr:`errors` and
-        :attr:`costs` give them.
+        (for a followed level, its tracking error), as [`errors`][redik.solvers.track.Controller.errors] and
+        [`costs`][redik.solvers.track.Controller.costs] give them.
 
         Raises:
             InvalidInput: a bad q or t, a time outside a trajectory's span,
@@ -206,7 +206,7 @@ def _callable(source: object) -> TrajectoryLike:
 
 @dataclass(frozen=True)
 class TrackResult:
-    """The time series of :func:`track`: n updates at ``time``, n + 1 configurations."""
+    """The time series of [`track`][redik.solvers.track.track]: n updates at ``time``, n + 1 configurations."""
 
     time: np.ndarray
     """(n,) the time of each update."""
@@ -219,7 +219,7 @@ class TrackResult:
     costs: np.ndarray
     """(n, k) each level's cost ``1/2 r^T W r`` at each update."""
     saturated: np.ndarray
-    """(n, nv) which joints each step's saturation fixed at a bound (:attr:`redik.Step.saturated`)."""
+    """(n, nv) which joints each step's saturation fixed at a bound ([`redik.Step.saturated`][redik.solvers.step.Step.saturated])."""
     method: Method
     """The null-space method used."""
     dt: float
@@ -236,11 +236,11 @@ class TrackResult:
 
     @property
     def saturation_count(self) -> int:
-        """How many joint-steps were held at a bound: the sum of :attr:`saturated`."""
+        """How many joint-steps were held at a bound: the sum of [`saturated`][redik.solvers.track.TrackResult.saturated]."""
         return int(self.saturated.sum())
 
 
-#: Most updates :func:`track` runs: it records each (a few hundred bytes), 2.8 hours at 1 kHz.
+#: Most updates [`track`][redik.solvers.track.track] runs: it records each (a few hundred bytes), 2.8 hours at 1 kHz.
 MAX_UPDATES = 10_000_000
 
 
@@ -253,14 +253,14 @@ def track(
     *,
     start_time: float | None = None,
 ) -> TrackResult:
-    """Follow a trajectory from q0 for ``duration`` seconds at period dt: :class:`Controller` in a loop.
+    """Follow a trajectory from q0 for ``duration`` seconds at period dt: [`Controller`][redik.solvers.track.Controller] in a loop.
 
     Each update ``k`` at time ``start_time + k dt`` moves q to ``q (+) dq``
-    (projected back within the limits, as :func:`~redik.solve` does).
+    (projected back within the limits, as [`solve`][redik.solvers.solve.solve] does).
 
     Args:
         stack: the tasks and options.
-        trajectory: as for :class:`Controller`.
+        trajectory: as for [`Controller`][redik.solvers.track.Controller].
         q0: the configuration at ``start_time`` (nq,).
         dt: the control period, > 0.
         duration: how long to run; default: to the end of the trajectories'

@@ -1,10 +1,10 @@
 """The task interface: a residual and its Jacobian at a configuration.
 
 A task is one class here and, for the built-in ones, one class of the compiled
-core (``native/tasks/``): :class:`NativeTask` holds it, and the compiled loop
-evaluates it with no Python in between. Any other :class:`Task` subclass, one
+core (``native/tasks/``): [`NativeTask`][redik.tasks.base.NativeTask] holds it, and the compiled loop
+evaluates it with no Python in between. Any other [`Task`][redik.tasks.base.Task] subclass, one
 a user writes in Python, works everywhere a built-in one does: the compiled
-loop calls its :meth:`~Task.write` back, with the GIL, on the kinematics pass
+loop calls its [`write`][redik.tasks.base.Task.write] back, with the GIL, on the kinematics pass
 it already holds (the documented slower path; a stack holding one runs its
 batches on one thread).
 """
@@ -96,8 +96,8 @@ class Task(ABC):
     def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
         r"""How fast the residual changes, (dim,), when the target moves at ``velocity`` and q stays.
 
-        This is :math:`\partial r / \partial t`, what a tracking controller
-        feeds forward (:class:`~redik.Controller`): ``dp = -kp r - dt dr/dt``.
+        This is $\partial r / \partial t$, what a tracking controller
+        feeds forward ([`Controller`][redik.Controller]): ``dp = -kp r - dt dr/dt``.
         Only tasks with a target that a trajectory can move have one; the
         ``velocity`` each expects is documented with its ``target``.
 
@@ -116,7 +116,7 @@ class Task(ABC):
         return 0.5 * float(residual @ (self._weight * residual))
 
     def compiled(self) -> _native.tasks.Task:
-        """The task as the compiled loop evaluates it: calls to :meth:`write` and :meth:`residual_rate`."""
+        """The task as the compiled loop evaluates it: calls to [`write`][redik.tasks.base.Task.write] and [`residual_rate`][redik.tasks.base.Task.residual_rate]."""
         return _native.tasks.PythonTask(self.robot.native, self.dim, repr(self), self, _Bridge)
 
     def __repr__(self) -> str:
@@ -124,11 +124,11 @@ class Task(ABC):
 
 
 class NativeTask(Task):
-    """A built-in task: its residual, Jacobian and rate come from its compiled twin, :attr:`native`.
+    """A built-in task: its residual, Jacobian and rate come from its compiled twin, [`native`][redik.tasks.base.NativeTask.native].
 
     Each built-in task keeps its settings in Python attributes and builds its
-    compiled twin from them (:meth:`_compile`), so that a copy or an unpickled
-    task gets a twin of its own. A subclass that overrides :meth:`write` is
+    compiled twin from them (`_compile`), so that a copy or an unpickled
+    task gets a twin of its own. A subclass that overrides [`write`][redik.tasks.base.NativeTask.write] is
     evaluated through that override instead, as any task written in Python is.
     """
 
@@ -163,7 +163,7 @@ class NativeTask(Task):
         self.native.write(kinematics.native, residual, jacobian)
 
     def compiled(self) -> _native.tasks.Task:
-        """The compiled task itself, unless a subclass overrides :meth:`write`."""
+        """The compiled task itself, unless a subclass overrides [`write`][redik.tasks.base.NativeTask.write]."""
         if type(self).write is NativeTask.write:
             return self.native
         return super().compiled()

@@ -20,35 +20,35 @@ class ClearanceTask(NativeTask):
 
     The sum runs over the robot's pairs with the obstacles (and its
     self-collision pairs with ``self_collisions``) whose signed distance
-    :math:`d_k` is below :math:`d_i`; s is 0 when every pair is at least
-    :math:`d_i` apart, 1 for one pair in contact, and keeps growing if the
+    $d_k$ is below $d_i$; s is 0 when every pair is at least
+    $d_i$ apart, 1 for one pair in contact, and keeps growing if the
     bodies overlap. It is dimensionless, and C\ :sup:`1`: its gradient
 
     .. math:: \frac{\partial s}{\partial q}
               = -\frac{2}{d_i} \sum_k \frac{d_i - d_k}{d_i}\, \frac{\partial d_k}{\partial q}
 
-    from the analytic distance gradients (:mod:`redik.model.collision.distances`)
+    from the analytic distance gradients ([`redik.model.collision.distances`][redik.model.collision.distances])
     is continuous, and vanishes as a pair leaves the influence distance.
 
     As a secondary task (the paper's obstacle avoidance) its cost
     ``c = 1/2 w s^2`` falls as the pairs move apart, and a step asks for
-    ``ds = -ks s``. Where no pair is within :math:`d_i` the task's residual
+    ``ds = -ks s``. Where no pair is within $d_i$ the task's residual
     and Jacobian are zero, and it asks for nothing. With every method this
     scalar level moves along the projected gradient of s in the null space
     of the levels above it.
 
     Args:
         robot: the robot.
-        obstacles: an :class:`~redik.Obstacle` or a list of them; moving one
+        obstacles: an [`Obstacle`][redik.Obstacle] or a list of them; moving one
             (setting its ``pose``) moves it for this task.
         influence: the influence distance d_i in metres.
         self_collisions: also keep the robot's links apart: ``True`` for its
-            self-collision pairs (see :mod:`redik.model.collision.pairs`),
+            self-collision pairs (see [`redik.model.collision.pairs`][redik.model.collision.pairs]),
             or a list of link pairs.
         srdf: an SRDF whose disabled pairs to drop (default: the one
             example-robot-data ships for the robot, if any).
         convex: replace the robot's meshes by their convex hulls (see
-            :class:`~redik.model.collision.CollisionPairs`).
+            [`CollisionPairs`][redik.model.collision.CollisionPairs]).
         geometry: the robot's collision geometry (default: ``robot.collision_model``).
         weight: the positive weight w.
     """

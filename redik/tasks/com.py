@@ -15,7 +15,7 @@ class ComTask(PointTask):
 
     ``c(q)`` is the mass-weighted mean of the link centres of mass and its
     Jacobian the one of Pinocchio's ``jacobianCenterOfMass``, read from the
-    shared :class:`~redik.Kinematics`. On a standing robot ``axes="xy"``
+    shared [`Kinematics`][redik.Kinematics]. On a standing robot ``axes="xy"``
     keeps the centre of mass over the support and leaves its height free.
 
     Raises:

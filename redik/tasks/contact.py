@@ -17,7 +17,7 @@ from .pose import PoseTask
 class ContactTask(NativeTask):
     """Several frames held at their placements at q, as one level of dimension ``6 * len(frames)``.
 
-    Each frame is a :class:`~redik.PoseTask` whose target is where the frame is
+    Each frame is a [`PoseTask`][redik.PoseTask] whose target is where the frame is
     at ``q``; their residuals are stacked. Put it at the top of a stack so that
     nothing below can slide or tilt a foot: the rest of the body then moves
     in the null space of the contacts.
@@ -32,7 +32,7 @@ class ContactTask(NativeTask):
             raise InvalidInput(f"frames must be a non-empty list of frame names, got {frames!r}")
         kinematics = robot.kinematics(q)
         self.poses = [PoseTask(robot, frame, kinematics.placement(robot.frame_id(frame))) for frame in frames]
-        """The :class:`~redik.PoseTask` holding each frame."""
+        """The [`PoseTask`][redik.PoseTask] holding each frame."""
         names = [pose.frame for pose in self.poses]
         if len(set(names)) != len(names):
             raise InvalidInput(f"frames must be distinct, got {names}")

@@ -27,7 +27,7 @@ class JointCentringTask(NativeTask):
     which for W = I is ``n/2`` times the classic criterion of Liégeois (1977),
     ``H(q) = (1/n) sum_i ((q_i - a_i)/(q_i^max - q_i^min))^2``: minimising it
     keeps every joint away from both of its limits, weighted by its range. It
-    is a criterion, not a limit: :class:`~redik.PositionLimit` is what keeps
+    is a criterion, not a limit: [`PositionLimit`][redik.PositionLimit] is what keeps
     the joints within their ranges. The Jacobian is constant:
     ``1 / (q_i^max - q_i^min)`` at the joint's tangent coordinate.
     """
@@ -62,11 +62,11 @@ class JointCentringTask(NativeTask):
 
 
 class JointLimitTask(JointCentringTask):
-    """The former name of :class:`JointCentringTask`, kept for the programs that use it.
+    """The former name of [`JointCentringTask`][redik.tasks.joint_centring.JointCentringTask], kept for the programs that use it.
 
     .. deprecated:: 0.2
         It named a criterion after the limits it keeps away from; use
-        :class:`JointCentringTask`.
+        [`JointCentringTask`][redik.tasks.joint_centring.JointCentringTask].
     """
 
     def __init__(self, robot: Robot, weight: ArrayLike | None = None) -> None:

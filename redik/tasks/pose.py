@@ -22,7 +22,7 @@ class PoseTask(NativeTask):
     Jacobian is ``Jlog6(T^{-1} M) J_local(q)``, exact, since
     d(T^{-1} M) = T^{-1} M [v_local]. It vanishes exactly when M = T.
     The compiled task is ``native/tasks/pose.cpp``, on Pinocchio's ``log6``
-    and ``Jlog6`` (:mod:`redik.model.lie`).
+    and ``Jlog6`` ([`redik.model.lie`][redik.model.lie]).
     """
 
     native: _native.tasks.PoseTask
@@ -46,7 +46,7 @@ class PoseTask(NativeTask):
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement in the world, where a :class:`~redik.Controller` last moved it.
+        """The target placement in the world, where a [`Controller`][redik.Controller] last moved it.
 
         It is a copy: assign a new one to move the target.
         """
@@ -62,9 +62,9 @@ class PoseTask(NativeTask):
 
         ``velocity`` is ``(dp/dt, w)`` of the target, the velocity of its
         origin and its angular velocity, both in world axes (what
-        :mod:`redik.trajectory` returns for poses). The residual lives in the
+        [`redik.trajectory`][redik.trajectory] returns for poses). The residual lives in the
         frame's axes, so the rate is the target's motion seen from the frame,
-        through ``Jlog6`` (:func:`redik.model.lie.pose_residual_rate`).
+        through ``Jlog6`` ([`redik.model.lie.pose_residual_rate`][redik.model.lie.pose_residual_rate]).
         """
         return self.native.rate(kinematics.native, _checks.vector(velocity, 6, "velocity", copy=False))
 

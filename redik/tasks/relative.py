@@ -16,7 +16,7 @@ from .base import NativeTask
 class RelativePoseTask(NativeTask):
     r"""``r(q) = log6(T^{-1} X(q))`` with ``X = M_a^{-1} M_b``: the pose of frame b in frame a.
 
-    Like :class:`~redik.PoseTask` with frame a in place of the world: the
+    Like [`PoseTask`][redik.PoseTask] with frame a in place of the world: the
     target T is a placement in frame a, and the residual (linear, angular)
     is expressed in frame b. Its Jacobian is exact: ``dX = X [v_b - Ad_{X^{-1}} v_a]``
     with ``v_a``, ``v_b`` the body twists, which in frame a's axes reads
@@ -57,7 +57,7 @@ class RelativePoseTask(NativeTask):
 
     @property
     def target(self) -> pin.SE3:
-        """The target placement of frame b in frame a, where a :class:`~redik.Controller` last moved it.
+        """The target placement of frame b in frame a, where a [`Controller`][redik.Controller] last moved it.
 
         It is a copy: assign a new one to move the target.
         """

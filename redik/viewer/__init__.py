@@ -1,6 +1,6 @@
 """The meshcat browser view: robots, ghosts, animations, targets, loads and ellipsoids.
 
-Importing this package is cheap; :class:`Viewer` (and meshcat with it) loads
+Importing this package is cheap; [`Viewer`][redik.viewer.viewer.Viewer] (and meshcat with it) loads
 on first use, so that ``import redik`` and ``redik --help`` stay fast.
 """
 

@@ -54,7 +54,7 @@ class Chromium:
     """One headless Chromium process with a fresh profile; close it (or use ``with``).
 
     Args:
-        executable: the browser to run (default: :func:`find_chromium`).
+        executable: the browser to run (default: `find_chromium`).
         timeout: seconds any single protocol call may take.
     """
 
@@ -162,7 +162,7 @@ class Chromium:
 
 
 class Tab:
-    """One page of a :class:`Chromium`."""
+    """One page of a `Chromium`."""
 
     def __init__(self, browser: Chromium, session: str) -> None:
         self.browser = browser

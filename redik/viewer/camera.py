@@ -48,11 +48,11 @@ def fitted(
     (1 = none), ``floor`` (m) the smallest radius a view frames.
 
     With the camera's axes fixed (forward f, right r, up u) and the camera at
-    :math:`c = X r + Y u + Z f`, a point p is within the view's horizontal
-    half-angle, :math:`|(p - c) \cdot r| \le s_x (p - c) \cdot f`, when
-    :math:`X - s_x Z \ge \max_p p \cdot (r - s_x f)` and
-    :math:`-X - s_x Z \ge \max_p p \cdot (-r - s_x f)`: their sum bounds Z
-    alone, and the same holds with u and :math:`s_y`. The nearest camera
+    $c = X r + Y u + Z f$, a point p is within the view's horizontal
+    half-angle, $|(p - c) \cdot r| \le s_x (p - c) \cdot f$, when
+    $X - s_x Z \ge \max_p p \cdot (r - s_x f)$ and
+    $-X - s_x Z \ge \max_p p \cdot (-r - s_x f)$: their sum bounds Z
+    alone, and the same holds with u and $s_y$. The nearest camera
     that sees every point takes the smaller of the two bounds, in closed
     form; then X and Y centre the points on the page (their extreme
     projections opposite), which only moves them further in. The target is
@@ -105,7 +105,7 @@ def _centred(across: np.ndarray, ahead: np.ndarray) -> float:
 
 
 def frame_positions(robot: Robot, q: ArrayLike) -> np.ndarray:
-    """World positions (nframes, 3) of every frame at q: points to :meth:`Viewer.fit` a view to."""
+    """World positions (nframes, 3) of every frame at q: points to [`Viewer.fit`][redik.viewer.viewer.Viewer.fit] a view to."""
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, robot.configuration(q))
     return np.array([placement.translation for placement in data.oMf])

@@ -1,13 +1,13 @@
-"""The meshcat scene that a :class:`~redik.viewer.Viewer` draws into.
+"""The meshcat scene that a [`Viewer`][redik.viewer.Viewer] draws into.
 
-A :class:`Canvas` owns the connection to the meshcat server, the robot's
+A `Canvas` owns the connection to the meshcat server, the robot's
 visual model, the configuration last shown and the markers that follow the
-robot. The drawing helpers (:mod:`.markers`, :mod:`.ghosts`,
-:mod:`.ellipsoids`, :mod:`.obstacles`, :mod:`.clearance`) build
-:class:`~.shapes.Part` lists and hand them to :meth:`Canvas.draw`; a marker
-that moves with the robot also registers a :data:`Follower` (its pose from
-the robot's frames), or a :class:`Tracker` (what its nodes show at each
-configuration), which :meth:`Canvas.place` and the animations evaluate at
+robot. The drawing helpers (`markers`, `ghosts`,
+`ellipsoids`, `obstacles`, [`clearance`][redik.viewer.clearance]) build
+`Part` lists and hand them to `Canvas.draw`; a marker
+that moves with the robot also registers a `Follower` (its pose from
+the robot's frames), or a `Tracker` (what its nodes show at each
+configuration), which `Canvas.place` and the animations evaluate at
 every configuration.
 """
 
@@ -47,7 +47,7 @@ class NodeState:
 
 
 class Tracker(Protocol):
-    """A marker whose nodes change with the configuration (:mod:`.clearance`)."""
+    """A marker whose nodes change with the configuration ([`clearance`][redik.viewer.clearance])."""
 
     def states(self, configurations: np.ndarray) -> list[dict[str, NodeState]]:
         """Each configuration's (T, nq) node states, by meshcat path; draws any node they need first."""
@@ -68,7 +68,7 @@ class Canvas:
     Args:
         robot: the robot to draw.
         zmq_url: the ZeroMQ address of a running ``meshcat-server``; by
-            default a server of its own is started (and stopped by :meth:`close`).
+            default a server of its own is started (and stopped by `close`).
 
     Attributes:
         meshcat: the meshcat visualizer, rooted at ``/meshcat``.
@@ -191,7 +191,7 @@ class Canvas:
     def poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """The (4, 4) pose at q of every robot geometry and following marker, by meshcat path.
 
-        Leaves :attr:`view` at q; :meth:`place` puts it back where it belongs.
+        Leaves `view` at q; `place` puts it back where it belongs.
         """
         view, model = self.view, self.robot.model
         pin.forwardKinematics(model, view.data, q)

@@ -1,16 +1,16 @@
 """Clearance in the view: the closest-point segments of the pairs within the influence distance.
 
 Each segment joins a pair's two witness points (coal's, as
-:meth:`CollisionPairs.distances <redik.model.collision.CollisionPairs.distances>`
+[`CollisionPairs.distances`][redik.model.collision.distances.CollisionPairs.distances]
 reports them), with a small ball at each end; its colour goes from red at
 the margin (and below) to green at the influence distance. The segments
-follow the robot: a :class:`Clearance` is a :class:`~.canvas.Tracker`, so
-:meth:`Viewer.show <redik.Viewer.show>` and the animations of
-:meth:`Viewer.play <redik.Viewer.play>` measure the pairs again at every
+follow the robot: a [`Clearance`][redik.viewer.clearance.Clearance] is a `Tracker`, so
+[`Viewer.show`][redik.viewer.viewer.Viewer.show] and the animations of
+[`Viewer.play`][redik.viewer.viewer.Viewer.play] measure the pairs again at every
 configuration.
 
 meshcat animates where a node is and whether it shows, not its colour, so a
-segment's rod is :data:`BANDS` copies of one cylinder, one per colour, of
+segment's rod is [`BANDS`][redik.viewer.clearance.BANDS] copies of one cylinder, one per colour, of
 which one shows at a time.
 """
 
@@ -66,7 +66,7 @@ class Clearance:
 
     @classmethod
     def of(cls, canvas: Canvas, source: object, margin: float | None, influence: float | None) -> Clearance:
-        """The segments of a Collisions, ClearanceTask or CollisionPairs (see :meth:`Viewer.clearance`)."""
+        """The segments of a Collisions, ClearanceTask or CollisionPairs (see [`Viewer.clearance`][redik.viewer.viewer.Viewer.clearance])."""
         pairs = getattr(source, "pairs", source)
         if not isinstance(pairs, CollisionPairs):
             kind = type(source).__name__

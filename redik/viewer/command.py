@@ -42,7 +42,7 @@ class NamedView:
     """A fixed view that ``redik view ROBOT --<flag>`` draws instead of the self-motion.
 
     Studies built on redik offer one (the paper's ``--paper``); the command
-    line that assembles ``redik`` hands them to :func:`add_parser`, so the
+    line that assembles ``redik`` hands them to `add_parser`, so the
     viewer itself knows none of them.
     """
 

@@ -22,7 +22,7 @@ def draw(canvas: Canvas, ellipsoid: Ellipsoid, at: str | int | ArrayLike, axes: 
     """Draw ``ellipsoid`` at a point (3,) or a frame, at ``ellipsoids/<frame or "point">``.
 
     ``axes`` names the world axes of the secondary coordinates, as a
-    :class:`~redik.PositionTask` does; ``scale`` is metres per unit of length.
+    [`PositionTask`][redik.PositionTask] does; ``scale`` is metres per unit of length.
     """
     if not isinstance(ellipsoid, Ellipsoid):
         raise InvalidInput(f"ellipsoid must be a redik.Ellipsoid, got {type(ellipsoid).__name__}")

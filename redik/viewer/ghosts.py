@@ -77,7 +77,7 @@ def label_places(canvas: Canvas, configurations: np.ndarray) -> list[tuple[np.nd
 
 
 def rgb_colors(colors: Sequence[Any] | None, count: int) -> list[np.ndarray]:
-    """``count`` RGB triples (3,) in [0, 1] from matplotlib colours, or from :data:`GHOST_COLORS`."""
+    """``count`` RGB triples (3,) in [0, 1] from matplotlib colours, or from `GHOST_COLORS`."""
     from matplotlib.colors import to_rgb
 
     if colors is None:

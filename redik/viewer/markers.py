@@ -1,9 +1,9 @@
 """Markers drawn beside the robot: targets and load arrows.
 
 Each kind of marker is one function: it checks its input (so that a refused
-call leaves the view unchanged), builds its :class:`~.shapes.Part` list in
-its own frame, draws it at a meshcat path with :meth:`Canvas.draw` and, when
-it moves with the robot, registers a follower with :meth:`Canvas.follow`.
+call leaves the view unchanged), builds its `Part` list in
+its own frame, draws it at a meshcat path with `Canvas.draw` and, when
+it moves with the robot, registers a follower with `Canvas.follow`.
 """
 
 from __future__ import annotations

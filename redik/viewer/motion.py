@@ -12,7 +12,7 @@ from ..solvers.solve import History, Result
 from .canvas import Canvas
 
 Motion = Result | History | ArrayLike
-"""A sequence of configurations: a :class:`~redik.Result`, its :class:`~redik.History`, or (T, nq)."""
+"""A sequence of configurations: a [`Result`][redik.Result], its [`History`][redik.History], or (T, nq)."""
 
 
 def configurations(robot: Robot, motion: Motion, name: str) -> np.ndarray:

@@ -1,9 +1,9 @@
-"""Views that ``redik view`` draws: a self-motion of any arm, and the :class:`Scene` they return.
+"""Views that ``redik view`` draws: a self-motion of any arm, and the `Scene` they return.
 
 A view function computes what it shows with redik, draws it on a
-:class:`~redik.viewer.Viewer`, and returns a :class:`Scene` whose caption and
+[`Viewer`][redik.viewer.Viewer], and returns a `Scene` whose caption and
 table say what is drawn and where every configuration comes from. Studies
-on top of redik that own a view of their own return the same :class:`Scene`.
+on top of redik that own a view of their own return the same `Scene`.
 """
 
 from __future__ import annotations
@@ -79,13 +79,13 @@ def self_motion_view(
 ) -> Scene:
     """The hand held still while the arm moves to lower the joint torques of a load.
 
-    Primary: a :class:`~redik.PoseTask` holding the tip where it is at
-    ``start``; secondary: the :class:`~redik.StaticTorqueTask` of ``load``
+    Primary: a [`PoseTask`][redik.PoseTask] holding the tip where it is at
+    ``start``; secondary: the [`StaticTorqueTask`][redik.StaticTorqueTask] of ``load``
     (N, world axes) at the tip, resolved by ``method``. The view shows the
     start as a ghost, replays the self-motion, draws the load's arrow and,
     at the elbow in the final configuration, the secondary manipulability
     ellipsoid of the elbow position under the hand position (both
-    :class:`~redik.PositionTask`), beside the full one of the elbow.
+    [`PositionTask`][redik.PositionTask]), beside the full one of the elbow.
     """
     robot = viewer.robot
     tip_id = robot.frame_id(tip)

@@ -1,7 +1,7 @@
 """Shapes the viewer draws beside the robot: arrows, ellipsoids, labels, stand-in geometry.
 
 Pure geometry in, meshcat objects (or Pinocchio geometry models) out; the
-:class:`~redik.viewer.Viewer` decides where they go.
+[`Viewer`][redik.viewer.Viewer] decides where they go.
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ class Part:
     placement: np.ndarray = field(default_factory=lambda: np.eye(4))
     """(4, 4) pose of the mesh in the shape's frame."""
     order: int | None = None
-    """Draw order of an :class:`Overlay` (with an overlay material); None for an ordinary mesh."""
+    """Draw order of an `Overlay` (with an overlay material); None for an ordinary mesh."""
 
     def mesh(self) -> mg.Mesh:
         """The meshcat object to draw."""

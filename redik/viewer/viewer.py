@@ -1,9 +1,9 @@
 """The meshcat browser view of a robot and of what redik computes on it.
 
-:class:`Viewer` checks its arguments and keeps the view's state; what it draws
-comes from :mod:`.canvas` (the meshcat scene), :mod:`.camera`, :mod:`.motion`,
-:mod:`.ghosts`, :mod:`.markers`, :mod:`.ellipsoids`, :mod:`.obstacles`,
-:mod:`.clearance` and :mod:`.page`.
+[`Viewer`][redik.viewer.viewer.Viewer] checks its arguments and keeps the view's state; what it draws
+comes from `canvas` (the meshcat scene), `camera`, `motion`,
+`ghosts`, `markers`, `ellipsoids`, `obstacles`,
+[`clearance`][redik.viewer.clearance] and `page`.
 """
 
 from __future__ import annotations
@@ -44,17 +44,17 @@ class Viewer:
     """A robot in the meshcat browser view, with the targets, loads and ellipsoids around it.
 
     Creating a viewer starts a meshcat server (or connects to ``zmq_url``,
-    giving up with a :class:`~redik.ViewerError` if nothing answers there
+    giving up with a [`ViewerError`][redik.ViewerError] if nothing answers there
     within a few seconds) and loads the robot's visual geometry:
     example-robot-data meshes with their materials, URDF boxes, cylinders
     and spheres, or a stick figure when the robot has no visual geometry.
-    Nothing ever waits for a browser: open :attr:`url` whenever you like, or
-    save :meth:`static_html` and open the file. The robot stays hidden until
-    :meth:`show` or :meth:`play`.
+    Nothing ever waits for a browser: open [`url`][redik.viewer.viewer.Viewer.url] whenever you like, or
+    save [`static_html`][redik.viewer.viewer.Viewer.static_html] and open the file. The robot stays hidden until
+    [`show`][redik.viewer.viewer.Viewer.show] or [`play`][redik.viewer.viewer.Viewer.play].
 
     Args:
-        robot: the robot to draw (from :func:`redik.load`).
-        open: also open :attr:`url` in the system's web browser.
+        robot: the robot to draw (from [`redik.load`][redik.load]).
+        open: also open [`url`][redik.viewer.viewer.Viewer.url] in the system's web browser.
         zmq_url: the ZeroMQ address of a running ``meshcat-server``;
             by default the viewer starts (and owns) its own.
 
@@ -63,10 +63,10 @@ class Viewer:
         size: a length scale of the robot (m), the summed link lengths, for
             default marker sizes.
         camera_target, camera_position: where the camera looks and from where
-            (world, m), as :meth:`camera` or :meth:`fit` last set them.
+            (world, m), as [`camera`][redik.viewer.viewer.Viewer.camera] or [`fit`][redik.viewer.viewer.Viewer.fit] last set them.
 
     The drawing methods validate their input and raise
-    :class:`~redik.InvalidInput` or :class:`~redik.FrameNotFound`; the view
+    [`InvalidInput`][redik.InvalidInput] or [`FrameNotFound`][redik.FrameNotFound]; the view
     is unchanged when they do.
     """
 
@@ -124,7 +124,7 @@ class Viewer:
 
     @_open_only
     def show(self, q: ArrayLike) -> None:
-        """Draw the robot at configuration q (nq,); stops an animation from :meth:`play`."""
+        """Draw the robot at configuration q (nq,); stops an animation from [`play`][redik.viewer.viewer.Viewer.play]."""
         q = self.robot.configuration(q)
         self._canvas.animate(None)
         self._played = None
@@ -157,13 +157,13 @@ class Viewer:
     def play(self, motion: Motion, fps: float = 30.0, repeat: int = 1) -> None:
         """Replay configurations in the browser as a meshcat animation, one per frame.
 
-        ``motion`` is a :class:`~redik.Result`, its ``history`` or a (T, nq)
-        sequence of configurations, such as the iterates of :func:`redik.solve`.
+        ``motion`` is a [`Result`][redik.Result], its ``history`` or a (T, nq)
+        sequence of configurations, such as the iterates of [`redik.solve`][redik.solvers.solve.solve].
         The animation starts as soon as a page shows it (and on every reload),
         runs ``repeat`` times at ``fps`` frames per second and stops on the
         last configuration, which the view also keeps as its pose. The arrows
-        of :meth:`force` move with their frames, and the segments of
-        :meth:`clearance` with the pairs they join.
+        of [`force`][redik.viewer.viewer.Viewer.force] move with their frames, and the segments of
+        [`clearance`][redik.viewer.viewer.Viewer.clearance] with the pairs they join.
         """
         sequence = configurations(self.robot, motion, "motion")
         fps = _checks.number(fps, "fps", positive=True)
@@ -176,11 +176,11 @@ class Viewer:
     def obstacles(self, bodies: object) -> None:
         """Draw obstacles where they are: spheres, boxes, capsules, meshes (and any coal primitive).
 
-        ``bodies`` is a :class:`~redik.Obstacle`, a list of them, or a
-        :class:`~redik.Collisions`, :class:`~redik.ClearanceTask` or
-        :class:`~redik.model.collision.CollisionPairs`, whose obstacles are
+        ``bodies`` is a [`Obstacle`][redik.Obstacle], a list of them, or a
+        [`Collisions`][redik.Collisions], [`ClearanceTask`][redik.ClearanceTask] or
+        [`CollisionPairs`][redik.model.collision.CollisionPairs], whose obstacles are
         drawn. Replaces the obstacles drawn before. An obstacle whose pose is
-        set later moves there at the next :meth:`show` or :meth:`play`.
+        set later moves there at the next [`show`][redik.viewer.viewer.Viewer.show] or [`play`][redik.viewer.viewer.Viewer.play].
         """
         obstacles.draw(self._canvas, obstacles.obstacle_list(bodies))
 
@@ -194,14 +194,14 @@ class Viewer:
         Each segment joins the witness points of a pair (coal's closest
         points, its deepest ones where the bodies overlap); it is red at the
         margin or closer and turns green towards the influence distance. The
-        segments follow the robot in :meth:`show` and :meth:`play`: coal
+        segments follow the robot in [`show`][redik.viewer.viewer.Viewer.show] and [`play`][redik.viewer.viewer.Viewer.play]: coal
         measures the pairs again at every configuration. Replaces the
         segments drawn before.
 
         Args:
-            pairs: a :class:`~redik.Collisions` (its margin and influence by
-                default), a :class:`~redik.ClearanceTask` (its influence,
-                margin 0) or :class:`~redik.model.collision.CollisionPairs`
+            pairs: a [`Collisions`][redik.Collisions] (its margin and influence by
+                default), a [`ClearanceTask`][redik.ClearanceTask] (its influence,
+                margin 0) or [`CollisionPairs`][redik.model.collision.CollisionPairs]
                 (give ``influence``), of this viewer's robot.
             q: show the robot at this configuration (nq,) too; by default the
                 segments are drawn where the robot is, as last shown or played.
@@ -237,7 +237,7 @@ class Viewer:
 
         The arrow is ``scale`` metres per newton long (default: a quarter of
         the robot's size, whatever the magnitude) and follows the frame in
-        :meth:`show` and :meth:`play`. A zero force removes the frame's arrow.
+        [`show`][redik.viewer.viewer.Viewer.show] and [`play`][redik.viewer.viewer.Viewer.play]. A zero force removes the frame's arrow.
         """
         markers.force(self._canvas, frame, force, scale)
 
@@ -255,7 +255,7 @@ class Viewer:
 
         Only secondary spaces of world positions have a picture: ``axes``
         names the world axes of the secondary coordinates, as in
-        :class:`~redik.PositionTask` ("xyz" for an elbow point, "xy" for a
+        [`PositionTask`][redik.PositionTask] ("xyz" for an elbow point, "xy" for a
         point of a planar arm). Other secondaries (joint torques, l = nv) are
         refused. An ellipsoid of rank k < 3 is drawn flat, in the span of its
         axes: the elbow of most arms moves on a sphere about the shoulder.
@@ -289,7 +289,7 @@ class Viewer:
 
     @_open_only
     def save(self, path: str | os.PathLike[str], title: str = "redik", caption: str | None = None) -> Path:
-        """Write :meth:`static_html` to a file; returns its path."""
+        """Write [`static_html`][redik.viewer.viewer.Viewer.static_html] to a file; returns its path."""
         out = Path(path)
         out.write_text(self.static_html(title, caption), encoding="utf-8")
         return out
@@ -299,10 +299,10 @@ class Viewer:
         self, path: str | os.PathLike[str], width: int = 1280, height: int = 800,
         title: str = "redik", caption: str | None = None, at: float | None = None,
     ) -> Path:  # fmt: skip
-        """Render :meth:`static_html` to a PNG in headless Chromium, at the end of any animation.
+        """Render [`static_html`][redik.viewer.viewer.Viewer.static_html] to a PNG in headless Chromium, at the end of any animation.
 
         ``at`` (s) renders the animation at that time instead. Needs Chromium
-        (``apt-get install chromium``); raises :class:`~redik.ViewerError`
+        (``apt-get install chromium``); raises [`ViewerError`][redik.ViewerError]
         without it. meshcat's control panel, its floor grid and its world axes
         are left out: SwiftShader, the software WebGL that headless Chromium
         uses, draws only some of the grid's lines.

@@ -1,43 +1,42 @@
 r"""Lower bounds on the distances of pairs of bodies, to spare coal the pairs that are far apart.
 
 Every body gets a *bounding capsule* in its own frame, a segment
-:math:`[a_0, a_1]` and a radius r such that each point of the body lies
-within r of the segment (:func:`bounding_capsule`; exact for spheres and
+$[a_0, a_1]$ and a radius r such that each point of the body lies
+within r of the segment ([`bounding_capsule`][redik.model.collision.bounds.bounding_capsule]; exact for spheres and
 capsules). At a configuration the segments are placed with the bodies. For
 a unit direction n, the *gap* of a pair along n is how far the first body's
 bounding set lies beyond the second's along n:
 
 .. math:: g_n = \min_{x \in A'} n \cdot x - \max_{y \in B'} n \cdot y,
 
-for capsules :math:`\min(n \cdot a_0, n \cdot a_1) - r_a - \max(n \cdot b_0,
-n \cdot b_1) - r_b`. The bound of the pair is
+for capsules $\min(n \cdot a_0, n \cdot a_1) - r_a - \max(n \cdot b_0,
+n \cdot b_1) - r_b$. The bound of the pair is
 
 .. math:: \ell = \max_n g_n - \epsilon
 
 over a few directions: the one between the segments' nearest points (for
-two capsules, :math:`g_n` there is their distance), and, where a body is a
+two capsules, $g_n$ there is their distance), and, where a body is a
 box, its three face normals with the box itself for its bounding set (for a
 plate beside a link, the face normal gives the gap that a capsule around
 the plate cannot).
 
-**Claim.** If :math:`\ell \ge \max(w, 0)`, coal's distance d of the pair is
+**Claim.** If $\ell \ge \max(w, 0)$, coal's distance d of the pair is
 at least w: the pair cannot be among those closer than w.
 
-*Proof.* For the direction that gives :math:`\ell`, every point of the
-first body (inside :math:`A'`) lies at least :math:`\ell + \epsilon \ge 0`
-beyond every point of the second (inside :math:`B'`) along n, so the bodies
+*Proof.* For the direction that gives $\ell$, every point of the
+first body (inside $A'$) lies at least $\ell + \epsilon \ge 0$
+beyond every point of the second (inside $B'$) along n, so the bodies
 do not overlap and every pair of their points is at least that far apart:
-the true distance is at least :math:`\ell + \epsilon \ge w + \epsilon`.
+the true distance is at least $\ell + \epsilon \ge w + \epsilon$.
 coal's distance is the true one to its tolerance
-(:data:`~.distances.TOLERANCE`, 1e-12 relative), and :math:`\ell` is
+(`TOLERANCE`, 1e-12 relative), and $\ell$ is
 computed with rounding errors of a few 1e-16 of the coordinates;
-:data:`SLACK` = :math:`\epsilon` = 1e-9 m exceeds both for any scene within
-kilometres of the origin. So :math:`d \ge w`. □
+[`SLACK`][redik.model.collision.bounds.SLACK] = $\epsilon$ = 1e-9 m exceeds both for any scene within
+kilometres of the origin. So $d \ge w$. □
 
 So the cull keeps exactly the pairs that the full pass would report closer
 than w, with the same coal distances; and for a pair it leaves out,
-:math:`\ell` is a lower bound of d that :meth:`Collisions.admit
-<redik.Collisions.admit>` may use where a lower bound decides. The
+$\ell$ is a lower bound of d that [`Collisions.admit`][redik.limits.base.NativeLimit.admit] may use where a lower bound decides. The
 directions only make the bound tighter or looser, never wrong.
 
 A body whose shape is unbounded (a half-space, a plane) gets an infinite
@@ -63,7 +62,7 @@ def bounding_capsule(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
 
     Exact for spheres and capsules, tight for cylinders and cones; for boxes,
     convex hulls and meshes, along the principal axis of their vertices
-    (:func:`capsule_around`); for other shapes, the sphere around their local
+    ([`capsule_around`][redik.model.collision.bounds.capsule_around]); for other shapes, the sphere around their local
     bounding box. Infinite for unbounded shapes. coal's swept-sphere radius
     of a primitive, which inflates it, is added.
     """
@@ -113,7 +112,7 @@ def capsule_around(points: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 def bounding_shapes(model: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every object's bounding capsule (:func:`bounding_capsule`) and, for a box, its half sides.
+    """Every object's bounding capsule ([`bounding_capsule`][redik.model.collision.bounds.bounding_capsule]) and, for a box, its half sides.
 
     Returns the segments' two ends (g, 6), the radii (g,) and the half sides
     (g, 3), zero for every object that is not a box (coal's swept-sphere

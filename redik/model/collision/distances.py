@@ -1,9 +1,9 @@
 r"""Signed distances between pairs of bodies, with their analytic gradients.
 
-For two convex bodies with witness points :math:`p_1` and :math:`p_2` (the
+For two convex bodies with witness points $p_1$ and $p_2$ (the
 closest points, or the deepest ones when they overlap) and the unit normal
-:math:`n` from the first body to the second, the signed distance is
-:math:`d = n^T (p_2 - p_1)`. Moving the bodies moves the witness points
+$n$ from the first body to the second, the signed distance is
+$d = n^T (p_2 - p_1)$. Moving the bodies moves the witness points
 along the surfaces, which changes d only to second order (they are optimal),
 so to first order d changes with the velocities of the two points fixed to
 the bodies where the witness points are:
@@ -12,10 +12,10 @@ the bodies where the witness points are:
           \qquad J_p = J_v - [p]_\times J_\omega,
 
 with the linear Jacobians at the witness points, in world axes (this is
-:math:`\hat n^T (J_{p_1} - J_{p_2})` with :math:`\hat n = -n` pointing from
+$\hat n^T (J_{p_1} - J_{p_2})$ with $\hat n = -n$ pointing from
 the second body to the first). From the world-frame joint Jacobian
-:math:`J = (J_v; J_\omega)` that the kinematics pass already holds, each
-gradient is one row: :math:`n^T J_{p} = (n;\ p \times n)^T J` over the
+$J = (J_v; J_\omega)$ that the kinematics pass already holds, each
+gradient is one row: $n^T J_{p} = (n;\ p \times n)^T J$ over the
 joints that move the body. The formula holds wherever the witness points are
 unique, which is everywhere for a strictly convex body (a sphere, a capsule)
 and almost everywhere for polytopes (boxes, convex hulls): d has a kink
@@ -23,7 +23,7 @@ where two faces turn parallel.
 
 coal measures the pairs through its C++ API, in the compiled core
 (``native/collision/``): each body's coal shape is built there from what
-:func:`shape_of` describes of the Python one, so that no memory of coal's is
+[`shape_of`][redik.model.collision.distances.shape_of] describes of the Python one, so that no memory of coal's is
 read from Python.
 """
 
@@ -60,11 +60,11 @@ class Distances(NamedTuple):
     """The signed distances of pairs of bodies at one configuration, with their gradients.
 
     ``r`` is the number of pairs reported: all of them, or those closer than
-    the ``within`` of :meth:`CollisionPairs.distances`.
+    the ``within`` of [`CollisionPairs.distances`][redik.model.collision.distances.CollisionPairs.distances].
     """
 
     pair: np.ndarray
-    """(r,) the index of each pair in :attr:`CollisionPairs.names`."""
+    """(r,) the index of each pair in `CollisionPairs.names`."""
     distance: np.ndarray
     """(r,) the signed distance d in metres; minus the penetration depth when the bodies overlap."""
     point1: np.ndarray
@@ -81,13 +81,13 @@ class CollisionPairs:
     """The pairs of bodies whose distances redik watches: the robot's own, and the robot's with obstacles.
 
     The first body of a pair is always a link of the robot; the second is
-    another link (a self-collision pair, see :mod:`.pairs`) or an obstacle.
+    another link (a self-collision pair, see [`pairs`][redik.model.collision.pairs]) or an obstacle.
     Every link that moves is paired with every obstacle; the links fixed to
     the world are not, since no motion changes their distance to it.
 
     Args:
         robot: the robot.
-        obstacles: an :class:`Obstacle` or a list of them. They are read at
+        obstacles: an [`Obstacle`][redik.model.collision.obstacle.Obstacle] or a list of them. They are read at
             every evaluation, so moving one moves it here.
         self_collisions: ``True`` for the robot's self-collision pairs
             (every pair of links minus the adjacent ones minus those its
@@ -95,7 +95,7 @@ class CollisionPairs:
         srdf: an SRDF file whose disabled pairs to drop (default: the one
             example-robot-data ships for the robot, if any).
         convex: replace the robot's meshes by their convex hulls (see
-            :func:`~.pairs.robot_geometry`).
+            [`robot_geometry`][redik.model.collision.pairs.robot_geometry]).
         geometry: the robot's collision geometry (default: ``robot.collision_model``).
 
     Attributes:
@@ -104,8 +104,8 @@ class CollisionPairs:
         model: the Pinocchio ``GeometryModel`` of the bodies (the robot's
             objects, then one per obstacle).
         world: the compiled pairs (``redik._native.collision.World``), which
-            the :class:`~redik.Collisions` limit and the
-            :class:`~redik.ClearanceTask` step with.
+            the [`Collisions`][redik.Collisions] limit and the
+            [`ClearanceTask`][redik.ClearanceTask] step with.
     """
 
     def __init__(
@@ -149,7 +149,7 @@ class CollisionPairs:
         supports = robot.native.supports
         self.motion_bounds = _motion_bounds(robot.model, model, pairs, supports)
         """(pairs, nv) Lipschitz bounds: over any step dq, no pair's distance changes by more than
-        ``motion_bounds @ |dq|`` (see :func:`_motion_bounds`)."""
+        ``motion_bounds @ |dq|`` (see `_motion_bounds`)."""
         segments, radii, boxes = bounding_shapes(model)
         bodies = []
         for index, item in enumerate(model.geometryObjects):
@@ -194,7 +194,7 @@ class CollisionPairs:
         return self.world.distances(self._state(), kinematics.native, chosen)
 
     def lower_bounds(self, kinematics: Kinematics) -> np.ndarray:
-        """(pairs,) each pair's distance bound from its bounding capsules (:mod:`.bounds`), no coal call."""
+        """(pairs,) each pair's distance bound from its bounding capsules ([`bounds`][redik.model.collision.bounds]), no coal call."""
         self._check(kinematics)
         return self.world.lower_bounds(self._state(), kinematics.native)
 
@@ -202,7 +202,7 @@ class CollisionPairs:
         """The pairs closer than ``within`` (m) at the configuration of ``kinematics``, all by default.
 
         coal measures every pair or, for a finite ``within``, only those whose
-        bounding capsules (:mod:`.bounds`) could be closer than ``within``;
+        bounding capsules ([`bounds`][redik.model.collision.bounds]) could be closer than ``within``;
         then the witness points and gradients of those reported, from the
         Jacobians that ``kinematics`` already holds.
         """
@@ -284,12 +284,12 @@ def _motion_bounds(
     A joint coordinate v that moves both bodies of a pair (a common ancestor)
     moves them rigidly together and leaves their distance alone. One that
     moves only one body moves each of its points at most at
-    :math:`R_{v} |\dot q_v|`, where :math:`R_{v}` bounds the distance from
+    $R_{v} |\dot q_v|$, where $R_{v}$ bounds the distance from
     the joint's origin to any point of the body in any configuration: the
     lengths of the joint offsets down to the body, plus the offset and the
     bounding radius of its shape (its local bounding box about the shape's
     frame). That holds for a revolute joint; for any other (prismatic,
-    spherical, free-flyer) :math:`1 + R_v` bounds both its translations and
+    spherical, free-flyer) $1 + R_v$ bounds both its translations and
     its rotations. The distance between two sets changes no faster than the
     relative speed of their points, hence the bound, along any path of the
     step (pin.integrate moves each joint coordinate monotonically from q to

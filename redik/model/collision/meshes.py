@@ -4,7 +4,7 @@ coal takes any mesh, and three kinds of mesh crash the interpreter or give
 wrong distances:
 
 - **A vertex that is NaN or infinite.** qhull crashes on it, the bounding
-  capsules of :mod:`.bounds` fail in numpy's SVD, and coal's distances are not
+  capsules of [`bounds`][redik.model.collision.bounds] fail in numpy's SVD, and coal's distances are not
   numbers. Such a mesh is refused, naming the vertex.
 - **A triangle without area** (its corners on one line). coal's distance to
   one is wrong: it reports contact wherever the other body is (a sphere 0.5 m
@@ -16,7 +16,7 @@ wrong distances:
 - **A hull of vertices in a plane.** coal's qhull crashes the interpreter
   (a segmentation fault) on them: on flat plates, and on plates thinner than
   about 5e-8 of their extent (measured on random plates, rods and strips).
-  Below :data:`FLAT` of its extent, a mesh asked for a hull keeps its own
+  Below `FLAT` of its extent, a mesh asked for a hull keeps its own
   triangles instead: a flat body has no inside for a hull to fill, and the
   distance to its triangles is exact (unsigned across the plate, as for any mesh).
 """
@@ -79,7 +79,7 @@ def convex_hull(mesh: coal.BVHModelBase, name: str) -> coal.ConvexBase | coal.BV
         name: how errors call it.
 
     Raises:
-        InvalidInput: as :func:`checked_mesh`.
+        InvalidInput: as `checked_mesh`.
     """
     if mesh.convex is not None:
         return mesh.convex

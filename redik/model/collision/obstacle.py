@@ -20,10 +20,10 @@ from .meshes import checked_mesh, convex_hull, finite_vertices
 class Obstacle:
     """A rigid body of the world, described by coal geometry at a pose.
 
-    Build one with :meth:`sphere`, :meth:`box`, :meth:`capsule` or
-    :meth:`mesh`, or from any coal ``CollisionGeometry``. An obstacle is read
+    Build one with [`sphere`][redik.model.collision.obstacle.Obstacle.sphere], [`box`][redik.model.collision.obstacle.Obstacle.box], [`capsule`][redik.model.collision.obstacle.Obstacle.capsule] or
+    [`mesh`][redik.model.collision.obstacle.Obstacle.mesh], or from any coal ``CollisionGeometry``. An obstacle is read
     afresh at every evaluation by the collision pairs, tasks and limits that
-    hold it, so setting :attr:`pose` between two steps moves it for all of
+    hold it, so setting [`pose`][redik.model.collision.obstacle.Obstacle.pose] between two steps moves it for all of
     them.
 
     Args:
@@ -96,7 +96,7 @@ class Obstacle:
                 the hull fills the mesh's concavities: a shelf becomes a block.
                 Without it, distances are to the nearest triangle, which are
                 exact outside the mesh but not smooth across its edges. A flat
-                mesh has no hull and keeps its triangles (see :mod:`.meshes`).
+                mesh has no hull and keeps its triangles (see `meshes`).
             name: its name in errors and reports (default: the file's stem).
 
         Raises:

@@ -1,7 +1,7 @@
 """The robot's collision geometry, and which of its links can collide with each other.
 
 A robot's collision geometry is the ``<collision>`` elements of its URDF,
-loaded by :func:`redik.load` into ``robot.collision_model`` (a Pinocchio
+loaded by [`redik.load`][redik.load] into ``robot.collision_model`` (a Pinocchio
 ``GeometryModel``). Each geometry object hangs from a link (a body frame)
 and moves with a joint; a link may carry several objects (the Panda's
 fingers are four boxes each).
@@ -52,7 +52,7 @@ def robot_geometry(
             inside) and runs faster. A hull contains its mesh, so distances
             to it are never larger than to the mesh; collision meshes are
             usually convex already (the Panda's and the UR5's are). A flat
-            mesh has no hull and keeps its triangles (see :mod:`.meshes`).
+            mesh has no hull and keeps its triangles (see `meshes`).
 
     Raises:
         InvalidInput: an object hangs from a joint or frame the robot does
@@ -121,13 +121,13 @@ def self_pairs(
 
     Args:
         robot: the robot the geometry belongs to.
-        geometry: its collision objects (from :func:`robot_geometry`); it is
+        geometry: its collision objects (from [`robot_geometry`][redik.model.collision.pairs.robot_geometry]); it is
             left without collision pairs.
         self_collisions: ``True`` for the pairs of the module documentation,
             ``False`` for none, or a list of link pairs ``[("link_a",
             "link_b"), ...]``: every object of one against every object of the other.
         srdf: the SRDF whose disabled pairs are dropped when
-            ``self_collisions`` is ``True`` (default: :func:`srdf_path`).
+            ``self_collisions`` is ``True`` (default: [`srdf_path`][redik.model.collision.pairs.srdf_path]).
     """
     if self_collisions is False:
         return []
