@@ -48,3 +48,8 @@ markdown_extensions:
   - pymdownx.superfences
   - toc:
       permalink: true
+# The docstrings' $...$ and $$...$$ (arithmatex) are typeset in the browser. MathJax comes from a
+# CDN, so the build itself needs no network; offline, a page shows the TeX source.
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js

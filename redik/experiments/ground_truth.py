@@ -11,7 +11,9 @@ singular only where the pair is stretched or folded.
 
 The global extremum of
 
-.. math:: |\tau|, \qquad \tau_i = (p_0 - o_i) \times f,
+$$
+|\tau|, \qquad \tau_i = (p_0 - o_i) \times f,
+$$
 
 (the torques of a world-fixed force ``f`` at the tip: the paper's secondary
 task, Section 6, for any planar force; ``o_i`` is joint i) is found by a

@@ -4,13 +4,17 @@ Inside the influence distance $d_i$, each pair's distance may fall no
 faster than in proportion to what is left of it above the safety margin
 $d_s$:
 
-.. math:: \dot d \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s} \qquad (d < d_i),
+$$
+\dot d \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s} \qquad (d < d_i),
+$$
 
 so a pair slows down as it approaches the margin and stops at it. Over one
 step dq, with the analytic gradient of d
 ([`redik.model.collision.distances`][redik.model.collision.distances]), this is one linear inequality row
 
-.. math:: \frac{\partial d}{\partial q}\, dq \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s},
+$$
+\frac{\partial d}{\partial q}\, dq \ \ge\ -\xi\, \frac{d - d_s}{d_i - d_s},
+$$
 
 per pair closer than $d_i$. To first order the step then ends at
 $d' - d_s \ge (d - d_s)(1 - \xi / (d_i - d_s)) \ge 0$ when

@@ -13,8 +13,10 @@ conventions:
 ``log6(T^{-1} M)`` and ``Jlog6(T^{-1} M) J_local``, from the world-aligned frame
 Jacobian; [`pose_residual_rate`][redik.model.lie.pose_residual_rate] what a tracking controller feeds forward,
 
-.. math:: \dot r = -J_{log6}(E) \begin{bmatrix} R_M^T (\dot p_T + w_T \times (p_M - p_T)) \\
-          R_M^T w_T \end{bmatrix}, \qquad E = T^{-1} M,
+$$
+\dot r = -J_{log6}(E) \begin{bmatrix} R_M^T (\dot p_T + w_T \times (p_M - p_T)) \\
+R_M^T w_T \end{bmatrix}, \qquad E = T^{-1} M,
+$$
 
 for a target T moving at ``(dp_T/dt, w_T)`` while M stays.
 """

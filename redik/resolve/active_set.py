@@ -27,8 +27,10 @@ active set does this with the null-space methods unchanged:
 
 Under the active rows $G_a$, with the weighting A,
 
-.. math:: dq_C = G_{aA}^+ h_a, \qquad Z = \text{null}(G_a), \qquad
-          dq_P = Z x, \quad x = (J_P Z)^+_{Z^T A Z} (dp - J_P dq_C),
+$$
+dq_C = G_{aA}^+ h_a, \qquad Z = \text{null}(G_a), \qquad
+dq_P = Z x, \quad x = (J_P Z)^+_{Z^T A Z} (dp - J_P dq_C),
+$$
 
 the primary's weighted pseudoinverse (eq. (3)) taken within Z, in the metric
 that A induces there: since $dq_C$ is A-orthogonal to Z, this is the

@@ -5,7 +5,9 @@ for ``J`` (m, n) and ``r`` (m,), with the joints that would leave the box
 fixed at their bound one by one, as in [`saturation`][redik.resolve.saturation]. It
 solves the normal equations of the free joints F,
 
-.. math:: (J_F^T J_F + \lambda^2 I)\, dq_F = -J_F^T (r + J_S dq_S),
+$$
+(J_F^T J_F + \lambda^2 I)\, dq_F = -J_F^T (r + J_S dq_S),
+$$
 
 by Cholesky, from ``J^T J`` and ``J^T r`` formed once, so each saturation
 costs one small factorisation. ``lambda^2`` is kept above ``1e-12 |J|_F^2``:

@@ -4,9 +4,11 @@
 next, built once by [`Stack`][redik.Stack] from its [`Options`][redik.Options]: the
 rows of each level, their weights (the diagonals of the W), the gains kp then
 ks, the method, the damping and the rank tolerance, and the weighting A of the
-step (A = M(q) is set at every step). [`resolve`][redik.resolve.kernel.resolve] is the one door::
+step (A = M(q) is set at every step). [`resolve`][redik.resolve.kernel.resolve] is the one door:
 
-    resolved = resolve(resolution, jacobians, residuals, box=None, rows=None, feedforward=None)
+```python
+resolved = resolve(resolution, jacobians, residuals, box=None, rows=None, feedforward=None)
+```
 
 **The law.** Each level's residuals become the increment it wants, in the
 paper's sign convention: the primary ``dp = -kp r_P + f_P``, each lower level

@@ -4,19 +4,24 @@ This module is pure linear algebra (no Pinocchio), one function per equation. A 
 Jacobian ``J`` (l, n) with a wanted task increment ``d`` (l,). Level 0 is the
 primary task, met through the weighted pseudoinverse, eq. (3):
 
-.. math:: dq_P = J_{PA}^+ dp, \qquad J_{PA}^+ = A^{-1} J_P^T (J_P A^{-1} J_P^T)^{-1}.
+$$
+dq_P = J_{PA}^+ dp, \qquad J_{PA}^+ = A^{-1} J_P^T (J_P A^{-1} J_P^T)^{-1}.
+$$
 
 Every later level moves only in the null space of all the levels above it.
 Three ways to do that are implemented side by side:
 
-``"best"`` -- the paper's best projection, eqs. (24)/(25)/(29).
+- ``"best"``: the paper's best projection, eqs. (24)/(25)/(29).
+
     The paper writes ``dq_N = J_S^+ U U^T (ds - ds_P)``, where the columns of
     ``U`` are the principal axes of the secondary manipulability ellipsoid.
     That vector lies in the null space of ``J_P`` only when ``J_S`` is square
     and invertible. redik uses the form that is exact for every shape and
     rank: with ``Z`` an orthonormal basis of the null space,
 
-    .. math:: dq_N = Z (J_S Z)^+ (ds - J_S dq_P).
+    $$
+    dq_N = Z (J_S Z)^+ (ds - J_S dq_P).
+    $$
 
     Its image is ``J_S dq_N = U U^T (ds - ds_P)`` because ``(J_S Z)(J_S Z)^+``
     is the orthogonal projector onto the range of ``J_S Z``, which is the span
@@ -31,10 +36,14 @@ Three ways to do that are implemented side by side:
     projector needs *a* basis of that range, not its eigenvectors, so the
     eigenvector computation the paper calls its "major criticism" is replaced
     by one small QR.
-``"gradient"`` -- standard gradient projection, eq. (28).
+
+- ``"gradient"``: standard gradient projection, eq. (28).
+
     ``dq_N = N_PA J_S^+ ds``: the wanted increment is mapped to joint space
     first and projected afterwards, which may distort it.
-``"priority"`` -- task priority, eq. (16).
+
+- ``"priority"``: task priority, eq. (16).
+
     ``dq_N = N_PA (J_S N_PA)^+ (ds - J_S dq_P)``, computed literally.
 
 With ``A = I`` task priority and best projection are the same formula; for

@@ -78,7 +78,9 @@ def ik(
     [`PositionTask`][redik.PositionTask]). Each trial step is the damped
     least-squares increment
 
-    .. math:: dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
+    $$
+    dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
+    $$
 
     saturated at the joint limits (below; [`redik.resolve.damped.damped_step`][redik.resolve.damped.damped_step]).
     A trial is accepted when it lowers E; ``lambda`` then halves, else it grows

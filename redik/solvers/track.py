@@ -3,8 +3,10 @@ r"""Tracking: targets that follow trajectories in time, one step per control per
 The paper's methods are kinematic control laws; here they run at a fixed
 period ``dt``. A level whose target follows a trajectory wants the increment
 
-.. math:: dp = -k_p r_P - \Delta t \, \frac{\partial r_P}{\partial t}, \qquad
-          ds = -k_s W s - \Delta t \, \frac{\partial s}{\partial t},
+$$
+dp = -k_p r_P - \Delta t \, \frac{\partial r_P}{\partial t}, \qquad
+ds = -k_s W s - \Delta t \, \frac{\partial s}{\partial t},
+$$
 
 the usual resolved-rate law with the target's feed-forward velocity: for a
 point, ``-dr/dt`` is the target's velocity (``dp = v_d dt - kp r_P``); for a

@@ -24,8 +24,10 @@ class ClearanceTask(NativeTask):
     $d_i$ apart, 1 for one pair in contact, and keeps growing if the
     bodies overlap. It is dimensionless, and C\ :sup:`1`: its gradient
 
-    .. math:: \frac{\partial s}{\partial q}
-              = -\frac{2}{d_i} \sum_k \frac{d_i - d_k}{d_i}\, \frac{\partial d_k}{\partial q}
+    $$
+    \frac{\partial s}{\partial q}
+    = -\frac{2}{d_i} \sum_k \frac{d_i - d_k}{d_i}\, \frac{\partial d_k}{\partial q}
+    $$
 
     from the analytic distance gradients ([`redik.model.collision.distances`][redik.model.collision.distances])
     is continuous, and vanishes as a pair leaves the influence distance.

@@ -21,8 +21,10 @@ class JointCentringTask(NativeTask):
     has no range to divide by), ``a_i`` the middle of its range, so that
     ``s_i`` is 0 there and ``+-1/2`` at the limits. As a secondary task its cost is
 
-    .. math:: c = \tfrac12 s^T W s = \tfrac12 \sum_i w_i
-              \Big(\frac{q_i - a_i}{q_i^{max} - q_i^{min}}\Big)^2,
+    $$
+    c = \tfrac12 s^T W s = \tfrac12 \sum_i w_i
+    \Big(\frac{q_i - a_i}{q_i^{max} - q_i^{min}}\Big)^2,
+    $$
 
     which for W = I is ``n/2`` times the classic criterion of Liégeois (1977),
     ``H(q) = (1/n) sum_i ((q_i - a_i)/(q_i^max - q_i^min))^2``: minimising it
@@ -64,7 +66,7 @@ class JointCentringTask(NativeTask):
 class JointLimitTask(JointCentringTask):
     """The former name of [`JointCentringTask`][redik.tasks.joint_centring.JointCentringTask], kept for the programs that use it.
 
-    .. deprecated:: 0.2
+    !!! warning "Deprecated since 0.2"
         It named a criterion after the limits it keeps away from; use
         [`JointCentringTask`][redik.tasks.joint_centring.JointCentringTask].
     """

@@ -40,10 +40,12 @@ class ManipulabilityTask(NativeTask):
     **Analytic gradient.** With ``A = J J^T``, ``d det A = det A tr(A^-1 dA)``
     and ``dA = dJ J^T + J dJ^T`` give
 
-    .. math:: \frac{\partial w}{\partial q_k}
-              = w \,\mathrm{tr}\!\Big((J J^T)^{-1} J \frac{\partial J}{\partial q_k}^T\Big)
-              = \Big\langle \frac{\partial J}{\partial q_k},\, C \Big\rangle_F,
-              \qquad C = w\, (J^+)^T = U \,\mathrm{diag}\Big(\prod_{j \ne i} \sigma_j\Big) V^T,
+    $$
+    \frac{\partial w}{\partial q_k}
+    = w \,\mathrm{tr}\!\Big((J J^T)^{-1} J \frac{\partial J}{\partial q_k}^T\Big)
+    = \Big\langle \frac{\partial J}{\partial q_k},\, C \Big\rangle_F,
+    \qquad C = w\, (J^+)^T = U \,\mathrm{diag}\Big(\prod_{j \ne i} \sigma_j\Big) V^T,
+    $$
 
     from the SVD ``J = U diag(sigma) V^T`` (Eigen's). The last form is finite
     at a singularity, where ``(J J^T)^-1`` is not. ``dJ/dq_k`` comes from

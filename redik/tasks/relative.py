@@ -21,8 +21,10 @@ class RelativePoseTask(NativeTask):
     is expressed in frame b. Its Jacobian is exact: ``dX = X [v_b - Ad_{X^{-1}} v_a]``
     with ``v_a``, ``v_b`` the body twists, which in frame a's axes reads
 
-    .. math:: J_X = \mathrm{diag}(R_a^T, R_a^T) \left( J_b - \begin{bmatrix} I & -[p_b - p_a]_\times \\
-              0 & I \end{bmatrix} J_a \right),
+    $$
+    J_X = \mathrm{diag}(R_a^T, R_a^T) \left( J_b - \begin{bmatrix} I & -[p_b - p_a]_\times \\
+    0 & I \end{bmatrix} J_a \right),
+    $$
 
     from the world-aligned frame Jacobians ``J_a``, ``J_b``; the residual's
     Jacobian is then ``Jlog6(T^{-1} X) diag(R_X^T, R_X^T) J_X``, as for a pose.

@@ -19,7 +19,9 @@ class StaticTorqueTask(NativeTask):
     world-aligned axes. This is the paper's secondary task (s = J_P^T f,
     Section 6), and its Jacobian is eq. (32) for any chain:
 
-    .. math:: \frac{\partial \tau_i}{\partial q_k} = w^T \frac{\partial J_{:,i}}{\partial q_k},
+    $$
+    \frac{\partial \tau_i}{\partial q_k} = w^T \frac{\partial J_{:,i}}{\partial q_k},
+    $$
 
     taken analytically from Pinocchio's kinematic Hessian (``native/tasks/dynamics.cpp``).
     """

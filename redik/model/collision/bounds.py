@@ -7,12 +7,16 @@ capsules). At a configuration the segments are placed with the bodies. For
 a unit direction n, the *gap* of a pair along n is how far the first body's
 bounding set lies beyond the second's along n:
 
-.. math:: g_n = \min_{x \in A'} n \cdot x - \max_{y \in B'} n \cdot y,
+$$
+g_n = \min_{x \in A'} n \cdot x - \max_{y \in B'} n \cdot y,
+$$
 
 for capsules $\min(n \cdot a_0, n \cdot a_1) - r_a - \max(n \cdot b_0,
 n \cdot b_1) - r_b$. The bound of the pair is
 
-.. math:: \ell = \max_n g_n - \epsilon
+$$
+\ell = \max_n g_n - \epsilon
+$$
 
 over a few directions: the one between the segments' nearest points (for
 two capsules, $g_n$ there is their distance), and, where a body is a

@@ -8,8 +8,10 @@ along the surfaces, which changes d only to second order (they are optimal),
 so to first order d changes with the velocities of the two points fixed to
 the bodies where the witness points are:
 
-.. math:: \frac{\partial d}{\partial q} = n^T \big(J_{p_2}(q) - J_{p_1}(q)\big),
-          \qquad J_p = J_v - [p]_\times J_\omega,
+$$
+\frac{\partial d}{\partial q} = n^T \big(J_{p_2}(q) - J_{p_1}(q)\big),
+\qquad J_p = J_v - [p]_\times J_\omega,
+$$
 
 with the linear Jacobians at the witness points, in world axes (this is
 $\hat n^T (J_{p_1} - J_{p_2})$ with $\hat n = -n$ pointing from
