@@ -41,6 +41,8 @@ plugins:
             show_signature_annotations: true
             separate_signature: true
             filters: ["!^_"]
+            # [`Step`][] links to the Step that the docstring's module has in scope.
+            scoped_crossrefs: true
 markdown_extensions:
   - admonition
   - pymdownx.arithmatex:

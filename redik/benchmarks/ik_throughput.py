@@ -1,4 +1,4 @@
-"""Batched IK: solves per second of [`ik_batch`][redik.solvers.ik_batch.ik_batch] on the Panda, against separate ``ik`` calls.
+"""Batched IK: solves per second of [`ik_batch`][] on the Panda, against separate ``ik`` calls.
 
 The targets and seeds follow the IK benchmark's protocol
 (`redik.benchmarks.ik.draw`): poses of random configurations, seeds

@@ -62,7 +62,7 @@ class Throughput:
 def throughput(
     scene: Scene, seeds: int = 2000, workers: int = 1, check: int = 100, repeats: int = 3
 ) -> Throughput:
-    """Time ``repeats`` batches of random seeds; run ``check`` of them through [`solve`][redik.solvers.solve.solve]."""
+    """Time ``repeats`` batches of random seeds; run ``check`` of them through [`solve`][]."""
     rng = np.random.default_rng(1)
     starts = np.array([scene.robot.random_configuration(rng) for _ in range(seeds)])
     # Warm-up: the compiled kernels load, and with workers the processes start.

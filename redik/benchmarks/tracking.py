@@ -1,9 +1,10 @@
-"""Controller timing: one [`redik.Controller.update`][redik.solvers.track.Controller.update] on the Panda, against Pinocchio's floor.
+"""Controller timing: one update of a tracking controller on the Panda, against Pinocchio's floor.
 
 The scene is the step benchmark's (`redik.benchmarks.step.panda_scene`):
 a [`PoseTask`][redik.PoseTask] primary and a [`StaticTorqueTask`][redik.StaticTorqueTask]
 secondary, here with the pose following a 10 cm circle at 1 kHz
-([`redik.trajectory.Circle`][redik.trajectory.Circle]). An update is a step plus the trajectory's
+([`redik.trajectory.Circle`][redik.trajectory.Circle]). An update
+([`redik.Controller.update`][redik.solvers.track.Controller.update]) is a step plus the trajectory's
 sample, the moved target and the feed-forward term; the issue's budget for
 it is 30 µs, so that a 10 kHz loop leaves room for the user's code.
 """

@@ -119,7 +119,7 @@ def self_motion(
 def _branch(
     target: ArrayLike, free_angles: ArrayLike, pair: int, links: ArrayLike, bend: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray]:
-    """One elbow branch of [`self_motion`][redik.experiments.ground_truth.self_motion]: ``bend`` is +1 or -1, or an array of them.
+    """One elbow branch of [`self_motion`][]: ``bend`` is +1 or -1, or an array of them.
 
     Returns ``q`` (..., 4) and ``feasible`` (...).
     """
@@ -191,7 +191,7 @@ def torque_extrema(
     grid: int = 256,
     candidates: int = 6,
 ) -> list[Extremum]:
-    """[`torque_extremum`][redik.experiments.ground_truth.torque_extremum] of several targets (T, 2), with their refinements run together.
+    """[`torque_extremum`][] of several targets (T, 2), with their refinements run together.
 
     Each target gets exactly the result it gets alone: every refinement step is
     elementwise, a target stops changing charts when its own candidates stop

@@ -79,7 +79,7 @@ def load_torques(robot: redik.Robot) -> redik.StaticTorqueTask:
 
 
 def sphere_on_the_elbow_path(robot: redik.Robot, steps: int = STEPS) -> redik.Obstacle:
-    """The sphere, set [`LIFT`][redik.experiments.obstacles.LIFT] above where the elbow passes half-way along without an obstacle."""
+    """The sphere, set [`LIFT`][] above where the elbow passes half-way along without an obstacle."""
     primary = redik.PositionTask(robot, TIP, robot.frame_placement(Q0, TIP).translation)
     stack = redik.Stack([primary, load_torques(robot)], ks=TORQUE_GAIN, limits=True)
     q, path = Q0.copy(), []
@@ -154,7 +154,7 @@ def obstacles_view(viewer: redik.Viewer, passing: Passing | None = None, steps: 
     distance. The still (`Scene.still`) is the step at which the arm
     comes closest to the sphere; a ghost shows the run without avoidance at
     the same step, in the sphere. ``passing`` holds the sphere and the two
-    runs (default: [`passing_runs`][redik.experiments.obstacles.passing_runs] of the best projection, ``steps`` long).
+    runs (default: [`passing_runs`][] of the best projection, ``steps`` long).
 
     Raises:
         InvalidInput: the viewer's robot is not the capsule Panda with the hand's frame as its tip.

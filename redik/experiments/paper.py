@@ -38,7 +38,7 @@ FORCE = np.array([0.0, 1.0, 0.0])
 MAX_ITER = 200_000
 #: Range of ks in Fig. 6.
 STEP_SIZES = np.linspace(0.0, 2.0, 401)
-#: kp of the linear increments of Fig. 6: the secondary step alone (see [`torque_increments`][redik.experiments.paper.torque_increments]).
+#: kp of the linear increments of Fig. 6: the secondary step alone (see [`torque_increments`][]).
 FIG6_KP = 0.0
 #: The step sizes at which the true, not the linearised, |tau| after a step is searched.
 TRUE_STEP_SIZES = np.linspace(0.0, 8.0, 1601)
@@ -284,7 +284,7 @@ def best_step(q: ArrayLike, method: Method, kp: float = FIG6_KP) -> BestStep:
 def true_best_step(q: ArrayLike, method: Method = "best", *, on_target: bool = False) -> tuple[float, float]:
     """The ks in `TRUE_STEP_SIZES` minimising the true |tau| after the secondary step, and that |tau|.
 
-    Fig. 6 (and [`best_step`][redik.experiments.paper.best_step]) measures the linear increment d tau = J_S dq,
+    Fig. 6 (and [`best_step`][]) measures the linear increment d tau = J_S dq,
     for which ks = 1 is exactly the best step of (a). The true configuration
     after the step is another matter: at q (kp = 0, the step of ks = 1 scaled
     by ks) this returns the ks minimising |tau(q (+) ks dq)|, the hand moving
@@ -401,11 +401,11 @@ class PaperStudy:
     q0_best_ks_by_kp: dict[float, float | None]
     """Best ks of (b) at q0 for kp = FIG6_KP and the kp of each (a) and (b) run."""
     true_best_steps: dict[str, tuple[float, float]]
-    """(a)'s best ks for the true |tau| after the step and that |tau| ([`true_best_step`][redik.experiments.paper.true_best_step]),
+    """(a)'s best ks for the true |tau| after the step and that |tau| ([`true_best_step`][]),
     at q0 (``"q0"``) and from q0 brought onto p0 with every trial corrected (``"q0 on p0"``)."""
 
     def gap(self, method: Method) -> float:
-        """[`shape_difference`][redik.experiments.paper.shape_difference] of the method's two gain pairs (FIG3's, or FIG4's for (b))."""
+        """[`shape_difference`][] of the method's two gain pairs (FIG3's, or FIG4's for (b))."""
         pairs = FIG4 if method == "gradient" else FIG3
         first, second = (self.runs[g.label] for g in with_method(pairs, method))
         return shape_difference(first, second)

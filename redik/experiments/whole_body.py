@@ -99,7 +99,7 @@ def farthest(reach: Reach, q0: np.ndarray) -> int:
 def whole_body_view(viewer: redik.Viewer, reach: Reach | None = None) -> Scene:
     """A run replayed, with its waypoints and two ghosts: the start and the farthest lean.
 
-    ``reach`` is a run of [`standing_reach`][redik.experiments.whole_body.standing_reach] from [`half_sitting`][redik.experiments.whole_body.half_sitting];
+    ``reach`` is a run of [`standing_reach`][] from [`half_sitting`][];
     by default, the best projection's through [`REACHES`][redik.experiments.whole_body.REACHES].
 
     Raises:

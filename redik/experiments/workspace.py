@@ -318,7 +318,7 @@ class WorkspaceStudy:
         return self.cost_ratio(gains) <= 1.0 + GLOBAL_TOLERANCE
 
     def statistics(self) -> list[MethodStatistics]:
-        """One [`MethodStatistics`][redik.experiments.workspace.MethodStatistics] per entry of ``setting.gains``."""
+        """One [`MethodStatistics`][] per entry of ``setting.gains``."""
         return [
             MethodStatistics(
                 gains,
@@ -404,7 +404,7 @@ def default_executor(workers: int | None = None) -> ProcessPoolExecutor:
 
 @contextlib.contextmanager
 def worker_pool(workers: int | None = None) -> Iterator[ProcessPoolExecutor]:
-    """A [`default_executor`][redik.experiments.workspace.default_executor] for the ``with`` block, whose workers end with it.
+    """A [`default_executor`][] for the ``with`` block, whose workers end with it.
 
     When the block ends by an exception (Ctrl-C among them), the running work
     units are not waited for: the workers are terminated.

@@ -1,7 +1,7 @@
 """The interface every limit implements: one protocol of four steps, each with a default.
 
 At every step the solvers ask each limit, in order, to narrow the box of joint
-increments ([`Limit.bound`][redik.limits.base.Limit.bound]), for rows ``G dq >= h`` ([`Limit.inequalities`][redik.limits.base.Limit.inequalities]),
+increments ([`Limit.bound`][]), for rows ``G dq >= h`` ([`Limit.inequalities`][]),
 then, once the step is resolved, for the fraction of it that may be taken
 ([`Limit.admit`][redik.limits.base.Limit.admit]); each new configuration is brought back within it
 ([`Limit.project`][redik.limits.base.Limit.project]). A limit overrides what it needs; the defaults do
@@ -45,7 +45,7 @@ class Limit:
     the step at the result ([`redik.resolve.saturation`][redik.resolve.saturation]): a joint that
     would leave the box is fixed at its bound and the other joints make up for
     it, level by level, so that the primary keeps its priority. A limit that
-    is not a box gives linear [`inequalities`][redik.limits.base.Limit.inequalities] instead, which the solvers
+    is not a box gives linear [`inequalities`][] instead, which the solvers
     resolve above every task by an active set ([`redik.resolve.active_set`][redik.resolve.active_set]),
     and may [`admit`][redik.limits.base.Limit.admit] only part of the resolved step.
 
@@ -93,7 +93,7 @@ class Limit:
 
 
 class NativeLimit(Limit):
-    """A built-in limit: every step of the protocol is its compiled twin's, [`native`][redik.limits.base.NativeLimit.native]."""
+    """A built-in limit: every step of the protocol is its compiled twin's, [`native`][]."""
 
     native: _native.limits.Limit
     """The compiled limit, set by each built-in limit's constructor."""

@@ -30,8 +30,9 @@ step (every level by the same factor, so the step keeps its direction and
 its priorities) in two ways:
 
 1. *Far pairs, by a bound.* No pair's distance changes by more than
-   ``L @ |dq|`` over a step ([`CollisionPairs.motion_bounds`][redik.model.collision.distances.CollisionPairs.motion_bounds], the joints' lever
-   arms). The step is shortened until no pair without a row can cover its
+   ``L @ |dq|`` over a step (the joints' lever arms,
+   [`CollisionPairs.motion_bounds`][redik.model.collision.distances.CollisionPairs.motion_bounds]).
+   The step is shortened until no pair without a row can cover its
    distance to the margin: a pair beyond $d_i$ can approach by at most
    its gap. This costs a matrix product, no coal call.
 2. *The other pairs, by coal.* coal then measures, at the configuration
@@ -83,7 +84,7 @@ from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 from .base import Inequalities, NativeLimit
 
-#: How many times [`Collisions.admit`][redik.limits.base.NativeLimit.admit] halves a step that coal finds too close, before taking none.
+#: How many times [`Collisions.admit`][] halves a step that coal finds too close, before taking none.
 HALVINGS: int = _native.limits.Collisions.HALVINGS
 
 
@@ -189,7 +190,11 @@ class Collisions(NativeLimit):
         self.check_distances(self.pairs.signed_distances(kinematics))
 
     def check_distances(self, distance: np.ndarray) -> None:
-        """[`check_start`][redik.limits.collision.Collisions.check_start] on the distances (pairs,) that [`CollisionPairs.signed_distances`][redik.model.collision.distances.CollisionPairs.signed_distances] gave."""
+        """[`check_start`][] on the distances (pairs,) that the collision pairs gave.
+
+        The distances are those of
+        [`CollisionPairs.signed_distances`][redik.model.collision.distances.CollisionPairs.signed_distances].
+        """
         if self.allow_start_in_collision:
             return
         self.pairs.world.check(self.margin, np.asarray(distance, dtype=float))

@@ -1,6 +1,6 @@
 """Loading robots: a URDF file, URDF text or an example-robot-data name, cut to a chain.
 
-[`load`][redik.model.loading.load] tells the three kinds of source apart; [`load_string`][redik.model.loading.load_string] takes
+[`load`][] tells the three kinds of source apart; [`load_string`][] takes
 URDF text only (ROS's ``robot_description``). Every URDF passes
 [`redik.model.validation.validate`][redik.model.validation.validate] before Pinocchio parses it, and what
 Pinocchio's C++ parser prints goes into the error when it fails. ``<mimic>``
@@ -137,7 +137,7 @@ def load_string(
 def _source_arguments(
     tip: object, base: object, package_dirs: object, floating_base: object
 ) -> tuple[str | None, str | None, tuple[str, ...], bool]:
-    """The ``tip``, ``base``, ``package_dirs`` and ``floating_base`` of a [`Source`][redik.model.robot.Source], checked."""
+    """The ``tip``, ``base``, ``package_dirs`` and ``floating_base`` of a [`Source`][], checked."""
     if not (tip is None or isinstance(tip, str)):
         raise InvalidInput(f"tip must be a frame name (a string), got {tip!r}")
     if not (base is None or isinstance(base, str)):
@@ -168,7 +168,7 @@ def restore(token: str, source: Source) -> Robot:
 
 
 def _from_state(token: str, state: dict[str, Any]) -> Robot:
-    """Unpickle a robot without a [`Source`][redik.model.robot.Source]: the live one, or one built from its model and geometry."""
+    """Unpickle a robot without a [`Source`][]: the live one, or one built from its model and geometry."""
     return live(token) or Robot(token=token, **state)
 
 
@@ -201,7 +201,7 @@ copyreg.pickle(Robot, _reduce)
 
 
 def build(source: Source, token: str | None = None) -> Robot:
-    """Load the robot that ``source`` describes (for [`load`][redik.model.loading.load] and [`restore`][redik.model.loading.restore])."""
+    """Load the robot that ``source`` describes (for [`load`][] and [`restore`][])."""
     dirs = list(source.package_dirs)
     urdf_path: str | None
     digest = None

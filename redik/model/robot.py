@@ -1,8 +1,8 @@
 """Robots: a Pinocchio model cut to the serial chain between a base and a tip.
 
-[`redik.load`][redik.load] ([`redik.model.loading`][redik.model.loading]) builds them. A [`Robot`][redik.model.robot.Robot]
+[`redik.load`][] ([`redik.model.loading`][]) builds them. A [`Robot`][]
 may be used from many threads at once: each thread computes in a kinematics
-pass of its own ([`Workspace`][redik.model.robot.Workspace]). It pickles as where it came from ([`Source`][redik.model.robot.Source]),
+pass of its own ([`Workspace`][]). It pickles as where it came from ([`Source`][]),
 and is loaded again on unpickling (see [`redik.model.loading`][redik.model.loading]).
 """
 
@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Source:
-    """Where a robot came from: enough to load it again, which is what a [`Robot`][redik.model.robot.Robot] pickles as."""
+    """Where a robot came from: enough to load it again, which is what a [`Robot`][] pickles as."""
 
     kind: Literal["file", "text", "example"]
     """A URDF file, URDF text, or an example-robot-data robot."""
@@ -55,7 +55,8 @@ class Workspace(threading.local):
         kinematics: the compiled pass (``redik._native.model.Kinematics``) that
             [`Kinematics`][redik.model.kinematics.Kinematics] computes in; its ``stamp``
             says which configuration it holds.
-        cache: what solvers build for this robot and keep (the stacks of [`redik.step`][redik.solvers.calls.step]).
+        cache: what solvers build for this robot and keep (the stacks of
+            [`redik.step`][redik.solvers.calls.step]).
     """
 
     def __init__(self, native: _native.model.Robot) -> None:

@@ -8,7 +8,7 @@ them intersected. Given a box ([`resolve`][redik.resolve.kernel.resolve]'s
 
 1. resolves the whole stack;
 2. while the total increment takes a joint out of its bounds, fixes the most
-   critical joint ([`most_critical`][redik.resolve.saturation.most_critical]: the largest excess relative to its
+   critical joint ([`most_critical`][]: the largest excess relative to its
    increment, so a joint that cannot move at all comes first) at its bound,
    removes its column from every level and moves its fixed motion into the
    wanted increments, ``d <- d - J[:, i] dq_i``, then resolves again with the

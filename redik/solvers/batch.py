@@ -1,6 +1,6 @@
 """Many solves at once: seeds or targets, their runs shared out over threads.
 
-[`solve_batch`][redik.solvers.batch.solve_batch] runs [`solve`][redik.solvers.solve.solve] for B problems that share their
+[`solve_batch`][] runs [`solve`][redik.solvers.solve.solve] for B problems that share their
 tasks and differ by the seed q0 and, optionally, by the primary's target.
 Every problem is the same compiled run as in [`solve`][redik.solvers.solve.solve]
 ([`redik.solvers.runs`][redik.solvers.runs]); one compiled call shares the problems out over the
@@ -63,7 +63,7 @@ class BatchResult:
     method: Method
     """The null-space method used."""
     evaluations: np.ndarray
-    """(B,) the kinematics evaluations of each problem (see [`redik.Result.evaluations`][redik.solvers.solve.Result.evaluations])."""
+    """(B,) the kinematics evaluations of each problem ([`Result.evaluations`][])."""
 
     def __len__(self) -> int:
         return int(self.q.shape[0])

@@ -1,7 +1,7 @@
-"""One step by a function call: [`step`][redik.solvers.calls.step], its two call forms, and the stacks it keeps.
+"""One step by a function call: [`step`][], its two call forms, and the stacks it keeps.
 
 Every solver takes ``f(P, S, q)`` or the priority-stack form ``f([T1, T2, ...], q)``
-([`stack_arguments`][redik.solvers.calls.stack_arguments]); [`step`][redik.solvers.calls.step] builds a [`Stack`][redik.Stack] once per
+([`stack_arguments`][]); [`step`][] builds a [`Stack`][] once per
 tasks and options and keeps it ([`cached_stack`][redik.solvers.calls.cached_stack]).
 """
 

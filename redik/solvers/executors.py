@@ -1,7 +1,7 @@
 """Where batched work runs: a pool of this machine's processes, or any ``concurrent.futures.Executor``.
 
 [`redik.ik_batch`][redik.solvers.ik_batch.ik_batch], [`redik.solve_batch`][redik.solve_batch] and
-[`redik.experiments.workspace.run_study`][redik.experiments.workspace.run_study] take an ``executor``: anything
+[`redik.experiments.workspace.run_study`][] take an ``executor``: anything
 with ``submit(fn, *args)`` returning a ``concurrent.futures.Future``. A Dask
 cluster has one, ``client.get_executor()`` (``pip install "redik[cluster]"``).
 Ray has none of its own: ``ray.util.multiprocessing.Pool`` offers ``map`` and

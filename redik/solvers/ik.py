@@ -1,6 +1,6 @@
 """Inverse kinematics of any serial arm: reach a pose inside the joint limits, then serve a secondary task.
 
-[`ik`][redik.solvers.ik.ik] documents the algorithm; `redik.benchmarks.ik` measures it on every arm of the zoo.
+[`ik`][] documents the algorithm; `redik.benchmarks.ik` measures it on every arm of the zoo.
 """
 
 from __future__ import annotations
@@ -82,7 +82,7 @@ def ik(
     dq = \arg\min |J dq + r|^2 + \lambda E |dq|^2, \qquad E = \tfrac12 |r|^2,
     $$
 
-    saturated at the joint limits (below; [`redik.resolve.damped.damped_step`][redik.resolve.damped.damped_step]).
+    saturated at the joint limits (below; [`redik.resolve.damped.damped_step`][]).
     A trial is accepted when it lowers E; ``lambda`` then halves, else it grows
     eightfold and the step is retried from the same point. The damping scales
     with E, so the iteration turns into Gauss-Newton, with its quadratic

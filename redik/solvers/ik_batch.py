@@ -1,6 +1,6 @@
 """IK for many targets at once: a dataset of poses, a reachability map.
 
-[`ik_batch`][redik.solvers.ik_batch.ik_batch] gives, target by target, what [`redik.ik`][redik.solvers.ik.ik] gives: the
+[`ik_batch`][] gives, target by target, what [`redik.ik`][redik.solvers.ik.ik] gives: the
 same reach phase ([`redik.solvers.reach`][redik.solvers.reach]), from the same seeds, with the
 same restarts. Where the robot's kinematics are compiled (the serial arms),
 the solves run in one compiled loop shared out over this process's cores,
@@ -36,7 +36,7 @@ _SEEDS = 2**64
 
 @dataclass(frozen=True)
 class IKBatchResult:
-    """The outcome of [`ik_batch`][redik.solvers.ik_batch.ik_batch], one row per target: what [`IKResult`][redik.IKResult] says of each."""
+    """The outcome of [`ik_batch`][], one row per target: what [`IKResult`][] says of each."""
 
     q: np.ndarray
     """(n, nq) the configuration found for each target."""
@@ -166,7 +166,7 @@ class _Problem:
 def solve_unit(
     robot: Robot, problem: _Problem, values: np.ndarray, starts: np.ndarray, seeds: np.ndarray
 ) -> Solutions:
-    """One work unit of [`ik_batch`][redik.solvers.ik_batch.ik_batch], where an executor runs it: its rows, on one thread."""
+    """One work unit of [`ik_batch`][], where an executor runs it: its rows, on one thread."""
     reach = cached_reach(robot, problem.frame_id, problem.tol, problem.pose)
     # A work unit is one core's already: it spawns no threads of its own.
     return reach.solve_batch(starts, values, seeds, (problem.max_iter, problem.restarts), threads=1)
@@ -203,7 +203,7 @@ def _in_units(
 
 
 def _check_unit(part: object, unit: int, chunk: np.ndarray, nq: int) -> None:
-    """Refuse what an executor returns for a work unit unless it is the unit's [`Solutions`][redik.solvers.reach.Solutions]."""
+    """Refuse what an executor returns for a work unit unless it is the unit's [`Solutions`][]."""
     where = f"the executor's result for work unit {unit} (targets {chunk[0]} to {chunk[-1]})"
     if not isinstance(part, Solutions):
         raise InvalidInput(f"{where} is {type(part).__name__}, not the Solutions that solve_unit returns")
@@ -267,7 +267,7 @@ def _starts(robot: Robot, q0: ArrayLike | None, count: int) -> np.ndarray:
 
 
 def _seeds(rng: np.random.Generator | int | None, count: int) -> np.ndarray:
-    """One restart seed per target (n,): what ``count`` calls of [`redik.ik`][redik.solvers.ik.ik] would draw from ``rng``."""
+    """One restart seed per target (n,), as ``count`` calls of [`ik`][redik.solvers.ik.ik] draw from rng."""
     if isinstance(rng, np.random.Generator):
         return rng.integers(0, _SEEDS, size=count, dtype=np.uint64)
     if rng is None:

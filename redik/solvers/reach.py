@@ -71,7 +71,7 @@ class Attempt(NamedTuple):
 
 
 class Solutions(NamedTuple):
-    """Many reach phases ([`Reach.solve_batch`][redik.solvers.reach.Reach.solve_batch]): one row per problem, as [`Solved`][redik.solvers.reach.Solved] has it."""
+    """Many reach phases ([`Reach.solve_batch`][]): one row per problem, as [`Solved`][] has it."""
 
     q: np.ndarray
     """(n, nq)"""
@@ -88,7 +88,7 @@ class Solutions(NamedTuple):
 
 
 class Walk(NamedTuple):
-    """The secondary phase of [`redik.ik`][redik.solvers.ik.ik]: where it ended, and the iterates it accepted."""
+    """The secondary phase of [`ik`][redik.solvers.ik.ik]: where it ended, and the iterates it accepted."""
 
     q: np.ndarray
     steps: int
@@ -105,7 +105,7 @@ class Reach:
     """Levenberg-Marquardt on the pose or the position of one frame, within the limits.
 
     Built once per robot, frame, kind of target, tolerance and limits
-    ([`cached_reach`][redik.solvers.reach.cached_reach]); [`aim`][redik.solvers.reach.Reach.aim] sets the target of the calls that follow.
+    ([`cached_reach`][]); [`aim`][] sets the target of the calls that follow.
 
     Raises:
         ChainError: no joint of the robot moves the frame.
@@ -154,7 +154,7 @@ class Reach:
         return self.native.errors(q)
 
     def serve(self, stack: Stack, q: np.ndarray, max_iter: int) -> Walk:
-        """The secondary walk of [`redik.ik`][redik.solvers.ik.ik] from q, its predictor steps those of ``stack``."""
+        """The secondary walk of [`ik`][redik.solvers.ik.ik] from q, with the predictor steps of ``stack``."""
         return Walk(*self.native.serve(stack.native, q, max_iter))
 
     def solve_batch(
@@ -165,11 +165,11 @@ class Reach:
         budget: tuple[int, int],
         threads: int = 0,
     ) -> Solutions:
-        """[`solve`][redik.solvers.reach.Reach.solve] for each row of ``starts`` (n, nq) to its target, a point (3,) or a placement (4, 4).
+        """[`solve`][] for each row of ``starts`` (n, nq) to its target, a point (3,) or a placement (4, 4).
 
         ``budget`` is ``(max_iter, restarts)``. The solves share out over
         ``threads`` threads (0: those of [`redik.solvers.batch.set_threads`][redik.solvers.batch.set_threads])
-        without the GIL; no iterates are kept. Each row is what [`solve`][redik.solvers.reach.Reach.solve] gives for it.
+        without the GIL; no iterates are kept. Each row is what [`solve`][] gives for it.
         """
         settings = _settings(*budget)
         settings.threads = threads
@@ -195,7 +195,7 @@ def _settings(max_iter: int, restarts: int) -> _native.solvers.ReachSettings:
 def cached_reach(
     robot: Robot, frame: str | int, tol: float, pose: bool, limits: Sequence[Limit] = ()
 ) -> Reach:
-    """The [`Reach`][redik.solvers.reach.Reach] of a robot's frame, built on first use and kept with the robot (per thread).
+    """The [`Reach`][] of a robot's frame, built on first use and kept with the robot (per thread).
 
     The key holds the types of ``frame`` and ``tol`` beside their values, so
     that ``tol=True`` never finds the Reach of ``tol=1``, and the identity of

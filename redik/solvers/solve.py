@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from typing_extensions import Unpack
 
 StepControl = Literal["fixed", "line_search"] | LineSearch
-"""How [`solve`][redik.solvers.solve.solve] steps: ``"fixed"`` (the paper's gains), ``"line_search"`` or a [`LineSearch`][redik.solvers.runs.LineSearch]."""
+"""How [`solve`][] steps: ``"fixed"`` (the paper's gains), ``"line_search"`` or a [`LineSearch`][]."""
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ class History:
     step: np.ndarray
     """(r + 1,) norm of the step resolved at each iterate (before a line search shortens it)."""
     level_stationarity: np.ndarray
-    """(r + 1, k - 1) each lower level's projected gradient ([`redik.Step.stationarity`][redik.solvers.step.Step.stationarity])."""
+    """(r + 1, k - 1) each lower level's projected gradient ([`Step.stationarity`][])."""
 
     @classmethod
     def of(cls, outcome: _native.solvers.Outcome) -> History:
@@ -68,7 +68,7 @@ class Result:
     """(nq,) the last iterate."""
     converged: bool
     """Fixed gains: the primary residual and the step both fell to ``tol``. Line search: the
-    primary is within ``tol`` and the secondary is stationary ([`LineSearch`][redik.solvers.runs.LineSearch])."""
+    primary is within ``tol`` and the secondary is stationary ([`LineSearch`][])."""
     iterations: int
     """Number of steps taken."""
     history: History

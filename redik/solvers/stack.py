@@ -100,7 +100,7 @@ class Stack:
         return bool(self.native.compiled)
 
     def step(self, q: ArrayLike, previous: ArrayLike | None = None) -> Step:
-        """The [`Step`][redik.solvers.step.Step] at configuration q; ``previous`` (nv,) is the last increment (None: at rest).
+        """The [`Step`][] at configuration q; ``previous`` (nv,) is the last increment (None: at rest).
 
         Raises:
             NumericalError: a task residual or Jacobian holds NaN or inf, or

@@ -49,8 +49,8 @@ class Step:
         ([`redik.resolve.active_set`][redik.resolve.active_set])."""
         self.scale: float = float(result.scale)
         """The fraction of the resolved step that the limits admitted (1: all of it; see
-        [`redik.limits.Limit.admit`][redik.limits.base.Limit.admit] and [`redik.resolve.active_set`][redik.resolve.active_set]); every increment
-        here is already shortened by it."""
+        [`redik.limits.Limit.admit`][redik.limits.base.Limit.admit] and
+        [`redik.resolve.active_set`][]); every increment here is already shortened by it."""
 
     @property
     def dq(self) -> np.ndarray:
@@ -94,7 +94,7 @@ class Step:
 
     @property
     def stationarity(self) -> np.ndarray:
-        """(k,) each level's projected gradient norm ``|Z^T J^T W s|`` ([`redik.resolve.kernel`][redik.resolve.kernel]).
+        """(k,) each level's projected gradient norm ``|Z^T J^T W s|`` ([`redik.resolve.kernel`][]).
 
         Zero for a lower level that has reached a stationary point of its cost
         on what the levels above leave free; for the primary, ``|J_P^T W r_P|``.

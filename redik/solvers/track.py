@@ -42,7 +42,7 @@ from .step import Step
 
 
 class Controller:
-    """Resolved-rate tracking at a fixed period: one [`Step`][redik.Step] per [`update`][redik.solvers.track.Controller.update].
+    """Resolved-rate tracking at a fixed period: one [`Step`][] per [`update`][].
 
     For a loop driven by the user's clock or simulator: at each period, call
     ``step = controller.update(q, t)`` and command ``step.dq / dt`` (or move
@@ -208,7 +208,7 @@ def _callable(source: object) -> TrajectoryLike:
 
 @dataclass(frozen=True)
 class TrackResult:
-    """The time series of [`track`][redik.solvers.track.track]: n updates at ``time``, n + 1 configurations."""
+    """The time series of [`track`][]: n updates at ``time``, n + 1 configurations."""
 
     time: np.ndarray
     """(n,) the time of each update."""
@@ -221,7 +221,7 @@ class TrackResult:
     costs: np.ndarray
     """(n, k) each level's cost ``1/2 r^T W r`` at each update."""
     saturated: np.ndarray
-    """(n, nv) which joints each step's saturation fixed at a bound ([`redik.Step.saturated`][redik.solvers.step.Step.saturated])."""
+    """(n, nv) which joints each step's saturation fixed at a bound ([`Step.saturated`][])."""
     method: Method
     """The null-space method used."""
     dt: float
@@ -238,11 +238,11 @@ class TrackResult:
 
     @property
     def saturation_count(self) -> int:
-        """How many joint-steps were held at a bound: the sum of [`saturated`][redik.solvers.track.TrackResult.saturated]."""
+        """How many joint-steps were held at a bound: the sum of [`saturated`][]."""
         return int(self.saturated.sum())
 
 
-#: Most updates [`track`][redik.solvers.track.track] runs: it records each (a few hundred bytes), 2.8 hours at 1 kHz.
+#: Most updates [`track`][] runs: it records each (a few hundred bytes), 2.8 hours at 1 kHz.
 MAX_UPDATES = 10_000_000
 
 
@@ -255,7 +255,7 @@ def track(
     *,
     start_time: float | None = None,
 ) -> TrackResult:
-    """Follow a trajectory from q0 for ``duration`` seconds at period dt: [`Controller`][redik.solvers.track.Controller] in a loop.
+    """Follow a trajectory from q0 for ``duration`` seconds at period dt: [`Controller`][] in a loop.
 
     Each update ``k`` at time ``start_time + k dt`` moves q to ``q (+) dq``
     (projected back within the limits, as [`solve`][redik.solvers.solve.solve] does).

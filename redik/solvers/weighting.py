@@ -29,7 +29,7 @@ _KINDS = {
 
 
 class Weighting:
-    """A resolved weighting: its kind, the matrix of a ``"matrix"`` one, and [`at`][redik.solvers.weighting.Weighting.at] a configuration."""
+    """A resolved weighting: its kind, the matrix of a ``"matrix"`` one, and [`at`][] a configuration."""
 
     __slots__ = ("kind", "matrix")
 

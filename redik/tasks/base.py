@@ -116,7 +116,7 @@ class Task(ABC):
         return 0.5 * float(residual @ (self._weight * residual))
 
     def compiled(self) -> _native.tasks.Task:
-        """The task as the compiled loop evaluates it: calls to [`write`][redik.tasks.base.Task.write] and [`residual_rate`][redik.tasks.base.Task.residual_rate]."""
+        """The task as the compiled loop evaluates it: calls to [`write`][] and [`residual_rate`][]."""
         return _native.tasks.PythonTask(self.robot.native, self.dim, repr(self), self, _Bridge)
 
     def __repr__(self) -> str:
@@ -124,7 +124,7 @@ class Task(ABC):
 
 
 class NativeTask(Task):
-    """A built-in task: its residual, Jacobian and rate come from its compiled twin, [`native`][redik.tasks.base.NativeTask.native].
+    """A built-in task: its residual, Jacobian and rate come from its compiled twin, [`native`][].
 
     Each built-in task keeps its settings in Python attributes and builds its
     compiled twin from them (`_compile`), so that a copy or an unpickled
@@ -163,7 +163,7 @@ class NativeTask(Task):
         self.native.write(kinematics.native, residual, jacobian)
 
     def compiled(self) -> _native.tasks.Task:
-        """The compiled task itself, unless a subclass overrides [`write`][redik.tasks.base.NativeTask.write]."""
+        """The compiled task itself, unless a subclass overrides [`write`][]."""
         if type(self).write is NativeTask.write:
             return self.native
         return super().compiled()

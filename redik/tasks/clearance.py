@@ -29,7 +29,7 @@ class ClearanceTask(NativeTask):
     = -\frac{2}{d_i} \sum_k \frac{d_i - d_k}{d_i}\, \frac{\partial d_k}{\partial q}
     $$
 
-    from the analytic distance gradients ([`redik.model.collision.distances`][redik.model.collision.distances])
+    from the analytic distance gradients ([`redik.model.collision.distances`][])
     is continuous, and vanishes as a pair leaves the influence distance.
 
     As a secondary task (the paper's obstacle avoidance) its cost

@@ -64,7 +64,7 @@ class JointCentringTask(NativeTask):
 
 
 class JointLimitTask(JointCentringTask):
-    """The former name of [`JointCentringTask`][redik.tasks.joint_centring.JointCentringTask], kept for the programs that use it.
+    """The former name of [`JointCentringTask`][], kept for the programs that use it.
 
     !!! warning "Deprecated since 0.2"
         It named a criterion after the limits it keeps away from; use

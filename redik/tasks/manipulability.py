@@ -49,7 +49,7 @@ class ManipulabilityTask(NativeTask):
 
     from the SVD ``J = U diag(sigma) V^T`` (Eigen's). The last form is finite
     at a singularity, where ``(J J^T)^-1`` is not. ``dJ/dq_k`` comes from
-    Pinocchio's kinematic Hessian ([`Kinematics.jacobian_derivative`][redik.model.kinematics.Kinematics.jacobian_derivative]),
+    Pinocchio's kinematic Hessian ([`Kinematics.jacobian_derivative`][]),
     and ``ds/dq = -(dw/dq) / (w + eps)^2``.
     """
 

@@ -39,7 +39,7 @@ class PointTask(NativeTask):
 
     @property
     def target(self) -> np.ndarray:
-        """Target coordinates along ``axes`` (dim,): where a [`Controller`][redik.Controller] last moved them."""
+        """Target coordinates along ``axes`` (dim,): where a [`Controller`][] last moved them."""
         return np.array(self.native.target)
 
     @target.setter

@@ -105,7 +105,7 @@ def _centred(across: np.ndarray, ahead: np.ndarray) -> float:
 
 
 def frame_positions(robot: Robot, q: ArrayLike) -> np.ndarray:
-    """World positions (nframes, 3) of every frame at q: points to [`Viewer.fit`][redik.viewer.viewer.Viewer.fit] a view to."""
+    """World positions (nframes, 3) of every frame at q: points to [`Viewer.fit`][] a view to."""
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, robot.configuration(q))
     return np.array([placement.translation for placement in data.oMf])

@@ -66,7 +66,7 @@ class Clearance:
 
     @classmethod
     def of(cls, canvas: Canvas, source: object, margin: float | None, influence: float | None) -> Clearance:
-        """The segments of a Collisions, ClearanceTask or CollisionPairs (see [`Viewer.clearance`][redik.viewer.viewer.Viewer.clearance])."""
+        """The segments of a Collisions, ClearanceTask or CollisionPairs (see [`Viewer.clearance`][])."""
         pairs = getattr(source, "pairs", source)
         if not isinstance(pairs, CollisionPairs):
             kind = type(source).__name__

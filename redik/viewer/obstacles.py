@@ -36,7 +36,7 @@ def _pose_of(obstacle: Obstacle) -> Follower:
 
 
 def obstacle_list(obstacles: object) -> list[Obstacle]:
-    """The obstacles of an [`Obstacle`][redik.model.collision.obstacle.Obstacle], a list of them, or an object with collision ``pairs``."""
+    """The obstacles of an [`Obstacle`][], a list of them, or an object with collision ``pairs``."""
     pairs = getattr(obstacles, "pairs", obstacles)
     if isinstance(pairs, CollisionPairs):
         return list(pairs.obstacles)

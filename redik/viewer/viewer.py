@@ -49,7 +49,7 @@ class Viewer:
     example-robot-data meshes with their materials, URDF boxes, cylinders
     and spheres, or a stick figure when the robot has no visual geometry.
     Nothing ever waits for a browser: open [`url`][redik.viewer.viewer.Viewer.url] whenever you like, or
-    save [`static_html`][redik.viewer.viewer.Viewer.static_html] and open the file. The robot stays hidden until
+    save [`static_html`][] and open the file. The robot stays hidden until
     [`show`][redik.viewer.viewer.Viewer.show] or [`play`][redik.viewer.viewer.Viewer.play].
 
     Args:
@@ -63,7 +63,7 @@ class Viewer:
         size: a length scale of the robot (m), the summed link lengths, for
             default marker sizes.
         camera_target, camera_position: where the camera looks and from where
-            (world, m), as [`camera`][redik.viewer.viewer.Viewer.camera] or [`fit`][redik.viewer.viewer.Viewer.fit] last set them.
+            (world, m), as [`camera`][] or [`fit`][] last set them.
 
     The drawing methods validate their input and raise
     [`InvalidInput`][redik.InvalidInput] or [`FrameNotFound`][redik.FrameNotFound]; the view
@@ -124,7 +124,7 @@ class Viewer:
 
     @_open_only
     def show(self, q: ArrayLike) -> None:
-        """Draw the robot at configuration q (nq,); stops an animation from [`play`][redik.viewer.viewer.Viewer.play]."""
+        """Draw the robot at configuration q (nq,); stops an animation from [`play`][]."""
         q = self.robot.configuration(q)
         self._canvas.animate(None)
         self._played = None
@@ -180,7 +180,7 @@ class Viewer:
         [`Collisions`][redik.Collisions], [`ClearanceTask`][redik.ClearanceTask] or
         [`CollisionPairs`][redik.model.collision.CollisionPairs], whose obstacles are
         drawn. Replaces the obstacles drawn before. An obstacle whose pose is
-        set later moves there at the next [`show`][redik.viewer.viewer.Viewer.show] or [`play`][redik.viewer.viewer.Viewer.play].
+        set later moves there at the next [`show`][] or [`play`][].
         """
         obstacles.draw(self._canvas, obstacles.obstacle_list(bodies))
 
@@ -194,7 +194,7 @@ class Viewer:
         Each segment joins the witness points of a pair (coal's closest
         points, its deepest ones where the bodies overlap); it is red at the
         margin or closer and turns green towards the influence distance. The
-        segments follow the robot in [`show`][redik.viewer.viewer.Viewer.show] and [`play`][redik.viewer.viewer.Viewer.play]: coal
+        segments follow the robot in [`show`][] and [`play`][]: coal
         measures the pairs again at every configuration. Replaces the
         segments drawn before.
 
@@ -237,7 +237,7 @@ class Viewer:
 
         The arrow is ``scale`` metres per newton long (default: a quarter of
         the robot's size, whatever the magnitude) and follows the frame in
-        [`show`][redik.viewer.viewer.Viewer.show] and [`play`][redik.viewer.viewer.Viewer.play]. A zero force removes the frame's arrow.
+        [`show`][] and [`play`][]. A zero force removes the frame's arrow.
         """
         markers.force(self._canvas, frame, force, scale)
 
@@ -299,7 +299,7 @@ class Viewer:
         self, path: str | os.PathLike[str], width: int = 1280, height: int = 800,
         title: str = "redik", caption: str | None = None, at: float | None = None,
     ) -> Path:  # fmt: skip
-        """Render [`static_html`][redik.viewer.viewer.Viewer.static_html] to a PNG in headless Chromium, at the end of any animation.
+        """Render [`static_html`][] to a PNG in headless Chromium, at the end of any animation.
 
         ``at`` (s) renders the animation at that time instead. Needs Chromium
         (``apt-get install chromium``); raises [`ViewerError`][redik.ViewerError]

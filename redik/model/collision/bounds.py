@@ -2,7 +2,7 @@ r"""Lower bounds on the distances of pairs of bodies, to spare coal the pairs th
 
 Every body gets a *bounding capsule* in its own frame, a segment
 $[a_0, a_1]$ and a radius r such that each point of the body lies
-within r of the segment ([`bounding_capsule`][redik.model.collision.bounds.bounding_capsule]; exact for spheres and
+within r of the segment ([`bounding_capsule`][]; exact for spheres and
 capsules). At a configuration the segments are placed with the bodies. For
 a unit direction n, the *gap* of a pair along n is how far the first body's
 bounding set lies beyond the second's along n:
@@ -40,7 +40,8 @@ kilometres of the origin. So $d \ge w$. □
 
 So the cull keeps exactly the pairs that the full pass would report closer
 than w, with the same coal distances; and for a pair it leaves out,
-$\ell$ is a lower bound of d that [`Collisions.admit`][redik.limits.base.NativeLimit.admit] may use where a lower bound decides. The
+$\ell$ is a lower bound of d that
+[`Collisions.admit`][redik.limits.base.NativeLimit.admit] may use where a lower bound decides. The
 directions only make the bound tighter or looser, never wrong.
 
 A body whose shape is unbounded (a half-space, a plane) gets an infinite
@@ -66,7 +67,7 @@ def bounding_capsule(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
 
     Exact for spheres and capsules, tight for cylinders and cones; for boxes,
     convex hulls and meshes, along the principal axis of their vertices
-    ([`capsule_around`][redik.model.collision.bounds.capsule_around]); for other shapes, the sphere around their local
+    ([`capsule_around`][]); for other shapes, the sphere around their local
     bounding box. Infinite for unbounded shapes. coal's swept-sphere radius
     of a primitive, which inflates it, is added.
     """
@@ -116,7 +117,7 @@ def capsule_around(points: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 def bounding_shapes(model: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every object's bounding capsule ([`bounding_capsule`][redik.model.collision.bounds.bounding_capsule]) and, for a box, its half sides.
+    """Every object's bounding capsule ([`bounding_capsule`][]) and, for a box, its half sides.
 
     Returns the segments' two ends (g, 6), the radii (g,) and the half sides
     (g, 3), zero for every object that is not a box (coal's swept-sphere

@@ -25,7 +25,7 @@ where two faces turn parallel.
 
 coal measures the pairs through its C++ API, in the compiled core
 (``native/collision/``): each body's coal shape is built there from what
-[`shape_of`][redik.model.collision.distances.shape_of] describes of the Python one, so that no memory of coal's is
+[`shape_of`][] describes of the Python one, so that no memory of coal's is
 read from Python.
 """
 
@@ -89,7 +89,7 @@ class CollisionPairs:
 
     Args:
         robot: the robot.
-        obstacles: an [`Obstacle`][redik.model.collision.obstacle.Obstacle] or a list of them. They are read at
+        obstacles: an [`Obstacle`][] or a list of them. They are read at
             every evaluation, so moving one moves it here.
         self_collisions: ``True`` for the robot's self-collision pairs
             (every pair of links minus the adjacent ones minus those its
@@ -196,7 +196,7 @@ class CollisionPairs:
         return self.world.distances(self._state(), kinematics.native, chosen)
 
     def lower_bounds(self, kinematics: Kinematics) -> np.ndarray:
-        """(pairs,) each pair's distance bound from its bounding capsules ([`bounds`][redik.model.collision.bounds]), no coal call."""
+        """(pairs,) each pair's distance bound from its bounding capsules ([`bounds`][]), no coal call."""
         self._check(kinematics)
         return self.world.lower_bounds(self._state(), kinematics.native)
 

@@ -20,10 +20,10 @@ from .meshes import checked_mesh, convex_hull, finite_vertices
 class Obstacle:
     """A rigid body of the world, described by coal geometry at a pose.
 
-    Build one with [`sphere`][redik.model.collision.obstacle.Obstacle.sphere], [`box`][redik.model.collision.obstacle.Obstacle.box], [`capsule`][redik.model.collision.obstacle.Obstacle.capsule] or
-    [`mesh`][redik.model.collision.obstacle.Obstacle.mesh], or from any coal ``CollisionGeometry``. An obstacle is read
+    Build one with [`sphere`][], [`box`][], [`capsule`][] or
+    [`mesh`][], or from any coal ``CollisionGeometry``. An obstacle is read
     afresh at every evaluation by the collision pairs, tasks and limits that
-    hold it, so setting [`pose`][redik.model.collision.obstacle.Obstacle.pose] between two steps moves it for all of
+    hold it, so setting [`pose`][] between two steps moves it for all of
     them.
 
     Args:

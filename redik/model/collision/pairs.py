@@ -121,7 +121,7 @@ def self_pairs(
 
     Args:
         robot: the robot the geometry belongs to.
-        geometry: its collision objects (from [`robot_geometry`][redik.model.collision.pairs.robot_geometry]); it is
+        geometry: its collision objects (from [`robot_geometry`][]); it is
             left without collision pairs.
         self_collisions: ``True`` for the pairs of the module documentation,
             ``False`` for none, or a list of link pairs ``[("link_a",
