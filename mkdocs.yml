@@ -2,6 +2,8 @@ site_name: redik
 site_description: Inverse kinematics of redundant manipulators on Pinocchio, with the best null-space projection of Lenarcic
 repo_url: https://github.com/redik/redik
 strict: true
+# The check of the built site (.ci/run), not a page.
+exclude_docs: check_site.py
 theme:
   name: material
   features:
@@ -39,6 +41,8 @@ plugins:
             show_signature_annotations: true
             separate_signature: true
             filters: ["!^_"]
+            # [`Step`][] links to the Step that the docstring's module has in scope.
+            scoped_crossrefs: true
 markdown_extensions:
   - admonition
   - pymdownx.arithmatex:
@@ -46,3 +50,8 @@ markdown_extensions:
   - pymdownx.superfences
   - toc:
       permalink: true
+# The docstrings' $...$ and $$...$$ (arithmatex) are typeset in the browser. MathJax comes from a
+# CDN, so the build itself needs no network; offline, a page shows the TeX source.
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js

@@ -11,7 +11,9 @@ singular only where the pair is stretched or folded.
 
 The global extremum of
 
-.. math:: |\tau|, \qquad \tau_i = (p_0 - o_i) \times f,
+$$
+|\tau|, \qquad \tau_i = (p_0 - o_i) \times f,
+$$
 
 (the torques of a world-fixed force ``f`` at the tip: the paper's secondary
 task, Section 6, for any planar force; ``o_i`` is joint i) is found by a
@@ -117,7 +119,7 @@ def self_motion(
 def _branch(
     target: ArrayLike, free_angles: ArrayLike, pair: int, links: ArrayLike, bend: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray]:
-    """One elbow branch of :func:`self_motion`: ``bend`` is +1 or -1, or an array of them.
+    """One elbow branch of [`self_motion`][]: ``bend`` is +1 or -1, or an array of them.
 
     Returns ``q`` (..., 4) and ``feasible`` (...).
     """
@@ -189,7 +191,7 @@ def torque_extrema(
     grid: int = 256,
     candidates: int = 6,
 ) -> list[Extremum]:
-    """:func:`torque_extremum` of several targets (T, 2), with their refinements run together.
+    """[`torque_extremum`][] of several targets (T, 2), with their refinements run together.
 
     Each target gets exactly the result it gets alone: every refinement step is
     elementwise, a target stops changing charts when its own candidates stop
