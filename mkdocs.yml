@@ -14,6 +14,7 @@ nav:
   - Reliability: reliability.md
   - API reference:
       - Robots: api/model.md
+      - SE(3): api/lie.md
       - Tasks: api/tasks.md
       - Limits: api/limits.md
       - Solvers: api/solvers.md

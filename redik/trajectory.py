@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 
 from . import _checks, _native
 from .errors import InvalidInput
-from .model.lie import checked_placement
+from .lie import checked_placement
 
 Target: TypeAlias = "np.ndarray | pin.SE3"
 """A point (d,) or a placement."""

@@ -1,11 +1,12 @@
 """The import graph draws the data flow: no import goes back up, and no module imports itself in a cycle.
 
 The layers, bottom to top (see the README's layout):
-errors and input checks -> model | resolve -> tasks | limits | trajectory -> solvers ->
+errors and input checks -> model | resolve | lie -> tasks | limits | trajectory -> solvers ->
 ellipsoid | plotting -> the ``redik`` facade -> viewer | sim -> experiments | benchmarks | ros -> cli.
 A module may import its own package and any lower layer; two packages of one layer never
 import each other (the model and the pure linear algebra of ``resolve`` know nothing of each
-other). Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
+other; ``lie``, the SE(3) helpers of tasks, trajectories and solvers, is not the model either).
+Imports under ``if TYPE_CHECKING:`` are annotations only and are not edges.
 
 The compiled core (``native/``) has the same rooms, read from its ``#include`` lines: core (Eigen
 glue) -> model | resolve -> collision -> tasks | limits | trajectory -> solvers -> module.cpp, and
@@ -34,6 +35,7 @@ LAYERS: dict[str, int] = {
     "redik._native": 1,
     "redik.model": 2,
     "redik.resolve": 2,
+    "redik.lie": 2,
     "redik.tasks": 3,
     "redik.limits": 3,
     "redik.trajectory": 3,
@@ -175,6 +177,9 @@ def test_the_checker_sees_an_upward_edge() -> None:
     assert "redik.model.kinematics" in GRAPH["redik.tasks.base"]
     assert "redik.resolve.kernel" in GRAPH["redik.solvers.stack"]
     assert any(target.startswith("redik.solvers") for target in GRAPH["redik"])
+    assert "redik.lie" in GRAPH["redik.tasks.pose"] and "redik.lie" in GRAPH["redik.trajectory"]
+    # The SE(3) helpers stand below everything that uses them: only the errors and the core.
+    assert GRAPH["redik.lie"] == {"redik.errors", "redik._native.model"}
 
 
 @pytest.mark.slow
@@ -198,9 +203,11 @@ NATIVE_LAYERS: dict[str, int] = {
     "solvers": 4,
     "module.cpp": 5,
 }
-# Each Python package's own room of redik._native (redik.model holds the collision model).
+# Each Python package's own room of redik._native (redik.model holds the collision model; redik.lie
+# is the door to the SE(3) functions of native/model).
 COUNTERPARTS = {
     "redik.model": "collision",
+    "redik.lie": "model",
     "redik.resolve": "resolve",
     "redik.tasks": "tasks",
     "redik.limits": "limits",

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redik.model import lie
+from redik import lie
 
 # Rotation angles where the formulas switch branch, and the ends of [0, pi].
 ANGLES = [0.0, 1e-9, 1e-5, 0.0999, 0.1, 0.1001, 0.4999, 0.5, 0.5001, 1.0, 2.5, np.pi - 1.001e-3,

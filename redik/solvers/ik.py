@@ -17,8 +17,8 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedundancyWarning
+from ..lie import rigid_inverse
 from ..limits import Limit, PositionLimit
-from ..model.lie import rigid_inverse
 from ..model.robot import Robot
 from ..tasks import PoseTask, PositionTask, Task
 from .options import OptionKeywords, Options

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedikError
-from ..model.lie import rigid_inverse
+from ..lie import rigid_inverse
 from ..model.robot import Robot
 from .ik import _check_robot, _middle, counts, restart_seed
 from .reach import Solutions, cached_reach

@@ -9,8 +9,8 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks, _native
+from ..lie import checked_placement
 from ..model.kinematics import Kinematics
-from ..model.lie import checked_placement
 from ..model.robot import Robot
 from .base import NativeTask
 
@@ -22,7 +22,7 @@ class PoseTask(NativeTask):
     Jacobian is ``Jlog6(T^{-1} M) J_local(q)``, exact, since
     d(T^{-1} M) = T^{-1} M [v_local]. It vanishes exactly when M = T.
     The compiled task is ``native/tasks/pose.cpp``, on Pinocchio's ``log6``
-    and ``Jlog6`` (:mod:`redik.model.lie`).
+    and ``Jlog6`` (:mod:`redik.lie`).
     """
 
     native: _native.tasks.PoseTask
@@ -64,7 +64,7 @@ class PoseTask(NativeTask):
         origin and its angular velocity, both in world axes (what
         :mod:`redik.trajectory` returns for poses). The residual lives in the
         frame's axes, so the rate is the target's motion seen from the frame,
-        through ``Jlog6`` (:func:`redik.model.lie.pose_residual_rate`).
+        through ``Jlog6`` (:func:`redik.lie.pose_residual_rate`).
         """
         return self.native.rate(kinematics.native, _checks.vector(velocity, 6, "velocity", copy=False))
 

@@ -7,8 +7,8 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from .. import _checks, _native
+from ..lie import checked_placement
 from ..model.kinematics import Kinematics
-from ..model.lie import checked_placement
 from ..model.robot import Robot
 from .base import NativeTask
 

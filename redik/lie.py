@@ -24,8 +24,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .._native.model import log3, log6_and_jacobian, pose_error, pose_residual_rate, rigid_inverse
-from ..errors import InvalidInput
+from ._native.model import log3, log6_and_jacobian, pose_error, pose_residual_rate, rigid_inverse
+from .errors import InvalidInput
 
 __all__ = [
     "checked_placement",
