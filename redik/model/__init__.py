@@ -1,4 +1,4 @@
-"""Robots: the Pinocchio model cut to a chain, its kinematics, weighting and the zoo of arms."""
+"""Robots: the Pinocchio model cut to a chain, its kinematics and the zoo of arms."""
 
 from . import zoo
 from .kinematics import Kinematics
