@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from .. import _checks, _native
 from ..errors import InvalidInput
+from ..lie import checked_placement
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
 
@@ -167,6 +168,48 @@ class NativeTask(Task):
         if type(self).write is NativeTask.write:
             return self.native
         return super().compiled()
+
+
+class PlacementTask(NativeTask):
+    """A built-in task whose target is a placement, held by its compiled pose task.
+
+    :class:`~redik.PoseTask` (a frame in the world) and
+    :class:`~redik.RelativePoseTask` (frame b in frame a) share their compiled
+    task (``native/tasks/pose.cpp``) and so their target and its rate.
+    """
+
+    native: _native.tasks.PoseTask
+    _target: pin.SE3
+
+    def _sync(self) -> None:
+        self._target = self.target
+
+    @property
+    def target(self) -> pin.SE3:
+        """The target placement, where a :class:`~redik.Controller` last moved it.
+
+        In the world for a :class:`~redik.PoseTask`, of frame b in frame a for a
+        :class:`~redik.RelativePoseTask`. It is a copy: assign a new one to move the target.
+        """
+        return pin.SE3(self.native.target)
+
+    @target.setter
+    def target(self, value: pin.SE3) -> None:
+        self._target, _ = checked_placement(value)
+        self.native.target = self._target.homogeneous
+
+    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
+        """How fast the residual changes (6,) when the target moves at ``velocity`` (6,).
+
+        ``velocity`` is ``(dp/dt, w)`` of the target, the velocity of its
+        origin and its angular velocity: in world axes for a
+        :class:`~redik.PoseTask` (what :mod:`redik.trajectory` returns for
+        poses), relative to frame a and in its axes for a
+        :class:`~redik.RelativePoseTask`. The residual lives in the (b) frame's
+        axes, so the rate is the target's motion seen from that frame, through
+        ``Jlog6`` (:func:`redik.lie.pose_residual_rate`).
+        """
+        return self.native.rate(kinematics.native, _checks.vector(velocity, 6, "velocity", copy=False))
 
 
 class _Bridge:

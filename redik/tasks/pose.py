@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from .. import _checks, _native
+from .. import _native
 from ..lie import checked_placement
 from ..model.kinematics import Kinematics
 from ..model.robot import Robot
-from .base import NativeTask
+from .base import PlacementTask
 
 
-class PoseTask(NativeTask):
+class PoseTask(PlacementTask):
     r"""``r(q) = log6(T^{-1} M(q))``: the twist from the target T to the frame M.
 
     The residual (linear, angular) is expressed in the frame itself. Its
@@ -24,8 +23,6 @@ class PoseTask(NativeTask):
     The compiled task is ``native/tasks/pose.cpp``, on Pinocchio's ``log6``
     and ``Jlog6`` (:mod:`redik.lie`).
     """
-
-    native: _native.tasks.PoseTask
 
     def __init__(
         self, robot: Robot, frame: str | int, target: pin.SE3, weight: ArrayLike | None = None
@@ -36,37 +33,10 @@ class PoseTask(NativeTask):
         self._target, _ = checked_placement(target)
         self.native = self._compile()
 
-    def _sync(self) -> None:
-        self._target = self.target
-
     def _compile(self) -> _native.tasks.PoseTask:
         return _native.tasks.PoseTask(
             self.robot.native, self.frame_id, -1, self._target.homogeneous, repr(self)
         )
-
-    @property
-    def target(self) -> pin.SE3:
-        """The target placement in the world, where a :class:`~redik.Controller` last moved it.
-
-        It is a copy: assign a new one to move the target.
-        """
-        return pin.SE3(self.native.target)
-
-    @target.setter
-    def target(self, value: pin.SE3) -> None:
-        self._target, _ = checked_placement(value)
-        self.native.target = self._target.homogeneous
-
-    def residual_rate(self, kinematics: Kinematics, velocity: ArrayLike) -> np.ndarray:
-        """How fast the residual changes (6,) when the target moves at ``velocity`` (6,).
-
-        ``velocity`` is ``(dp/dt, w)`` of the target, the velocity of its
-        origin and its angular velocity, both in world axes (what
-        :mod:`redik.trajectory` returns for poses). The residual lives in the
-        frame's axes, so the rate is the target's motion seen from the frame,
-        through ``Jlog6`` (:func:`redik.lie.pose_residual_rate`).
-        """
-        return self.native.rate(kinematics.native, _checks.vector(velocity, 6, "velocity", copy=False))
 
     def errors(self, kinematics: Kinematics) -> tuple[float, float]:
         """Position error |p - p_target| and rotation angle error, in m and rad."""
