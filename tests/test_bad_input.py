@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import PAPER_FORCE, PAPER_Q0
 
 import redik
+from tests.conftest import PAPER_FORCE, PAPER_Q0
 
 
 def _raises(kind: type[Exception], call, *needles: str) -> redik.RedikError:

@@ -16,7 +16,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from conftest import PLANAR_4R, ROOT
+
+from tests.conftest import PLANAR_4R, ROOT
 
 HANG = 1800
 """Seconds after which a command is taken to hang: far beyond any of these runs."""

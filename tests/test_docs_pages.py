@@ -5,7 +5,8 @@ from __future__ import annotations
 import re
 
 import pytest
-from conftest import ROOT
+
+from tests.conftest import ROOT
 
 PAGES = sorted((ROOT / "docs").glob("*.md"))
 BLOCKS = [

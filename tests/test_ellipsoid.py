@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET
 
 import redik
+from tests.conftest import PAPER_FORCE, PAPER_Q0, PAPER_TARGET
 
 
 @pytest.fixture

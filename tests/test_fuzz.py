@@ -16,17 +16,17 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-import corpus
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import PLANAR_4R, finite_difference
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import redik
 from redik.benchmarks.chains import planar_chain_urdf
 from redik.model import validation
+from tests import corpus
+from tests.conftest import PLANAR_4R, finite_difference
 
 FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from conftest import ROOT, require_mujoco
 from nbclient import NotebookClient
+
+from tests.conftest import ROOT, require_mujoco
 
 # Processes, browsers or kernels started per test: `pytest -m "not slow"` leaves them out.
 pytestmark = pytest.mark.slow

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from conftest import PLANAR_4R
 
 import redik
+from tests.conftest import PLANAR_4R
 
 FRAME = "panda_hand_tcp"
 

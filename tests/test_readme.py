@@ -7,7 +7,8 @@ import io
 import re
 
 import pytest
-from conftest import ROOT
+
+from tests.conftest import ROOT
 
 README = (ROOT / "README.md").read_text()
 

@@ -27,7 +27,7 @@ Three ways to do that are implemented side by side:
     what the secondary attains along the ellipsoid's axes,
     ``U U^T J_S dq = U U^T ds``. With kp > 0, ``dq_N`` itself changes with
     ``A``, because ``ds_P = J_S dq_P`` does; and where ``J_S Z`` is not
-    injective the total ``dq`` changes too (tests/test_methods.py). The
+    injective the total ``dq`` changes too (tests/resolve/test_methods.py). The
     projector needs *a* basis of that range, not its eigenvectors, so the
     eigenvector computation the paper calls its "major criticism" is replaced
     by one small QR.
