@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib.util
 
 import pytest
-from conftest import ROOT
+
+from tests.conftest import ROOT
 
 _spec = importlib.util.spec_from_file_location("check_site", ROOT / "docs" / "check_site.py")
 assert _spec is not None and _spec.loader is not None
