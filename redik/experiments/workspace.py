@@ -118,6 +118,26 @@ def spread_targets(count: int, margin: float = 0.02, links: ArrayLike = PAPER_LI
     return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=1)
 
 
+#: How much more a target at the rim costs than one near the base, per unit of radius beyond half the
+#: reach, at fixed gains: the far runs circle in limit cycles up to ``max_iter`` more often. Measured on
+#: 2026-12-21 over the 40 work units of :data:`FULL` (the compiled core, CPU time per unit): flat within
+#: 15 % up to half the reach, then rising to 2.65 times the near targets' cost at the rim. With a line
+#: search the cost does not grow with the radius (every unit within 15 % of the near ones' mean).
+FAR_COST_SLOPE = 3.6
+
+
+def expected_costs(setting: WorkspaceSetting) -> np.ndarray:
+    """(targets,) the expected cost of each target's work, relative to a target near the base.
+
+    The progress bar weighs each work unit by these, so that its estimate of the time left holds
+    from the first units on, which are the costliest (:func:`run_study` sends the outermost first).
+    The growth with the radius is :data:`FAR_COST_SLOPE`, scaled by the share of fixed-gain settings.
+    """
+    share = np.linalg.norm(spread_targets(setting.targets, setting.margin), axis=1) / reach(PAPER_LINKS)[1]
+    fixed = np.mean([gains.step_control == "fixed" for gains in setting.gains])
+    return 1.0 + fixed * FAR_COST_SLOPE * np.clip(share - 0.5, 0.0, None)
+
+
 def initial_guesses(setting: WorkspaceSetting, target_index: int) -> np.ndarray:
     """The (starts, 4) random initial guesses of one target, uniform on [-pi, pi)^4."""
     rng = np.random.default_rng([setting.seed, target_index])
@@ -423,28 +443,37 @@ def run_study(
             machine's cores, shut down at the end; pass any
             :class:`concurrent.futures.Executor` (a Dask ``client.get_executor()``,
             a Ray or thread pool) to run them elsewhere. It is not shut down.
-        progress: show a tqdm progress bar over targets.
+        progress: show a tqdm progress bar, each work unit weighed by its
+            :func:`expected_costs`, with the number of targets done beside it.
     """
     from tqdm import tqdm
 
     if setting.targets < 1 or setting.starts < 1 or setting.chunk < 1:
         raise redik.InvalidInput(f"targets, starts and chunk must be >= 1, got {setting}")
     targets = spread_targets(setting.targets, setting.margin)
-    # The outermost targets first: the targets go outwards with their index, and the far ones
-    # take several times longer (more limit cycles run to the cap), so a pool that gets them
-    # last ends with one worker busy and the others idle. The results are merged by index.
+    # The outermost targets first: the targets go outwards with their index, and at fixed gains the far
+    # ones take up to 2.7 times longer (more limit cycles run to the cap; expected_costs), so a pool that
+    # gets them last ends with one worker busy and the others idle. The results are merged by index.
     units = [
         list(range(start, min(start + setting.chunk, setting.targets)))
         for start in reversed(range(0, setting.targets, setting.chunk))
     ]
+    costs = expected_costs(setting)
+    # Percent of the expected cost. Smoothing 0 estimates the time left from the mean rate since the
+    # start, not from the last few units: they are few, and they end in bursts.
+    bar_format = "{desc}: {percentage:3.0f}%|{bar}| {postfix} [{elapsed}<{remaining}]"
     begin = time.perf_counter()
     with contextlib.nullcontext(executor) if executor is not None else worker_pool() as pool:
-        futures: dict[Future[TargetRuns], int] = {
-            pool.submit(solve_targets, setting, unit): len(unit) for unit in units
-        }
+        futures: list[Future[TargetRuns]] = [pool.submit(solve_targets, setting, unit) for unit in units]
         parts = []
-        with tqdm(total=setting.targets, unit="target", desc="workspace", disable=not progress) as bar:
+        with tqdm(
+            total=100.0, desc="workspace", bar_format=bar_format, smoothing=0.0, disable=not progress
+        ) as bar:
+            bar.set_postfix_str(f"0/{setting.targets} targets", refresh=False)
             for future in as_completed(futures):
                 parts.append(future.result())
-                bar.update(futures[future])
+                solved = np.concatenate([part.indices for part in parts])
+                spent = 100.0 if solved.size == setting.targets else 100.0 * costs[solved].sum() / costs.sum()
+                bar.set_postfix_str(f"{solved.size}/{setting.targets} targets", refresh=False)
+                bar.update(float(spent) - bar.n)
     return WorkspaceStudy(setting, targets, _merge(parts), time.perf_counter() - begin)
