@@ -257,6 +257,10 @@ def test_redik_paper_is_in_the_command_line() -> None:
     assert finished.returncode == 0 and "paper" in finished.stdout
     help_text = _command("--help")
     assert help_text.returncode == 0 and "--quick" in help_text.stdout and "--out" in help_text.stdout
+    # argparse wraps the description: compare without the line breaks.
+    described = " ".join(help_text.stdout.split())
+    for name in OUTPUTS:
+        assert name in described, f"redik paper --help does not list {name}"
 
 
 def test_redik_paper_rejects_bad_workers(tmp_path: Path) -> None:

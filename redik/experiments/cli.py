@@ -19,7 +19,8 @@ def add_parser(commands: Any) -> None:
         help="reproduce the paper's 4R study (Figs. 3-6) and the workspace study",
         description=(
             "Run the paper's Section 6 on the planar 4R arm and the study over its workspace; "
-            "write fig3.png, fig4.png, fig5.png, fig6.png, workspace.png and summary.json. "
+            "write fig3.png, fig4.png, fig5.png, fig6.png, workspace.png, workspace_line_search.png "
+            "and summary.json. "
             "Ctrl-C (or SIGTERM) stops it and its worker processes."
         ),
     )

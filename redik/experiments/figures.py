@@ -49,10 +49,11 @@ def _gains(gains: Gains, separator: str = ", ") -> str:
             return (
                 f"line search{separator}"
                 + (f"damping {gains.damping:g}" if gains.damping else "undamped")
-                + " (fixed)"
+                + ("\n" if separator == "\n" else " ")
+                + "(fixed)"
             )
         return "line search" + damped
-    return f"$k_P$ = {gains.kp:g}, $k_S$ = {gains.ks:g}" + damped
+    return f"$k_P$ = {gains.kp:g}{separator}$k_S$ = {gains.ks:g}" + damped
 
 
 def _style(method: str) -> dict[str, Any]:
@@ -284,7 +285,8 @@ def workspace(study: WorkspaceStudy) -> Figure:
         if unstable.any():
             label = "global minimum an unstable fixed point (no run can settle there)"
             axis.plot(*study.targets[unstable].T, "x", color="tab:red", ms=9, mew=1.5, ls="none", label=label)
-            axis.legend(fontsize=8, loc="lower left")
+            # Below the map, clear of every target (inside, it hid the ones near its corner).
+            axis.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), frameon=False)
         fixed = (
             f"{stats.minimum_fixed_rate:.0%} of the global minima are fixed points of the method"
             if stats.gains.step_control == "fixed"
@@ -350,8 +352,11 @@ def workspace(study: WorkspaceStudy) -> Figure:
         )
     names = [s.gains.method + "\n" + _gains(s.gains, separator="\n") for s in statistics]
     bars.set_xticks(positions, names)
-    bars.set_ylim(0.0, 1.18)
-    _finish(bars, "per method and step", "", "share of runs (-)", "center right")
+    bars.set_ylim(0.0, 1.3)
+    bars.set_yticks(np.linspace(0.0, 1.0, 6))
+    _finish(bars, "per method and step", "", "share of runs (-)", None)
+    # In a band of its own above the medians, clear of every bar (at the right, it covered one).
+    bars.legend(fontsize=8, loc="upper center", ncol=2)
     figure.suptitle(
         f"Workspace study: {study.setting.targets} targets over the reachable disc x "
         f"{study.setting.starts} random starts each, f = (0, 1) N, A = I"

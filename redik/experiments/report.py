@@ -38,6 +38,21 @@ OUTPUTS = (
 )
 
 
+def _rounded(value: Any) -> Any:
+    """``value`` with every float rounded to 12 significant digits.
+
+    So that summary.json stores a rate of 199 in 500 as 0.398, not 0.39799999999999996;
+    12 digits are far below any spread the study measures.
+    """
+    if isinstance(value, float):
+        return float(f"{value:.12g}")
+    if isinstance(value, dict):
+        return {key: _rounded(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_rounded(item) for item in value]
+    return value
+
+
 def _vector(values: np.ndarray) -> list[float]:
     return [round(float(v), 6) for v in values]
 
@@ -194,7 +209,7 @@ def write_report(
         "quick": quick,
         **{name: workspace_summary(study) for name, study in studies.items()},
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / "summary.json").write_text(json.dumps(_rounded(summary), indent=2) + "\n")
     stage.done()
     return summary
 

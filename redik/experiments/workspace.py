@@ -487,7 +487,7 @@ def run_study(
     costs = expected_costs(setting)
     # Percent of the expected cost. Smoothing 0 estimates the time left from the mean rate since the
     # start, not from the last few units: they are few, and they end in bursts.
-    bar_format = "{desc}: {percentage:3.0f}%|{bar}| {postfix} [{elapsed}<{remaining}]"
+    bar_format = "{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]"
     begin = time.perf_counter()
     with contextlib.nullcontext(executor) if executor is not None else worker_pool() as pool:
         futures: list[Future[TargetRuns]] = [

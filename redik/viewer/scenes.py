@@ -134,7 +134,8 @@ def self_motion_view(
     caption = (
         f"{robot.name}: the hand ({tip}) holds its pose while the arm lowers the joint torques of "
         f"a {newtons:g} N load (arrow): {method} projection, {result.iterations} iterations, "
-        f"|τ| {tau[0]:.2f} → {tau[1]:.2f} N·m, largest pose error {drift:.1e}. Purple ghost: the start; "
+        f"|τ| {tau[0]:.2f} → {tau[1]:.2f} N·m, largest pose error {drift:.1e} (m and rad: the norm "
+        "of its SE(3) log). Purple ghost: the start; "
         "red ball and axes: the hand's target pose.\n"
         f"At {elbow}, {scale:g}× the manipulability ellipsoids of its position: orange, what it "
         f"can do while the hand keeps its position (rank {ellipsoid.lengths.size}); "
