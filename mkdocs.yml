@@ -9,9 +9,17 @@ theme:
     - content.code.copy
 nav:
   - Home: index.md
+  - Reproducing the paper: paper.md
+  - Options and limits: options.md
+  - Collisions: collisions.md
+  - Inverse kinematics: ik.md
+  - Tracking and whole-body: tracking.md
+  - Viewer: viewer.md
   - MuJoCo: mujoco.md
   - ROS 2: ros.md
+  - Performance: performance.md
   - Reliability: reliability.md
+  - Design: design.md
   - API reference:
       - Robots: api/model.md
       - Tasks: api/tasks.md
