@@ -44,3 +44,10 @@ def test_readme_gives_the_two_newcomer_commands_and_ci_runs_the_test_one() -> No
     assert len(tests) == 1 and "pip install" in tests[0]
     ci = (ROOT / ".ci" / "run").read_text()
     assert tests[0] in ci.splitlines()
+
+
+def test_readme_is_a_front_door_and_links_pages_that_exist() -> None:
+    # At most ~300 lines: the rest lives on the docs pages, which it links.
+    assert len(README.splitlines()) <= 300
+    for page in re.findall(r"\]\((docs/[^)#]+)", README):
+        assert (ROOT / page).is_file(), f"README links {page}, which does not exist"
