@@ -12,15 +12,22 @@ from typing import TYPE_CHECKING, Any
 # names the core asks for; the core is then checked against the coal it finds (_check_compiled_core).
 import pinocchio as _pinocchio  # noqa: F401
 
+_UNBUILT = (
+    "In a source tree that was not built, install it with `pip install -e .` from the clone, or, after "
+    "`pip install .`, run from another folder than the clone's root (there the clone's redik/ folder, "
+    "which has no compiled core, shadows the installed package); after an upgrade of pin or coal, "
+    "reinstall redik (pip install --force-reinstall --no-deps redik) so that it is built against them"
+)
 try:
     from . import _native
 except ImportError as _missing:
     raise ImportError(
-        f"redik's compiled core (redik._native) cannot be imported from {__path__[0]}: {_missing}. In a "
-        "source tree that was not built, install it with `pip install -e .` from the clone, or run from "
-        "another folder after `pip install .`; after an upgrade of pin or coal, reinstall redik "
-        "(pip install --force-reinstall --no-deps redik) so that it is built against them"
+        f"redik's compiled core (redik._native) cannot be imported from {__path__[0]}: {_missing}. {_UNBUILT}"
     ) from _missing
+# An unbuilt source tree has redik/_native/ with the core's stubs only, which Python imports as an
+# empty namespace package: no file of its own.
+if getattr(_native, "__file__", None) is None:
+    raise ImportError(f"redik's compiled core (redik._native) is not built in {__path__[0]}. {_UNBUILT}")
 
 
 def _check_compiled_core() -> None:

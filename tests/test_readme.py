@@ -5,6 +5,9 @@ from __future__ import annotations
 import contextlib
 import io
 import re
+import shutil
+import subprocess
+import sys
 
 import pytest
 from conftest import ROOT
@@ -51,3 +54,21 @@ def test_readme_is_a_front_door_and_links_pages_that_exist() -> None:
     assert len(README.splitlines()) <= 300
     for page in re.findall(r"\]\((docs/[^)#]+)", README):
         assert (ROOT / page).is_file(), f"README links {page}, which does not exist"
+
+
+def test_a_script_in_an_unbuilt_clone_is_told_where_to_run(tmp_path) -> None:
+    # What the Quickstart warns of: after `pip install .`, Python started in the clone's root imports
+    # the clone's redik/ (no compiled core; its redik/_native/ holds stubs only) and must say so.
+    shutil.copytree(ROOT / "redik", tmp_path / "redik", ignore=shutil.ignore_patterns("*.so", "__pycache__"))
+    # An editable install maps `redik` to the clone through a finder of its own; without it,
+    # the current folder comes first, as it does for a plain install.
+    code = (
+        "import sys; sys.meta_path = [f for f in sys.meta_path if 'editable' not in repr(f).lower()]; "
+        "sys.modules.pop('redik', None); import redik"
+    )
+    finished = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
+    assert finished.returncode != 0
+    assert "redik's compiled core (redik._native) is not built" in finished.stderr
+    assert "run from another folder" in finished.stderr
