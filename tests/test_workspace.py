@@ -170,3 +170,12 @@ def test_statistics_follow_their_definitions(small_study: workspace.WorkspaceStu
 def test_study_refuses_an_empty_setting() -> None:
     with pytest.raises(redik.InvalidInput, match="targets, starts and chunk"):
         workspace.run_study(workspace.WorkspaceSetting(targets=0), progress=False)
+
+
+def test_the_progress_bar_weighs_the_far_targets_at_fixed_gains_only() -> None:
+    fixed = workspace.expected_costs(workspace.FULL)
+    radius = np.linalg.norm(workspace.spread_targets(workspace.FULL.targets, workspace.FULL.margin), axis=1)
+    assert fixed.shape == (workspace.FULL.targets,)
+    assert np.all(fixed[radius <= 0.5 * radius.max()] == 1.0)
+    assert np.all(np.diff(fixed[np.argsort(radius)]) >= 0.0) and 2.0 < fixed.max() < 3.5
+    assert np.all(workspace.expected_costs(workspace.FULL_LINE_SEARCH) == 1.0)
