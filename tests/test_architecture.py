@@ -287,3 +287,42 @@ def test_the_include_checker_sees_the_rooms_below() -> None:
     assert "collision" in native_includes(NATIVE / "limits" / "collisions.hpp")
     assert "resolve" in native_rooms_used("redik.resolve.kernel")
     assert "tasks" in native_rooms_used("redik.tasks.position")
+
+
+# A declaration of the compiled core: a name, then a parameter list (one level of nested parentheses), then
+# `const`, a body, a `;` or a constructor's initialisers.
+DECLARATION = re.compile(
+    r"\b([A-Za-z_][\w:]*)\s*\(((?:[^()]|\([^()]*\))*)\)\s*(?:const\s*)?(?:noexcept\s*)?[{;:]"
+)
+NOT_FUNCTIONS = {"if", "for", "while", "switch", "return", "require", "sizeof", "catch", "static_assert"}
+
+
+def native_signatures(text: str) -> list[tuple[str, int]]:
+    """The functions declared or defined in C++ source, each with its number of parameters."""
+    # Comments and strings say nothing of signatures.
+    text = re.sub(r"//[^\n]*|\"(?:\\.|[^\"\\])*\"", "", text)
+    found = []
+    for match in DECLARATION.finditer(text):
+        name, parameters = match.groups()
+        first = parameters.split(",")[0]
+        # A parameter list declares a type and a name; a call passes values (no space between two words).
+        if name in NOT_FUNCTIONS or not re.search(r"\w[\s&*]+\w", first):
+            continue
+        depth, count = 0, 1
+        for char in parameters:
+            depth += char in "<([{"
+            depth -= char in ">)]}"
+            count += char == "," and depth == 0
+        found.append((name, count))
+    return found
+
+
+def test_no_signature_of_the_compiled_core_takes_more_than_six_parameters() -> None:
+    for path in NATIVE_FILES:
+        for name, count in native_signatures(path.read_text()):
+            assert count <= 6, f"native/{path.relative_to(NATIVE)}: {name} takes {count} parameters"
+
+
+def test_the_signature_checker_counts_parameters() -> None:
+    source = "void resolve(const Resolution& s, const Box* box,\n    Rows& rows) const;\nx = call(a, b);"
+    assert native_signatures(source) == [("resolve", 3)]

@@ -88,7 +88,7 @@ void bind_collision(nb::module_& m) {
         .def("near", [](const World& w, PairState& state, Kinematics& kinematics, double within) {
             std::vector<Index> pairs;
             std::vector<double> distances;
-            Matrix point1, point2, normal, gradient;
+            Witnesses nearest;
             {
                 nb::gil_scoped_release release;
                 w.place(state, kinematics);
@@ -98,9 +98,9 @@ void bind_collision(nb::module_& m) {
                     w.cull(state, std::max(within, 0.0), std::numeric_limits<double>::quiet_NaN());
                 w.run(state);
                 w.read(state, within, pairs, distances);
-                w.witness(state, kinematics.joint_jacobians(), pairs, point1, point2, normal, gradient);
+                w.witness(state, kinematics.joint_jacobians(), pairs, nearest);
             }
-            return std::make_tuple(pairs, distances, point1, point2, normal, gradient);
+            return std::make_tuple(pairs, distances, nearest.point1, nearest.point2, nearest.normal, nearest.gradient);
         }, "state"_a, "kinematics"_a, "within"_a,
              "The pairs closer than within (m) at the pass's configuration: their indices, distances, witness "
              "points (r, 3) on each body, normals (r, 3) and gradients dd/dq (r, nv). Pairs whose capsule bound is "

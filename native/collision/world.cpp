@@ -183,20 +183,20 @@ void World::read(const PairState& state, double within, std::vector<Index>& pair
 }
 
 void World::witness(const PairState& state, const Matrix6x& jacobians, const std::vector<Index>& pairs,
-                    Matrix& point1, Matrix& point2, Matrix& normal, Matrix& gradient) const {
+                    Witnesses& out) const {
     const Index count = static_cast<Index>(pairs.size()), nv = robot_->nv();
-    point1.resize(count, 3);
-    point2.resize(count, 3);
-    normal.resize(count, 3);
-    gradient.setZero(count, nv);
+    out.point1.resize(count, 3);
+    out.point2.resize(count, 3);
+    out.normal.resize(count, 3);
+    out.gradient.setZero(count, nv);
     for (Index i = 0; i < count; ++i) {
         const Index p = pairs[static_cast<size_t>(i)];
         const auto [one, other] = pairs_[static_cast<size_t>(p)];
         const Vector3 n = state.results.col(p).segment<3>(1), p1 = state.results.col(p).segment<3>(4),
                       p2 = state.results.col(p).segment<3>(7);
-        normal.row(i) = n.transpose();
-        point1.row(i) = p1.transpose();
-        point2.row(i) = p2.transpose();
+        out.normal.row(i) = n.transpose();
+        out.point1.row(i) = p1.transpose();
+        out.point2.row(i) = p2.transpose();
         // d = n . (p2 - p1): each body's point moves with (n; p x n)^T J over the joints that move that body.
         Vector6 dual1, dual2;
         dual1 << n, p1.cross(n);
@@ -207,7 +207,7 @@ void World::witness(const PairState& state, const Matrix6x& jacobians, const std
             double value = 0.0;
             if (moves2[static_cast<size_t>(v)]) value += dual2.dot(jacobians.col(v));
             if (moves1[static_cast<size_t>(v)]) value -= dual1.dot(jacobians.col(v));
-            gradient(i, v) = value;
+            out.gradient(i, v) = value;
         }
     }
 }

@@ -84,6 +84,12 @@ struct PairState {
     std::unique_ptr<Solvers> solvers;
 };
 
+// Where the listed pairs are nearest: the witness points on each body and the normals (r, 3) in the world, and
+// the gradients dd/dq (r, nv) of their distances.
+struct Witnesses {
+    Matrix point1, point2, normal, gradient;
+};
+
 class World {
   public:
     // GJK and EPA tolerance: see distances.py's TOLERANCE.
@@ -120,7 +126,7 @@ class World {
     // The witness points, normals (r, 3) and gradients dd/dq (r, nv) of the listed pairs, from the world-frame
     // joint Jacobians of the pass that placed them.
     void witness(const PairState& state, const Matrix6x& joint_jacobians, const std::vector<Index>& pairs,
-                 Matrix& point1, Matrix& point2, Matrix& normal, Matrix& gradient) const;
+                 Witnesses& out) const;
 
     // The state of the guarantee of limits/collisions.cpp, after a pass over the pairs cull() selected:
     // distance = the bound, replaced by coal's for the measured pairs. Returns whether a pair is within margin.

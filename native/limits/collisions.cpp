@@ -49,8 +49,8 @@ void CollisionLimit::rows(Kinematics& kinematics, RowsBuilder& rows, LimitState*
     for (Index p = 0; p < distance.size(); ++p)
         if (distance[p] < influence_) near.push_back(p);
     if (near.empty()) return;
-    Matrix point1, point2, normal, gradient;
-    world_->witness(*s.pairs, kinematics.joint_jacobians(), near, point1, point2, normal, gradient);
+    Witnesses witnesses;
+    world_->witness(*s.pairs, kinematics.joint_jacobians(), near, witnesses);
     const double rate = -xi_ / (influence_ - margin_);
     Vector lower(static_cast<Index>(near.size()));
     std::vector<std::pair<std::string, std::string>> names;
@@ -58,7 +58,7 @@ void CollisionLimit::rows(Kinematics& kinematics, RowsBuilder& rows, LimitState*
         lower[static_cast<Index>(k)] = rate * (distance[near[k]] - margin_);
         names.push_back(world_->names()[static_cast<size_t>(near[k])]);
     }
-    rows.append(gradient, lower, std::move(names));
+    rows.append(witnesses.gradient, lower, std::move(names));
 }
 
 double CollisionLimit::admit(Kinematics& kinematics, const Vector& dq, const Landing& landing, LimitState* state) const {

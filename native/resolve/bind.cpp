@@ -27,12 +27,8 @@ Resolved resolve_checked(const Resolution& s, const ConstMatrixRef& jacobians, c
     require(!box || (box->lower.size() == nv && box->upper.size() == nv), "the box must be (nv,) on both sides");
     require(!rows || rows->matrix.cols() == nv, "rows must be (r, nv)");
     require(!feedforward || feedforward->size() == rows_count, "feedforward must be (L,)");
-    Resolved out;
-    {
-        nb::gil_scoped_release release;
-        resolve(s, jacobians, residuals, box, rows, feedforward ? &*feedforward : nullptr, out);
-    }
-    return out;
+    nb::gil_scoped_release release;
+    return resolve(s, jacobians, residuals, box, rows, feedforward ? &*feedforward : nullptr);
 }
 
 }  // namespace

@@ -146,9 +146,11 @@ LevelSteps saturate(const Resolution& s, Levels levels, const Box& box, Mask& sa
     return out;
 }
 
-LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const Rows& rows_in, Mask& saturated,
-                     Mask& active, Conflict& conflict) {
+LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const Rows& rows_in, Held& held) {
     const Index n = levels.jacobians.cols(), r = rows_in.count();
+    Mask& saturated = held.saturated;
+    Mask& active = held.active;
+    Conflict& conflict = held.conflict;
     Rows rows = rows_in;
     Vector fixed = Vector::Zero(n);
     saturated.setConstant(n, false);

@@ -26,8 +26,14 @@ struct Conflict {
     double scale = 1.0;    // the fraction of the step taken
     bool box_kept = true;  // the shortened step is still within the box
 };
-LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const Rows& rows, Mask& saturated,
-                     Mask& active, Conflict& conflict);
+// What the limits held at a step: the joints fixed at a bound of the box, the rows met as equalities, and any
+// conflict between the two.
+struct Held {
+    Mask saturated;  // (n,)
+    Mask active;     // (r,)
+    Conflict conflict;
+};
+LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const Rows& rows, Held& held);
 
 // Levenberg-Marquardt step of a single task, saturated at the box (see damped.py). The object holds the
 // scratch space for n joints, so that the IK loop, which takes one step per trial, allocates nothing.

@@ -51,11 +51,12 @@ double projected_gradient(const ConstMatrixRef& jacobian, const ConstVectorRef& 
 
 // The primary within a subspace Z (n, D): dq_P = Z x, x the Z^T A Z-shortest least-squares solution of
 // (J_P Z) x = wanted; with the null basis left below (see active_set.py).
-LeastSquares primary_within(const ConstMatrixRef& jacobian, const Matrix& null, const ConstVectorRef& wanted,
-                            const Matrix& weighting, bool weighted, double damping, double tol) {
-    const Matrix reduced_weighting = weighted ? Matrix(null.transpose() * weighting * null) : Matrix();
+LeastSquares primary_within(const Resolution& s, const Levels& levels, const ConstMatrixRef& jacobian,
+                            const Matrix& null, const ConstVectorRef& wanted, double tol) {
+    const bool weighted = s.weighted();
+    const Matrix reduced_weighting = weighted ? Matrix(null.transpose() * levels.weighting * null) : Matrix();
     const LeastSquares coordinates =
-        weighted_pseudoinverse(jacobian * null, wanted, reduced_weighting, weighted, damping, tol);
+        weighted_pseudoinverse(jacobian * null, wanted, reduced_weighting, weighted, s.damping, tol);
     return {null * coordinates.x, null * coordinates.null, coordinates.rank};
 }
 
@@ -81,8 +82,7 @@ LevelSteps resolve_levels(const Resolution& s, const Levels& levels, const Least
         Vector dq;
         Index rank = 0;
         if (level == 0 && above) {
-            LeastSquares primary = primary_within(jacobian, above->null, target - jacobian * total, levels.weighting,
-                                                  s.weighted(), s.damping, tol);
+            LeastSquares primary = primary_within(s, levels, jacobian, above->null, target - jacobian * total, tol);
             dq = primary.x + above->x;
             null = std::move(primary.null);
             rank = primary.rank;

@@ -34,8 +34,9 @@ Index first_non_finite_row(const ConstMatrixRef& jacobians, const ConstVectorRef
 
 }  // namespace
 
-void resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals, const Box* box,
-             const Rows* rows, const Vector* feedforward, Resolved& out) {
+Resolved resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals,
+                 const Box* box, const Rows* rows, const Vector* feedforward) {
+    Resolved out;
     const Index k = s.levels(), nv = jacobians.cols(), count = rows ? rows->count() : 0;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     out.increments.resize(k + 1, nv);
@@ -58,7 +59,7 @@ void resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVe
         out.ranks.setZero(k);
         out.nullities.setZero(k);
         out.step_norm = nan;
-        return;
+        return out;
     }
     Levels levels;
     levels.jacobians = jacobians;
@@ -82,11 +83,13 @@ void resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVe
     if (feedforward != nullptr) levels.wanted += *feedforward;
     LevelSteps steps;
     if (count > 0) {
-        Conflict conflict;
-        steps = constrain(s, std::move(levels), box, *rows, out.saturated, out.active, conflict);
-        out.conflict = conflict.found;
-        out.row_scale = conflict.scale;
-        out.box_kept = conflict.box_kept;
+        Held held;
+        steps = constrain(s, std::move(levels), box, *rows, held);
+        out.saturated = std::move(held.saturated);
+        out.active = std::move(held.active);
+        out.conflict = held.conflict.found;
+        out.row_scale = held.conflict.scale;
+        out.box_kept = held.conflict.box_kept;
     } else if (box != nullptr) {
         steps = saturate(s, std::move(levels), *box, out.saturated);
     } else {
@@ -98,6 +101,7 @@ void resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVe
     out.nullities = steps.nullities;
     out.stationarity = steps.stationarity;
     out.step_norm = steps.finite ? out.increments.row(0).norm() : nan;
+    return out;
 }
 
 }  // namespace redik

@@ -10,7 +10,7 @@ namespace redik {
 // Resolve one configuration's stack: jacobians (L, nv) and residuals (L,) of the levels, the box and the rows
 // of the limits (nullptr: none), and the feed-forward term (L,) of a tracking law (nullptr: none). Each level
 // wants dp = -kp r_P + f_P (primary) or ds = -ks W s + f (lower levels).
-void resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals, const Box* box,
-             const Rows* rows, const Vector* feedforward, Resolved& out);
+Resolved resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals,
+                 const Box* box, const Rows* rows, const Vector* feedforward);
 
 }  // namespace redik

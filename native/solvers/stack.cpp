@@ -151,8 +151,8 @@ const StepResult& Workspace::resolve_with(const Vector* feedforward, Resolution&
     const bool limited = !d.limits.empty();
     const Vector& q = q_;
     Resolved& resolved = result_.resolved;
-    resolve(resolution, result_.jacobians, result_.residuals, limited ? &box_ : nullptr,
-            rows_.rows.count() > 0 ? &rows_.rows : nullptr, feedforward, resolved);
+    resolved = resolve(resolution, result_.jacobians, result_.residuals, limited ? &box_ : nullptr,
+                       rows_.rows.count() > 0 ? &rows_.rows : nullptr, feedforward);
     if (!std::isfinite(resolved.step_norm)) not_finite(q);
     result_.active.clear();
     for (Index row = 0; row < resolved.active.size(); ++row)

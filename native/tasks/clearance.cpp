@@ -25,8 +25,8 @@ void ClearanceTask::write(Kinematics& kinematics, VectorRef residual, MatrixRef 
     std::vector<Index> near;
     std::vector<double> distances;
     world_->read(*state, influence_, near, distances);
-    Matrix point1, point2, normal, gradient;
-    world_->witness(*state, kinematics.joint_jacobians(), near, point1, point2, normal, gradient);
+    Witnesses witnesses;
+    world_->witness(*state, kinematics.joint_jacobians(), near, witnesses);
     {
         std::lock_guard<std::mutex> lock(mutex_);
         idle_.push_back(std::move(state));
@@ -34,7 +34,7 @@ void ClearanceTask::write(Kinematics& kinematics, VectorRef residual, MatrixRef 
     Vector gap(static_cast<Index>(near.size()));
     for (size_t k = 0; k < near.size(); ++k) gap[static_cast<Index>(k)] = (influence_ - distances[k]) / influence_;
     residual[0] = gap.squaredNorm();
-    jacobian.row(0) = (-2.0 / influence_) * (gap.transpose() * gradient);
+    jacobian.row(0) = (-2.0 / influence_) * (gap.transpose() * witnesses.gradient);
     if (near.empty()) jacobian.setZero();
 }
 

@@ -77,7 +77,7 @@ void bind_trajectory(nb::module_& m) {
         .def(nb::new_([](const Vector3& center, double radius, double period, const Eigen::Matrix<double, 2, 3>& axes,
                          std::tuple<double, double, double> timing, std::optional<Matrix3> orientation) {
             const auto [phase, start, end] = timing;
-            return std::make_shared<Circle>(center, radius, period, axes, phase, start, end,
+            return std::make_shared<Circle>(CirclePath{center, radius, axes, period, phase}, start, end,
                                             orientation ? &*orientation : nullptr);
         }), "center"_a, "radius"_a, "period"_a, "axes"_a, "timing"_a, "orientation"_a = nb::none(),
              "axes (2, 3): the circle's plane; timing: (phase, start, end); orientation: a placement's, else a point.");

@@ -74,16 +74,15 @@ Sample Waypoints::sample(double t) const {
     return out;
 }
 
-Circle::Circle(const Vector3& center, double radius, double period, const Eigen::Matrix<double, 2, 3>& axes,
-               double phase, double start, double end, const Matrix3* orientation)
+Circle::Circle(const CirclePath& path, double start, double end, const Matrix3* orientation)
     : Trajectory(start, end),
-      center_(center),
-      u_(axes.row(0).transpose()),
-      v_(axes.row(1).transpose()),
-      radius_(radius),
-      rate_(2.0 * M_PI / period),
-      phase_(phase) {
-    require(radius > 0.0 && period > 0.0, "radius and period must be > 0");
+      center_(path.center),
+      u_(path.axes.row(0).transpose()),
+      v_(path.axes.row(1).transpose()),
+      radius_(path.radius),
+      rate_(2.0 * M_PI / path.period),
+      phase_(path.phase) {
+    require(path.radius > 0.0 && path.period > 0.0, "radius and period must be > 0");
     if (orientation != nullptr) {
         placed_ = true;
         orientation_ = *orientation;

@@ -49,12 +49,20 @@ class Waypoints final : public Trajectory {
     bool placed_, linear_;
 };
 
-// A point going round a circle, c + r (cos theta u + sin theta v), theta = phase + 2 pi (t - start) / period;
-// placements of a fixed orientation if one is given.
+// A circle in space, and how a point goes round it: c + r (cos theta u + sin theta v) at the angle theta.
+struct CirclePath {
+    Vector3 center;
+    double radius;
+    Eigen::Matrix<double, 2, 3> axes;  // u and v, the rows: the circle's plane
+    double period;  // s per turn
+    double phase;   // theta at the start
+};
+
+// A point going round a circle, theta = phase + 2 pi (t - start) / period; placements of a fixed orientation
+// if one is given.
 class Circle final : public Trajectory {
   public:
-    Circle(const Vector3& center, double radius, double period, const Eigen::Matrix<double, 2, 3>& axes, double phase,
-           double start, double end, const Matrix3* orientation);
+    Circle(const CirclePath& path, double start, double end, const Matrix3* orientation);
     Sample sample(double t) const override;
 
   private:

@@ -268,3 +268,16 @@ def test_redik_paper_rejects_bad_workers(tmp_path: Path) -> None:
     assert finished.returncode == 2
     assert "--workers must be at least 1" in finished.stderr
     assert "Traceback" not in finished.stderr
+
+
+def test_the_slow_gradient_run_needs_the_cap_the_paper_page_states() -> None:
+    # docs/paper.md: at (0.005, 0.0025), (b) converges in 4 319 iterations; the default cap stops it early.
+    hand, torque = paper.paper_tasks()
+    settings = dict(method="gradient", kp=0.005, ks=0.0025, tol=1e-10)
+    capped = redik.solve(hand, torque, paper.Q0, **settings)
+    assert not capped.converged and capped.iterations == 1000
+    assert round(float(np.linalg.norm(torque.residual(capped.q))), 4) == 1.7913
+    enough = redik.solve(hand, torque, paper.Q0, max_iter=4319, **settings)
+    assert enough.converged and enough.iterations == 4319
+    assert round(float(np.linalg.norm(torque.residual(enough.q))), 4) == 1.8010
+    assert not redik.solve(hand, torque, paper.Q0, max_iter=4318, **settings).converged
