@@ -91,7 +91,7 @@ Attempt Reach::descend(Workspaces& workspaces, Vector q, Index max_iter, Iterate
     std::vector<double> energies{energy};
     Index steps = 0;
     while (!converged && steps < max_iter) {
-        const StepResult& step = current->resolve_prepared(nullptr, std::sqrt(scale * energy));
+        const StepResult& step = current->trial(std::sqrt(scale * energy));
         Vector candidate = current->integrate(q, step.resolved.increments.row(0).transpose());
         const double trial_energy = energy_of(trial->prepare(candidate, rest).residuals);
         ++steps;

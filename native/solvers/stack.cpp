@@ -147,12 +147,43 @@ void Workspace::prepare_with(const Vector& q, const Vector& previous, Resolution
 }
 
 const StepResult& Workspace::resolve_with(const Vector* feedforward, Resolution& resolution) {
+    result_.resolved = resolve(resolution, result_.jacobians, result_.residuals,
+                               definition_->limits.empty() ? nullptr : &box_,
+                               rows_.rows.count() > 0 ? &rows_.rows : nullptr, feedforward);
+    return guarded();
+}
+
+const StepResult& Workspace::trial(double damping) {
+    require(prepared_ != nullptr, "trial() follows prepare()");
+    const Resolution& resolution = *prepared_;
+    if (resolution.levels() != 1 || definition_->limits.empty() || rows_.rows.count() > 0 || resolution.weighted() ||
+        !(damping > 0.0))
+        return resolve_prepared(nullptr, damping);
+    const Index nv = definition_->robot->nv();
+    if (!damped_) damped_ = std::make_unique<DampedStep>(nv);
+    trial_step_.resize(nv);
+    Resolved& resolved = result_.resolved;
+    resolved.bad_row = -1;
+    for (Index row = 0; row < result_.residuals.size() && resolved.bad_row < 0; ++row)
+        if (!std::isfinite(result_.residuals[row]) || !result_.jacobians.row(row).allFinite()) resolved.bad_row = row;
+    if (resolved.bad_row >= 0) not_finite(q_);
+    (*damped_)(result_.jacobians, resolution.gains[0] * result_.residuals, damping, box_, trial_step_);
+    resolved.increments.resize(2, nv);
+    resolved.increments.row(0) = trial_step_.transpose();
+    resolved.increments.row(1) = trial_step_.transpose();
+    resolved.step_norm = trial_step_.allFinite() ? trial_step_.norm() : std::numeric_limits<double>::quiet_NaN();
+    resolved.active.resize(0);
+    resolved.conflict = false;
+    resolved.row_scale = 1.0;
+    resolved.box_kept = true;
+    return guarded();
+}
+
+const StepResult& Workspace::guarded() {
     const Definition& d = *definition_;
     const bool limited = !d.limits.empty();
     const Vector& q = q_;
     Resolved& resolved = result_.resolved;
-    resolved = resolve(resolution, result_.jacobians, result_.residuals, limited ? &box_ : nullptr,
-                       rows_.rows.count() > 0 ? &rows_.rows : nullptr, feedforward);
     if (!std::isfinite(resolved.step_norm)) not_finite(q);
     result_.active.clear();
     for (Index row = 0; row < resolved.active.size(); ++row)

@@ -59,6 +59,11 @@ class Workspace {
     // damping than the stack's if given (the Levenberg-Marquardt trials of the reach phase).
     const StepResult& prepare(const Vector& q, const Vector& previous);
     const StepResult& resolve_prepared(const Vector* feedforward, double damping);
+    // A Levenberg-Marquardt trial of the reach phase from what prepare() readied, at damping > 0: for a one-level
+    // stack under a box and no rows, the damped least-squares step within the box by its normal equations
+    // (DampedStep, which allocates nothing), else resolve_prepared(); the guards either way. It fills the
+    // increments, the step norm and the limits' reports, not the ranks, nullities or stationarity.
+    const StepResult& trial(double damping);
     // The primary alone, resolved at gain 1 (a Gauss-Newton step on it), without limits: a line search's corrector.
     const StepResult& correct(const Vector& q);
     // q (+) dq, brought back within every limit (rounding only).
@@ -74,6 +79,8 @@ class Workspace {
     void evaluate(const Vector& q, Index levels);
     void prepare_with(const Vector& q, const Vector& previous, Resolution& resolution);
     const StepResult& resolve_with(const Vector* feedforward, Resolution& resolution);
+    // The limits' reports and guards on the step just resolved, from q_.
+    const StepResult& guarded();
     [[noreturn]] void not_finite(const Vector& q) const;
 
     std::shared_ptr<const Definition> definition_;
@@ -86,6 +93,8 @@ class Workspace {
     Report report_;
     Vector landing_, q_;
     Resolution* prepared_ = nullptr;  // the resolution that prepare() readied, resolve_prepared() uses
+    std::unique_ptr<DampedStep> damped_;  // trial()'s scratch, made at its first use
+    Vector trial_step_;
 };
 
 }  // namespace redik
