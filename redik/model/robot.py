@@ -82,7 +82,8 @@ class Robot:
         package_dirs: directories that resolve ``package://`` mesh paths.
         source: where the robot came from, to load it again (``None`` for a
             Robot built from a model: it then pickles its model and geometry).
-        lower, upper: joint position limits (nq,), read-only; ``-inf``/``inf`` where a
+        lower, upper: joint position limits (nq,), read-only (neither writable nor
+            rebindable: the compiled core reads its own copy); ``-inf``/``inf`` where a
             coordinate is unbounded (continuous joints, free-flyer rotations).
         limit_index: (nv,) for each tangent coordinate, the q coordinate whose
             limits bound it, ``-1`` where it is unbounded (see :mod:`redik.limits`).
@@ -132,14 +133,35 @@ class Robot:
         self.urdf_path = urdf_path
         self.package_dirs = tuple(package_dirs)
         self.source = source
-        self.lower = _read_only(self.native.lower)
-        self.upper = _read_only(self.native.upper)
-        self.limit_index = _read_only(self.native.limit_index.astype(np.int64))
-        self.periodic = _read_only(self.native.periodic)
+        # Read-only, and not rebindable: the compiled core keeps its own copy, which every step reads.
+        self._lower = _read_only(self.native.lower)
+        self._upper = _read_only(self.native.upper)
+        self._limit_index = _read_only(self.native.limit_index.astype(np.int64))
+        self._periodic = _read_only(self.native.periodic)
         self.mimic_joints = tuple(model.names[int(j)] for j in model.mimicking_joints)
         self._bounded = np.isfinite(self.lower) & np.isfinite(self.upper)
         self._token = token or uuid.uuid4().hex
         _LIVE[self._token] = self
+
+    @property
+    def lower(self) -> np.ndarray:
+        """(nq,) the lower joint position limits, read-only; ``-inf`` where unbounded."""
+        return self._lower
+
+    @property
+    def upper(self) -> np.ndarray:
+        """(nq,) the upper joint position limits, read-only; ``inf`` where unbounded."""
+        return self._upper
+
+    @property
+    def limit_index(self) -> np.ndarray:
+        """(nv,) the q coordinate whose limits bound each tangent coordinate, ``-1`` where none."""
+        return self._limit_index
+
+    @property
+    def periodic(self) -> np.ndarray:
+        """(nq,) which coordinates are revolute joints whose range spans a full turn."""
+        return self._periodic
 
     def without_geometry(self) -> Robot:
         """A robot sharing this one's model but no visual or collision geometry.
