@@ -123,6 +123,14 @@ class NativeLimit(Limit):
         return self.native
 
 
+_SEQUENCES = (list, tuple, np.ndarray)
+
+
+def _is_pair(names: object) -> bool:
+    """Whether ``names`` names the two bodies of a row: two strings."""
+    return isinstance(names, _SEQUENCES) and len(names) == 2 and all(isinstance(n, str) for n in names)
+
+
 class _Bridge:
     """How the compiled loop asks a limit written in Python: on the kinematics pass it holds."""
 
@@ -147,11 +155,15 @@ class _Bridge:
             )
         matrix = _checks.real_array(rows[0], f"{limit!r}.inequalities matrix", "a (r, nv) array")
         lower = _checks.real_array(rows[1], f"{limit!r}.inequalities lower", "an (r,) array")
-        return (
-            np.atleast_2d(matrix).astype(float),
-            lower.reshape(-1).astype(float),
-            [tuple(n) for n in rows[2]],
-        )
+        if matrix.ndim > 2:
+            raise InvalidInput(f"{limit!r}.inequalities matrix must be a (r, nv) array, not {matrix.shape}")
+        names = rows[2]
+        if not (isinstance(names, _SEQUENCES) and all(_is_pair(n) for n in names)):
+            raise InvalidInput(
+                f"{limit!r}.inequalities names must be a list of (body, body) pairs of strings, one per row; "
+                f"got {names!r}"
+            )
+        return np.atleast_2d(matrix).astype(float), lower.reshape(-1).astype(float), [tuple(n) for n in names]
 
     @staticmethod
     def admit(limit: Limit, native: _native.model.Kinematics, dq: np.ndarray, landing: Landing) -> object:
