@@ -179,13 +179,13 @@ def _in_chunks(
     """Solve the batch in ``chunks`` parts on ``executor`` (default: redik's own pool of processes)."""
     parts_of = np.array_split(np.arange(seeds.shape[0]), chunks)
     # The robot pickles as where it came from (a few hundred bytes) and is loaded again in the worker.
+    parts_of = [part for part in parts_of if part.size]
     payloads = [
         _pickled(
             tasks,
             (tasks, seeds[part], None if target_list is None else [target_list[i] for i in part], *settings),
         )
         for part in parts_of
-        if part.size
     ]
     from concurrent.futures.process import BrokenProcessPool
 
@@ -200,6 +200,8 @@ def _in_chunks(
             # A dead worker breaks its pool for good: forget it, so the next batch starts afresh.
             discard_pool(chunks)
         raise RedikError(f"a worker process of solve_batch died ({exc}); the pool was discarded") from exc
+    for chunk, (part, problems) in enumerate(zip(parts, parts_of, strict=True)):
+        _check_chunk(part, chunk, problems, seeds.shape[1])
     return BatchResult(
         np.concatenate([part.q for part in parts]),
         np.concatenate([part.converged for part in parts]),
@@ -209,6 +211,18 @@ def _in_chunks(
         parts[0].method,
         np.concatenate([part.evaluations for part in parts]),
     )
+
+
+def _check_chunk(part: object, chunk: int, problems: np.ndarray, nq: int) -> None:
+    """Refuse what an executor returns for a chunk unless it is the chunk's :class:`BatchResult`."""
+    where = f"the executor's result for chunk {chunk} (problems {problems[0]} to {problems[-1]})"
+    if not isinstance(part, BatchResult):
+        raise InvalidInput(f"{where} is {type(part).__name__}, not the BatchResult a chunk's solve returns")
+    for field in ("q", "converged", "iterations", "primary", "cost", "evaluations"):
+        shape = np.shape(getattr(part, field))
+        expected = (len(problems), nq) if field == "q" else (len(problems),)
+        if shape != expected:
+            raise InvalidInput(f"{where} has {field} of shape {shape}, not {expected}")
 
 
 _Payload = tuple[list[Task], np.ndarray, "list[object] | None", Options, int, float, StepControl]
