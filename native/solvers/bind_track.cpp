@@ -20,7 +20,10 @@ void bind_track(nb::module_& m) {
             nb::gil_scoped_release release;
             return c.update(q, t);
         }, "q"_a, "t"_a, "The step at q and time t, the followed targets moved to their trajectories at t.")
-        .def("reset", &Controller::reset, "Forget the previous increment: the next update starts at rest.")
+        .def("reset", [](Controller& c) {
+            nb::gil_scoped_release release;  // an update holding the turn may be waiting for the GIL
+            c.reset();
+        }, "Forget the previous increment: the next update starts at rest.")
         .def("track", [](Controller& c, const Vector& q0, double start, Index steps) {
             require(q0.size() == c.nq() && steps >= 0, "q0 (nq,) and steps >= 0");
             Tracked out;
