@@ -4,6 +4,7 @@
 #include <nanobind/stl/tuple.h>
 
 #include <cmath>
+#include <limits>
 
 #include "../core/bind.hpp"
 #include "collisions.hpp"
@@ -38,8 +39,11 @@ NumPy<double> view(Vector& v) { return numpy_view(v.data(), {static_cast<size_t>
 void PythonLimit::bound(Kinematics& kinematics, const Vector& previous, Box& box, Report&) const {
     nb::gil_scoped_acquire gil;
     callbacks_->bridge.attr("bound")(callbacks_->owner, borrowed(kinematics), view(box.lower), view(box.upper), Vector(previous));
+    const double inf = std::numeric_limits<double>::infinity();
     for (Index v = 0; v < box.lower.size(); ++v)
-        require(!std::isnan(box.lower[v]) && !std::isnan(box.upper[v]) && box.lower[v] <= box.upper[v],
+        // [inf, inf] and [-inf, -inf] hold no finite step: empty too.
+        require(!std::isnan(box.lower[v]) && !std::isnan(box.upper[v]) && box.lower[v] <= box.upper[v] &&
+                    box.lower[v] != inf && box.upper[v] != -inf,
                 name() + ".bound left the box of joint coordinate " + std::to_string(v) + " empty or NaN: [" +
                     std::to_string(box.lower[v]) + ", " + std::to_string(box.upper[v]) +
                     "]; a limit narrows the box to a non-empty interval");
