@@ -30,6 +30,7 @@ Vector measured(const World& world, PairState& state, Kinematics& kinematics) {
 
 void bind_collision(nb::module_& m) {
     m.attr("TOLERANCE") = World::TOLERANCE;
+    m.attr("EPA_TOLERANCE") = World::EPA_TOLERANCE;
     m.def("coal_work", [] {
         const CoalWork work = coal_work();
         return std::make_tuple(work.pairs, work.seconds);

@@ -67,7 +67,7 @@ std::unique_ptr<PairState> World::state() const {
     state->results.setZero(10, pairs());
     state->solvers = std::make_unique<PairState::Solvers>();
     state->solvers->request.gjk_tolerance = TOLERANCE;
-    state->solvers->request.epa_tolerance = TOLERANCE;
+    state->solvers->request.epa_tolerance = EPA_TOLERANCE;
     for (const auto& [first, second] : pairs_)
         state->solvers->functors.push_back(std::make_unique<coal::ComputeDistance>(
             bodies_[static_cast<size_t>(first)].shape.get(), bodies_[static_cast<size_t>(second)].shape.get()));

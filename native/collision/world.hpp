@@ -86,8 +86,10 @@ struct PairState {
 
 class World {
   public:
-    // GJK and EPA tolerance: see distances.py's TOLERANCE.
+    // GJK tolerance: see distances.py's TOLERANCE.
     static constexpr double TOLERANCE = 1e-12;
+    // EPA tolerance (the depth of overlapping bodies): see distances.py's EPA_TOLERANCE.
+    static constexpr double EPA_TOLERANCE = 1e-8;
     // Taken off every capsule bound: above coal's tolerance and the bound's rounding (bounds.py's SLACK).
     static constexpr double SLACK = 1e-9;
     // A configuration is refused for a pair closer than the margin by more than this, in metres: the

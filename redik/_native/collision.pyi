@@ -11,6 +11,8 @@ import redik._native.model
 
 TOLERANCE: float = 1e-12
 
+EPA_TOLERANCE: float = 1e-08
+
 def coal_work() -> tuple[int, float]:
     """
     (pairs measured, seconds spent in coal) by every coal pass of this process since the last reset.

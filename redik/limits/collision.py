@@ -51,13 +51,16 @@ decision of the guarantee (a pair whose :math:`\ell - d_s` the motion bound
 decides as d would: the pair is certified, since ``L @ |dq| < ℓ - d_s <= d - d_s``.
 So the rows, the errors and every step are those of a full coal pass.
 
-**coal's tolerance.** GJK and EPA stop when the distance is known to
+**coal's tolerance.** GJK stops when the distance is known to
 :data:`~redik.model.collision.distances.TOLERANCE` (1e-12) relative to it, and
 the guarantee holds for the distances coal returns. They are the true ones to
 that tolerance for strictly convex shapes and polytopes alike, with one
 exception measured: near-parallel capsules, where coal's distance can be
 larger than the true one by up to 7.2e-7 m. The margin is therefore certain
 to a micron; choose it a micron larger than the clearance that must hold.
+The depth of two overlapping bodies (a start allowed in collision) is EPA's,
+to :data:`~redik.model.collision.distances.EPA_TOLERANCE` (1e-8): at 1e-12
+EPA failed on overlapping ellipsoids, a spurious :class:`~redik.NumericalError`.
 
 The limit is compiled (``native/limits/collisions.cpp``), on the compiled
 pairs of :class:`~redik.model.collision.CollisionPairs`; each run measures in
@@ -118,6 +121,8 @@ class Collisions(NativeLimit):
         convex: replace the robot's meshes by their convex hulls (see
             :class:`~redik.model.collision.CollisionPairs`).
         geometry: the robot's collision geometry (default: ``robot.collision_model``).
+
+    The settings are read-only: make a new limit to change them.
     """
 
     native: _native.limits.Collisions
@@ -137,15 +142,15 @@ class Collisions(NativeLimit):
         geometry: pin.GeometryModel | None = None,
     ) -> None:
         super().__init__(robot)
-        self.margin = _checks.number(margin, "margin", minimum=0.0)
-        self.influence = _checks.number(influence, "influence", positive=True)
+        self._margin = _checks.number(margin, "margin", minimum=0.0)
+        self._influence = _checks.number(influence, "influence", positive=True)
         if not self.influence > self.margin:
             raise InvalidInput(
                 f"influence must be greater than margin: pairs are constrained from the influence "
                 f"distance down to the margin; got influence={self.influence}, margin={self.margin}"
             )
         span = self.influence - self.margin
-        self.xi = 0.5 * span if xi is None else _checks.number(xi, "xi", positive=True)
+        self._xi = 0.5 * span if xi is None else _checks.number(xi, "xi", positive=True)
         if self.xi > span * (1.0 + 1e-12):
             raise InvalidInput(
                 f"xi must be at most influence - margin = {span:g} m, or a linearised step may cross "
@@ -155,14 +160,39 @@ class Collisions(NativeLimit):
             raise InvalidInput(
                 f"allow_start_in_collision must be True or False, got {allow_start_in_collision!r}"
             )
-        self.allow_start_in_collision = allow_start_in_collision
-        self.pairs = CollisionPairs(
+        self._allow_start_in_collision = allow_start_in_collision
+        self._pairs = CollisionPairs(
             robot, obstacles, self_collisions=self_collisions, srdf=srdf, convex=convex, geometry=geometry
         )
-        """The pairs of bodies kept apart."""
         self.native = _native.limits.Collisions(
             self.pairs.world, self.margin, self.influence, self.xi, allow_start_in_collision
         )
+
+    # The settings are read-only: the compiled limit holds them, and a change here would not reach it.
+    @property
+    def margin(self) -> float:
+        """The safety margin d_s, in metres."""
+        return self._margin
+
+    @property
+    def influence(self) -> float:
+        """The influence distance d_i, in metres."""
+        return self._influence
+
+    @property
+    def xi(self) -> float:
+        """The largest approach of a pair at the influence distance, in metres per step."""
+        return self._xi
+
+    @property
+    def allow_start_in_collision(self) -> bool:
+        """Whether a start with a pair closer than the margin is accepted."""
+        return self._allow_start_in_collision
+
+    @property
+    def pairs(self) -> CollisionPairs:
+        """The pairs of bodies kept apart."""
+        return self._pairs
 
     def inequalities(self, kinematics: Kinematics) -> Inequalities:
         r"""The velocity damper's rows ``G (r, nv) dq >= h (r,)``, one per pair closer than d_i.

@@ -46,7 +46,7 @@ from .bounds import bounding_shapes
 from .obstacle import Obstacle, labels
 from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
 
-#: GJK and EPA stop when the distance is known to this, relative to it. With
+#: GJK stops when the distance is known to this, relative to it. With
 #: coal's default (1e-6) the witness points, hence the gradients, can be off by
 #: tens of percent; at 1e-10 distances still jitter by ~1e-10 m from one
 #: configuration to the next; at 1e-12 by ~1e-13 m, at no measurable cost.
@@ -54,6 +54,15 @@ from .pairs import LinkPairs, link_name, robot_geometry, self_pairs
 #: (Panda, UR5, Kinova at random configurations), returning 0 or -DBL_MAX for
 #: bodies decimetres apart; at 1e-12 none did in 77,600.
 TOLERANCE: float = _native.collision.TOLERANCE
+
+#: EPA, which measures how deep two overlapping bodies go into each other,
+#: stops at this. At :data:`TOLERANCE` it failed on curved shapes: of 400
+#: random pairs of overlapping ellipsoids, 53 came back as -DBL_MAX (a
+#: :class:`~redik.NumericalError`) and 51 more with a depth off by more than
+#: 0.1 mm (up to 0.27 m); at 1e-8 none failed, and the depths agree with a
+#: tenfold iteration budget to 2e-5 m. Distances between bodies apart are GJK's
+#: and do not depend on it.
+EPA_TOLERANCE: float = _native.collision.EPA_TOLERANCE
 
 
 class Distances(NamedTuple):
