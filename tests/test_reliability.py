@@ -10,6 +10,8 @@ test_ik_batch, test_collision, test_com, test_trajectory, test_cli).
 from __future__ import annotations
 
 import dataclasses
+import os
+import signal
 import subprocess
 import sys
 import textwrap
@@ -33,17 +35,21 @@ Q = np.array([0.2, -0.4, 0.1, -2.0, 0.1, 1.8, 0.6])
 
 
 def _in_a_fresh_interpreter(code: str) -> subprocess.CompletedProcess[str]:
-    """Run ``code``; a hang fails at the timeout, a crash by its exit status."""
+    """Run ``code``; a hang fails at the timeout, a crash by its exit status.
+
+    In a session of its own, so that a hang is ended with every process it started.
+    """
+    arguments = [sys.executable, "-c", textwrap.dedent(code)]
+    process = subprocess.Popen(
+        arguments, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     try:
-        finished = subprocess.run(
-            [sys.executable, "-c", textwrap.dedent(code)],
-            capture_output=True,
-            text=True,
-            timeout=120,
-            check=False,
-        )
-    except subprocess.TimeoutExpired as expired:
-        pytest.fail(f"the interpreter hung: {expired.stderr!r}")
+        stdout, stderr = process.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        stdout, stderr = process.communicate()
+        pytest.fail(f"the interpreter hung: {stdout[-2000:]} {stderr[-2000:]}")
+    finished = subprocess.CompletedProcess(arguments, process.returncode, stdout, stderr)
     assert finished.returncode == 0, (
         f"the interpreter died ({finished.returncode}): {finished.stderr[-3000:]}"
     )
@@ -83,6 +89,40 @@ def test_batches_in_a_forked_child_after_threaded_batches_give_the_parents_resul
         """
     )
     # 0: the same results as the parent's; 4 would be a clear redik error, which the issue allows.
+    assert finished.stdout.split()[-1] == "0", finished.stdout + finished.stderr[-2000:]
+
+
+def test_process_batches_in_a_forked_child_use_a_pool_of_its_own() -> None:
+    """The child inherited the parent's pool of worker processes, and solve_batch(workers=2) hung on it."""
+    finished = _in_a_fresh_interpreter(
+        """
+        import os
+        import sys
+        import numpy as np
+        import redik
+
+        planar = redik.load("planar_4r")
+        hand = redik.PositionTask(planar, "ee", [1.2, 0.9], axes="xy")
+        seeds = np.random.default_rng(0).uniform(-1.0, 1.0, (6, 4))
+        batch = redik.solve_batch(hand, None, seeds, workers=2)
+        goals = [[0.4, 0.0, 0.5], [0.3, 0.1, 0.6], [0.5, -0.1, 0.4]]
+        panda = redik.load("panda", tip="panda_hand_tcp")
+        ik = redik.ik_batch(panda, "panda_hand_tcp", goals, rng=1, restarts=0, workers=2)
+        child = os.fork()
+        if child == 0:
+            try:
+                solved = redik.solve_batch(hand, None, seeds, workers=2)
+                again = redik.ik_batch(panda, "panda_hand_tcp", goals, rng=1, restarts=0, workers=2)
+                code = 0 if np.array_equal(solved.q, batch.q) and np.array_equal(again.q, ik.q) else 3
+            except redik.RedikError:
+                code = 4
+            except BaseException:
+                code = 5
+            sys.exit(code)  # through atexit, which ends the child's own pool
+        _, status = os.waitpid(child, 0)
+        print("child", os.waitstatus_to_exitcode(status))
+        """
+    )
     assert finished.stdout.split()[-1] == "0", finished.stdout + finished.stderr[-2000:]
 
 

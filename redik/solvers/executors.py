@@ -18,6 +18,7 @@ lines over ``ray.remote``::
 from __future__ import annotations
 
 import atexit
+import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
@@ -75,7 +76,8 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
     :func:`redik.ik_batch`, from any thread. The processes start by spawn, not
     fork (a forked child inherits the parent's locks and libraries' states), and
     each runs its compiled batches on one thread, since it is one core already.
-    They end with the interpreter.
+    They end with the interpreter. A process forked from one that has pools
+    starts without any, and makes its own.
     """
     with _POOLS_LOCK:
         pool = _pools.get(workers)
@@ -100,6 +102,25 @@ def discard_pool(workers: int) -> None:
         pool = _pools.pop(workers, None)
     if pool is not None:
         pool.shutdown(wait=False, cancel_futures=True)
+
+
+# The pools a fork()ed child inherits: the parent's, whose workers and queues it must not touch.
+_inherited: list[ProcessPoolExecutor] = []
+
+
+def _forget_pools_in_child() -> None:
+    """In a forked child, start without pools: the parent's answer to the parent, and a batch hung on them.
+
+    They are kept (not shut down, which would write to queues the parent's workers read) and the lock
+    is made anew (a thread of the parent may have held it at the fork).
+    """
+    global _POOLS_LOCK
+    _inherited.extend(_pools.values())
+    _pools.clear()
+    _POOLS_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_pools_in_child)
 
 
 @atexit.register
