@@ -214,7 +214,7 @@ def _in_chunks(
 
 
 def _check_chunk(part: object, chunk: int, problems: np.ndarray, nq: int) -> None:
-    """Refuse what an executor returns for a chunk unless it is the chunk's [`BatchResult`][redik.BatchResult]."""
+    """Refuse what an executor returns for a chunk unless it is its [`BatchResult`][redik.BatchResult]."""
     where = f"the executor's result for chunk {chunk} (problems {problems[0]} to {problems[-1]})"
     if not isinstance(part, BatchResult):
         raise InvalidInput(f"{where} is {type(part).__name__}, not the BatchResult a chunk's solve returns")
