@@ -41,7 +41,12 @@ def test_the_reach_measures_its_errors_as_pinocchio_does_on_every_zoo_arm(zoo_ar
 
 
 def test_a_trial_step_is_the_solvers_step_at_the_trials_damping(panda: redik.Robot) -> None:
-    """One pipeline: the reach's first trial from q is the limited step of Stack([pose]) at its damping."""
+    """One pipeline: the reach's first trial from q is the limited step of Stack([pose]) at its damping.
+
+    The same tasks, limits and box, and the same damped least-squares problem, whose solution is
+    unique: the trial solves it by its normal equations (DampedStep, for speed), the stack by the
+    rank-revealing QR, so the two agree to rounding, not to the bit.
+    """
     rng = np.random.default_rng(1)
     checked = 0
     while checked < 5:
@@ -55,7 +60,8 @@ def test_a_trial_step_is_the_solvers_step_at_the_trials_damping(panda: redik.Rob
         pose = redik.PoseTask(panda, "panda_hand_tcp", goal)
         energy = 0.5 * float(np.sum(pose.residual(q) ** 2))
         stack = redik.Stack([pose], kp=1.0, damping=np.sqrt(1e-2 * energy), limits=True)
-        np.testing.assert_array_equal(attempt.iterates[1], stack.integrate(q, stack.step(q).dq))
+        expected = stack.integrate(q, stack.step(q).dq)
+        np.testing.assert_allclose(attempt.iterates[1], expected, rtol=0, atol=1e-12)
         checked += 1
 
 
