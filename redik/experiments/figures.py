@@ -68,7 +68,7 @@ def _finish(axis: Axes, title: str, xlabel: str, ylabel: str, legend: _Place | N
     axis.set_ylabel(ylabel)
     axis.grid(alpha=0.3)
     if legend is not None:
-        axis.legend(fontsize=8, loc=legend)
+        axis.legend(fontsize=8, loc=legend, handlelength=3.5)  # long enough to tell "-." from "-"
 
 
 def _convergence(title: str, study: PaperStudy, pairs: Sequence[Gains]) -> Figure:
