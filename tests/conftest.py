@@ -143,3 +143,13 @@ def resolved(
         None if box is None else Box(*box),
         None if rows is None else Rows(*rows),
     )
+
+
+def workspace_obstacles() -> list[redik.Obstacle]:
+    """A sphere, a thin box and a tilted capsule in the workspace of the Panda and the UR5."""
+    tilted = pin.SE3(pin.utils.rotate("x", 0.7) @ pin.utils.rotate("z", 0.3), np.array([0.3, -0.3, 0.4]))
+    return [
+        redik.Obstacle.sphere([0.4, 0.2, 0.5], 0.08),
+        redik.Obstacle.box(pin.SE3(pin.utils.rotate("z", 0.4), np.array([0.5, 0.0, 0.2])), [0.3, 0.4, 0.05]),
+        redik.Obstacle.capsule(tilted, 0.05, 0.4),
+    ]

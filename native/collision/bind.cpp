@@ -12,12 +12,6 @@ namespace redik {
 
 namespace {
 
-Placement placement_of(const Matrix4& m, const char* name) {
-    Placement out;
-    require(rigid(m, out), std::string(name) + " must be a finite rigid transform (4, 4)");
-    return out;
-}
-
 Vector measured(const World& world, PairState& state, Kinematics& kinematics) {
     world.place(state, kinematics);
     world.run(state);
@@ -39,9 +33,9 @@ void bind_collision(nb::module_& m) {
     m.attr("SLACK") = World::SLACK;
 
     nb::class_<Pose>(m, "Pose", "An obstacle's pose in the world, which the pairs read at every evaluation.")
-        .def(nb::new_([](const Matrix4& m) { return std::make_shared<Pose>(placement_of(m, "pose")); }), "pose"_a)
+        .def(nb::new_([](const Matrix4& m) { return std::make_shared<Pose>(rigid_placement(m, "pose")); }), "pose"_a)
         .def("get", [](const Pose& p) { return Matrix4(p.get().homogeneous()); })
-        .def("set", [](Pose& p, const Matrix4& m) { p.set(placement_of(m, "pose")); }, "pose"_a);
+        .def("set", [](Pose& p, const Matrix4& m) { p.set(rigid_placement(m, "pose")); }, "pose"_a);
 
     nb::class_<Shape>(m, "Shape", "A coal shape as redik describes it (see redik.model.collision.distances).")
         .def(nb::init<>())
@@ -56,7 +50,7 @@ void bind_collision(nb::module_& m) {
             Body body;
             body.shape = make_shape(shape);
             body.joint = joint;
-            body.placement = placement_of(placement, "placement");
+            body.placement = rigid_placement(placement, "placement");
             body.pose = std::move(pose);
             return body;
         }), "shape"_a, "joint"_a, "placement"_a, "pose"_a = nb::none(),

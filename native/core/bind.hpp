@@ -56,6 +56,13 @@ nb::ndarray<nb::numpy, const typename Derived::Scalar> numpy_read_only(const Eig
     }
 }
 
+// The rows (r, width) of a matrix from r vectors of one length: a history recorded step by step.
+inline Matrix rows_of(const std::vector<Vector>& rows, Index width) {
+    Matrix out(static_cast<Index>(rows.size()), width);
+    for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Index>(k)) = rows[k].transpose();
+    return out;
+}
+
 // The rooms, each bound into its own submodule of redik._native.
 void bind_model(nb::module_& m);
 void bind_resolve(nb::module_& m);

@@ -10,12 +10,6 @@ namespace redik {
 
 namespace {
 
-Placement placement_of(const Matrix4& m, const char* name) {
-    Placement out;
-    require(rigid(m, out), std::string(name) + " must be a finite rigid transform (4, 4)");
-    return out;
-}
-
 void check_frame(const Robot& robot, Index frame) {
     require(0 <= frame && frame < robot.nframes(), "frame index out of range");
 }
@@ -97,7 +91,7 @@ void bind_model(nb::module_& m) {
     m.def("log6_and_jacobian", [](const Matrix4& placement) {
         Vector6 log;
         Matrix6 jacobian;
-        log6_and_jacobian(placement_of(placement, "placement"), log, jacobian);
+        log6_and_jacobian(rigid_placement(placement, "placement"), log, jacobian);
         return std::make_tuple(log, jacobian);
     }, "placement"_a, "log6 (6,) and Jlog6 (6, 6) of a homogeneous transform (4, 4).");
     m.def("rigid_inverse", [](const Matrix4& placement) -> std::optional<Matrix4> {
@@ -109,13 +103,13 @@ void bind_model(nb::module_& m) {
         require(world.rows() == 6, "the world-aligned Jacobian must be (6, nv)");
         Vector residual(6);
         Matrix jacobian(6, world.cols());
-        pose_error(placement_of(target_inverse, "target_inverse"), placement_of(placement, "placement"), world,
+        pose_error(rigid_placement(target_inverse, "target_inverse"), rigid_placement(placement, "placement"), world,
                    residual, jacobian);
         return std::make_tuple(residual, jacobian);
     }, "target_inverse"_a, "placement"_a, "jacobian_world"_a,
           "log6(T^-1 M) (6,) and Jlog6(T^-1 M) J_local (6, nv), from the world-aligned frame Jacobian.");
     m.def("pose_residual_rate", [](const Matrix4& target_inverse, const Matrix4& placement, const Vector6& velocity) {
-        return pose_residual_rate(placement_of(target_inverse, "target_inverse"), placement_of(placement, "placement"),
+        return pose_residual_rate(rigid_placement(target_inverse, "target_inverse"), rigid_placement(placement, "placement"),
                                   velocity);
     }, "target_inverse"_a, "placement"_a, "velocity"_a,
           "How fast log6(T^-1 M) changes (6,) when the target moves at (dp_T/dt, w_T) and M stays.");

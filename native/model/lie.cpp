@@ -33,6 +33,12 @@ bool rigid(const Matrix4& m, Placement& out) {
     return true;
 }
 
+Placement rigid_placement(const Matrix4& m, const std::string& name) {
+    Placement out;
+    require(rigid(m, out), name + " must be a finite rigid transform (4, 4)");
+    return out;
+}
+
 void pose_error(const Placement& target_inverse, const Placement& placement, const Eigen::Ref<const Matrix6x>& world,
                 VectorRef residual, MatrixRef jacobian) {
     Vector6 log;

@@ -17,6 +17,8 @@ void log6_and_jacobian(const Placement& placement, Vector6& log, Matrix6& jacobi
 // Whether m (4, 4) is a finite rigid transform: rotation with R^T R = I to 1e-9 and det R > 0,
 // last row (0, 0, 0, 1). Returns its placement in `out` when it is.
 bool rigid(const Matrix4& m, Placement& out);
+// m's placement; throws InvalidInput naming `name` unless m is a finite rigid transform.
+Placement rigid_placement(const Matrix4& m, const std::string& name);
 
 // The pose error r = log6(T^{-1} M) (6) and its Jacobian Jlog6(T^{-1} M) J_local (6, nv), from the
 // world-aligned frame Jacobian; target_inverse is T^{-1}.

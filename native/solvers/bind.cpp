@@ -11,12 +11,6 @@ namespace redik {
 
 namespace {
 
-Matrix rows_of(const std::vector<Vector>& rows, Index width) {
-    Matrix out(static_cast<Index>(rows.size()), width);
-    for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Index>(k)) = rows[k].transpose();
-    return out;
-}
-
 Vector vector_of(const std::vector<double>& values) {
     return Eigen::Map<const Vector>(values.data(), static_cast<Index>(values.size()));
 }

@@ -16,12 +16,6 @@ namespace redik {
 
 namespace {
 
-Matrix rows_of(const std::vector<Vector>& rows, Index width) {
-    Matrix out(static_cast<Index>(rows.size()), width);
-    for (size_t k = 0; k < rows.size(); ++k) out.row(static_cast<Index>(k)) = rows[k].transpose();
-    return out;
-}
-
 // The reach phase as Python holds it: its definition, and a pair of workspaces callers take turns in.
 class Ik {
   public:

@@ -51,12 +51,6 @@ Vector PythonTask::rate(Kinematics& kinematics, const ConstVectorRef& velocity) 
 
 namespace {
 
-Placement rigid_of(const Matrix4& m, const std::string& name) {
-    Placement out;
-    require(rigid(m, out), name + " must be a finite rigid transform (4, 4)");
-    return out;
-}
-
 void check_frame(const Robot& robot, Index frame) {
     require(0 <= frame && frame < robot.nframes(), "frame index out of range");
 }
@@ -104,10 +98,10 @@ void bind_tasks(nb::module_& m) {
                          std::string name) {
             check_frame(*robot, frame_b);
             if (frame_a >= 0) check_frame(*robot, frame_a);
-            return std::make_shared<PoseTask>(robot, frame_b, frame_a, rigid_of(target, "target"), std::move(name));
+            return std::make_shared<PoseTask>(robot, frame_b, frame_a, rigid_placement(target, "target"), std::move(name));
         }), "robot"_a, "frame"_a, "frame_a"_a, "target"_a, "name"_a, "frame_a -1: placements in the world.")
         .def_prop_rw("target", [](const PoseTask& t) { return Matrix4(t.target().homogeneous()); },
-                     [](PoseTask& t, const Matrix4& m) { t.set_target(rigid_of(m, "target")); })
+                     [](PoseTask& t, const Matrix4& m) { t.set_target(rigid_placement(m, "target")); })
         .def("placement", [](const PoseTask& t, Kinematics& k) { return Matrix4(t.placement(k).homogeneous()); },
              "kinematics"_a, "The placement compared with the target (4, 4).");
 
@@ -118,7 +112,7 @@ void bind_tasks(nb::module_& m) {
             std::vector<PoseTask> poses;
             for (size_t k = 0; k < frames.size(); ++k) {
                 check_frame(*robot, frames[k]);
-                poses.emplace_back(robot, frames[k], -1, rigid_of(targets[k], "target"), name);
+                poses.emplace_back(robot, frames[k], -1, rigid_placement(targets[k], "target"), name);
             }
             return std::make_shared<ContactTask>(robot, std::move(poses), std::move(name));
         }), "robot"_a, "frames"_a, "targets"_a, "name"_a);

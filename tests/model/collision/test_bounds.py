@@ -10,17 +10,13 @@ import pytest
 import redik
 from redik.model.collision import CollisionPairs, Obstacle
 from redik.model.collision.bounds import bounding_capsule
+from tests.conftest import workspace_obstacles
 
 
 def _obstacles() -> list[Obstacle]:
-    """A sphere, a thin box and a tilted capsule in the arms' workspace, and a far box."""
-    tilted = pin.SE3(pin.utils.rotate("x", 0.7) @ pin.utils.rotate("z", 0.3), np.array([0.3, -0.3, 0.4]))
-    return [
-        Obstacle.sphere([0.4, 0.2, 0.5], 0.08),
-        Obstacle.box(pin.SE3(pin.utils.rotate("z", 0.4), np.array([0.5, 0.0, 0.2])), [0.3, 0.4, 0.05]),
-        Obstacle.capsule(tilted, 0.05, 0.4),
-        Obstacle.box(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.0])), [0.2, 0.2, 0.2]),
-    ]
+    """The workspace obstacles of the collision tests, and a far box."""
+    far = Obstacle.box(pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.0])), [0.2, 0.2, 0.2])
+    return [*workspace_obstacles(), far]
 
 
 def _segment_distances(points: np.ndarray, segment: np.ndarray) -> np.ndarray:

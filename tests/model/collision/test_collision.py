@@ -14,6 +14,7 @@ import pytest
 import redik
 from redik.model.collision import CollisionPairs, Obstacle
 from redik.model.collision.pairs import link_name, srdf_path
+from tests.conftest import workspace_obstacles
 
 # GJK leaves distances good to ~1e-13 m (distances.TOLERANCE), which central differences
 # amplify by 1/(2h): ~1e-8 with h = 1e-5, as is the truncation error h^2 |d'''| / 6.
@@ -24,16 +25,6 @@ TOLERANCE = 1e-7
 # [q - h, q + h] (two faces of polytopes turning parallel): no gradient to check.
 # On smooth stretches they differ by h |d''| < 1e-3.
 KINK = 1e-2
-
-
-def _obstacles() -> list[Obstacle]:
-    """A sphere, a box and a capsule around the workspace of the Panda and the UR5."""
-    tilted = pin.SE3(pin.utils.rotate("x", 0.7) @ pin.utils.rotate("z", 0.3), np.array([0.3, -0.3, 0.4]))
-    return [
-        Obstacle.sphere([0.4, 0.2, 0.5], 0.08),
-        Obstacle.box(pin.SE3(pin.utils.rotate("z", 0.4), np.array([0.5, 0.0, 0.2])), [0.3, 0.4, 0.05]),
-        Obstacle.capsule(tilted, 0.05, 0.4),
-    ]
 
 
 def _check_gradients(pairs: CollisionPairs, configurations: list[np.ndarray]) -> tuple[float, int, int, int]:
@@ -66,7 +57,7 @@ def test_distance_gradients_match_finite_differences_on_convex_hulls(
 ) -> None:
     """Convex hulls of the meshes (and the finger boxes) against each other and the three obstacles."""
     robot = request.getfixturevalue(robot_name)
-    pairs = CollisionPairs(robot, _obstacles())
+    pairs = CollisionPairs(robot, workspace_obstacles())
     rng = np.random.default_rng(11)
     worst, checked, kinks, overlapping = _check_gradients(
         pairs, [robot.random_configuration(rng) for _ in range(6)]
@@ -83,7 +74,7 @@ def test_distance_gradients_match_finite_differences_on_capsules_everywhere(
 ) -> None:
     """Capsules and spheres are strictly convex: d is smooth at every configuration, overlaps included."""
     robot = panda_capsules
-    pairs = CollisionPairs(robot, _obstacles())
+    pairs = CollisionPairs(robot, workspace_obstacles())
     rng = np.random.default_rng(5)
     worst, checked, kinks, overlapping = _check_gradients(
         pairs, [robot.random_configuration(rng) for _ in range(6)]
@@ -194,7 +185,7 @@ def test_a_mesh_obstacle_is_as_far_as_the_box_it_draws(
 
 
 def test_within_reports_only_the_near_pairs(panda: redik.Robot) -> None:
-    pairs = CollisionPairs(panda, _obstacles())
+    pairs = CollisionPairs(panda, workspace_obstacles())
     kinematics = panda.kinematics(panda.random_configuration(8))
     every = pairs.distances(kinematics)
     near = pairs.distances(kinematics, within=0.15)
@@ -257,7 +248,7 @@ def test_a_users_link_pairs_replace_the_default(panda: redik.Robot) -> None:
 
 
 def test_obstacles_are_paired_with_every_moving_link(panda: redik.Robot) -> None:
-    pairs = CollisionPairs(panda, _obstacles(), self_collisions=False)
+    pairs = CollisionPairs(panda, workspace_obstacles(), self_collisions=False)
     moving = [item for item in panda.collision_model.geometryObjects if item.parentJoint != 0]
     assert len(pairs) == 3 * len(moving)
     assert ("panda_hand", "sphere") in pairs.names and ("panda_link0", "sphere") not in pairs.names
