@@ -506,8 +506,16 @@ def test_a_target_out_of_reach_is_reported(running: Probe, node: NodeProcess, pa
     assert probe.statuses[-1][1].startswith("the target is out of reach")
     assert float(status["position_error"]) < np.linalg.norm(far - before) - 0.2  # it went as far as it could
     assert node.count("out of reach") == 1
+    # A new target clears the state and starts a motion. From the stretched arm, at joint 4's limit, the way
+    # back ends at the start pose, or (about one run in four here, with the timing of the periods) at a local
+    # minimum of the error under the position limits, which a resolved-rate controller cannot leave: then
+    # the status says so again, naming the joints at their limits (docs/ros.md).
     probe.send_pose(panda.frame_placement(Q0, TIP))
-    probe.wait_state("reached")
+    probe.wait_state("moving", "converging")
+    status = probe.wait_state("reached", "unreachable")
+    if probe.state == "unreachable":
+        assert "joints at their position limits" in probe.statuses[-1][1]
+        assert float(status["position_error"]) < np.linalg.norm(far - before)
 
 
 def test_the_markers_draw_every_kind_of_obstacle_in_the_base_frame(panda: redik.Robot) -> None:
