@@ -23,16 +23,11 @@ void Resolution::check() const {
             "weighting must be empty (A = I) or a finite square matrix");
 }
 
-namespace {
-
-// The first row of the residuals (L,) and Jacobians (L, nv) holding NaN or inf, or -1.
 Index first_non_finite_row(const ConstMatrixRef& jacobians, const ConstVectorRef& residuals) {
     for (Index row = 0; row < residuals.size(); ++row)
         if (!std::isfinite(residuals[row]) || !jacobians.row(row).allFinite()) return row;
     return -1;
 }
-
-}  // namespace
 
 Resolved resolve(const Resolution& s, const ConstMatrixRef& jacobians, const ConstVectorRef& residuals,
                  const Box* box, const Rows* rows, const Vector* feedforward) {

@@ -163,9 +163,7 @@ const StepResult& Workspace::trial(double damping) {
     if (!damped_) damped_ = std::make_unique<DampedStep>(nv);
     trial_step_.resize(nv);
     Resolved& resolved = result_.resolved;
-    resolved.bad_row = -1;
-    for (Index row = 0; row < result_.residuals.size() && resolved.bad_row < 0; ++row)
-        if (!std::isfinite(result_.residuals[row]) || !result_.jacobians.row(row).allFinite()) resolved.bad_row = row;
+    resolved.bad_row = first_non_finite_row(result_.jacobians, result_.residuals);
     if (resolved.bad_row >= 0) not_finite(q_);
     (*damped_)(result_.jacobians, resolution.gains[0] * result_.residuals, damping, box_, trial_step_);
     resolved.increments.resize(2, nv);
