@@ -41,8 +41,17 @@ def test_jlog6_matches_pinocchio(angle: float) -> None:
         np.testing.assert_allclose(jacobian, expected, atol=1e-10 * max(1.0, np.abs(expected).max()))
 
 
+# Between these angles (rad) Pinocchio's log6 and Jlog6 take their small-angle series, which match each
+# other's central differences only to about 4e-5 (relative, measured over 1200 placements); Pinocchio's
+# Python pair does the same. redik's pair there is Pinocchio's, to the bit (below).
+_SERIES_BAND = (1e-4, 1e-2)
+
+
 @settings(max_examples=100, deadline=None)
-@given(st.floats(0.0, 3.1), st.integers(0, 2**32 - 1))
+@given(
+    st.floats(0.0, 3.1).filter(lambda angle: not _SERIES_BAND[0] < angle < _SERIES_BAND[1]),
+    st.integers(0, 2**32 - 1),
+)
 def test_jlog6_is_the_derivative_of_log6_under_local_perturbation(angle: float, seed: int) -> None:
     placement = _placement(angle, np.random.default_rng(seed))
     _, jacobian = lie.log6_and_jacobian(placement.homogeneous)
@@ -55,3 +64,13 @@ def test_jlog6_is_the_derivative_of_log6_under_local_perturbation(angle: float, 
             lie.log6_and_jacobian(forward.homogeneous)[0] - lie.log6_and_jacobian(backward.homogeneous)[0]
         ) / (2 * step)
     np.testing.assert_allclose(jacobian, numeric, atol=1e-7 * max(1.0, np.abs(numeric).max()))
+
+
+@pytest.mark.parametrize("angle", [1.5e-4, 1e-3, 7e-3])
+def test_near_the_small_angle_switch_the_pair_is_pinocchios_to_the_bit(angle: float) -> None:
+    rng = np.random.default_rng(int(angle * 1e6))
+    for _ in range(20):
+        placement = _placement(angle, rng)
+        twist, jacobian = lie.log6_and_jacobian(placement.homogeneous)
+        np.testing.assert_array_equal(twist, pin.log6(placement).vector)
+        np.testing.assert_array_equal(jacobian, pin.Jlog6(placement))

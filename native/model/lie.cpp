@@ -45,13 +45,15 @@ void pose_error(const Placement& target_inverse, const Placement& placement, con
     Matrix6 jlog;
     log6_and_jacobian(target_inverse * placement, log, jlog);
     residual = log;
-    // The local Jacobian is the world-aligned one with both halves turned into the frame's axes.
+    // The local Jacobian is the world-aligned one with both halves turned into the frame's axes: Jlog6 and that
+    // turn make one (6, 6) factor.
     const Matrix3 rt = placement.rotation.transpose();
-    const Index nv = world.cols();
-    Matrix6x local(6, nv);
-    local.topRows<3>().noalias() = rt * world.topRows<3>();
-    local.bottomRows<3>().noalias() = rt * world.bottomRows<3>();
-    jacobian.noalias() = jlog * local;
+    Matrix6 factor;
+    factor.leftCols<3>().noalias() = jlog.leftCols<3>() * rt;
+    factor.rightCols<3>().noalias() = jlog.rightCols<3>() * rt;
+    for (Index column = 0; column < world.cols(); ++column)
+        Eigen::Map<Vector6>(jacobian.col(column).data()).noalias() =
+            factor * Eigen::Map<const Vector6>(world.col(column).data());
 }
 
 Vector6 pose_residual_rate(const Placement& target_inverse, const Placement& placement, const Vector6& velocity) {

@@ -198,42 +198,69 @@ LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const R
     return out;
 }
 
-DampedStep::DampedStep(Index n)
-    : n_(n), gram_(n, n), low_(n, n), gradient_(n), rhs_(n), saturated_(n), free_(static_cast<size_t>(n)) {}
+DampedStep::DampedStep(Index n) : n_(n), saturated_(n), free_(static_cast<size_t>(n)) {}
 
 void DampedStep::operator()(const ConstMatrixRef& jacobian, const ConstVectorRef& residual, double damping,
                             const Box& box, VectorRef dq) {
-    const Index n = n_;
-    gram_.noalias() = jacobian.transpose() * jacobian;
-    gradient_.noalias() = jacobian.transpose() * residual;
     dq.setZero();
     saturated_.setConstant(false);
-    const double trace = gram_.trace();
+    const double trace = jacobian.squaredNorm();  // trace(J^T J)
     if (trace == 0.0) return;  // J = 0: no joint moves the task
     const double shift = std::max(damping * damping, 1e-12 * trace);
-    for (Index round = 0; round < n + 1; ++round) {
-        Index count = 0;
-        for (Index i = 0; i < n; ++i)
-            if (!saturated_[i]) free_[static_cast<size_t>(count++)] = i;
-        // The normal equations of the free joints, the saturated ones' motion moved to the right-hand side.
-        auto system = low_.topLeftCorner(count, count);
-        auto rhs = rhs_.head(count);
-        for (Index p = 0; p < count; ++p) {
-            const Index i = free_[static_cast<size_t>(p)];
-            double acc = -gradient_[i];
-            for (Index j = 0; j < n; ++j)
-                if (saturated_[j]) acc -= gram_(i, j) * dq[j];
-            rhs[p] = acc;
-            for (Index c = 0; c < count; ++c) system(p, c) = gram_(i, free_[static_cast<size_t>(c)]);
-            system(p, p) += shift;
+    if (jacobian.rows() == 6)
+        saturate<6>(jacobian, residual, shift, box, dq);
+    else if (jacobian.rows() == 3)
+        saturate<3>(jacobian, residual, shift, box, dq);
+    else
+        saturate<Eigen::Dynamic>(jacobian, residual, shift, box, dq);
+}
+
+// Each round solves the damped normal equations of the free joints f, with e = r + J_s dq_s the residual with
+// the saturated joints' motion, by the smaller of their two forms:
+//     dq_f = -J_f^T (J_f J_f^T + shift I)^{-1} e        (m, m), while at least m joints are free;
+//     dq_f = -(J_f^T J_f + shift I)^{-1} J_f^T e        (f, f), once fewer are.
+// The (m, m) system starts from every joint, and each joint that saturates leaves it as a rank-one term. Every
+// matrix has at most M rows and columns, fixed at compile time (no allocation) when M is m.
+template <int M>
+void DampedStep::saturate(const ConstMatrixRef& jacobian, const ConstVectorRef& residual, double shift,
+                          const Box& box, VectorRef dq) {
+    using Square = Eigen::Matrix<double, M, M>;
+    using Column = Eigen::Matrix<double, M, 1>;
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, M, M>;
+    using SmallColumn = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, M, 1>;
+    const Index n = n_, m = jacobian.rows();
+    // Column i of J, of fixed size when M is.
+    const auto column = [&](Index i) { return Eigen::Map<const Column>(jacobian.col(i).data(), m); };
+    Square system = shift * Square::Identity(m, m);
+    for (Index i = 0; i < n; ++i) system.noalias() += column(i) * column(i).transpose();
+    Column error = residual;
+    for (Index round = 0, count = n; round < n + 1; ++round, --count) {
+        if (count >= m) {
+            const Column y = Eigen::LLT<Square>(system).solve(error);
+            for (Index i = 0; i < n; ++i)
+                if (!saturated_[i]) dq[i] = -column(i).dot(y);
+        } else {
+            Index p = 0;
+            for (Index i = 0; i < n; ++i)
+                if (!saturated_[i]) free_[static_cast<size_t>(p++)] = i;
+            Small normal(count, count);  // its lower triangle, which the LLT reads
+            SmallColumn rhs(count);
+            for (p = 0; p < count; ++p) {
+                const auto a = column(free_[static_cast<size_t>(p)]);
+                rhs[p] = -a.dot(error);
+                for (Index c = 0; c <= p; ++c) normal(p, c) = a.dot(column(free_[static_cast<size_t>(c)]));
+                normal(p, p) += shift;
+            }
+            Eigen::LLT<Small>(normal).solveInPlace(rhs);
+            for (p = 0; p < count; ++p) dq[free_[static_cast<size_t>(p)]] = rhs[p];
         }
-        Eigen::LLT<Eigen::Ref<Matrix>> llt(system);
-        llt.solveInPlace(rhs);
-        for (Index p = 0; p < count; ++p) dq[free_[static_cast<size_t>(p)]] = rhs[p];
         const Critical critical = most_critical(dq, saturated_, box);
         if (critical.index < 0) return;
         saturated_[critical.index] = true;
         dq[critical.index] = critical.bound;
+        const auto fixed = column(critical.index);
+        system.noalias() -= fixed * fixed.transpose();
+        error.noalias() += critical.bound * fixed;
     }
 }
 

@@ -45,9 +45,11 @@ class DampedStep {
                     VectorRef dq);
 
   private:
+    template <int M>
+    void saturate(const ConstMatrixRef& jacobian, const ConstVectorRef& residual, double shift, const Box& box,
+                  VectorRef dq);
+
     Index n_;
-    Matrix gram_, low_;
-    Vector gradient_, rhs_;
     Mask saturated_;
     std::vector<Index> free_;
 };

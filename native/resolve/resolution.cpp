@@ -24,6 +24,7 @@ void Resolution::check() const {
 }
 
 Index first_non_finite_row(const ConstMatrixRef& jacobians, const ConstVectorRef& residuals) {
+    if (residuals.allFinite() && jacobians.allFinite()) return -1;  // the usual case, column by column
     for (Index row = 0; row < residuals.size(); ++row)
         if (!std::isfinite(residuals[row]) || !jacobians.row(row).allFinite()) return row;
     return -1;

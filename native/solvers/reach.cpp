@@ -113,7 +113,7 @@ Attempt Reach::descend(Workspaces& workspaces, Vector q, Index max_iter, Iterate
         const Index window = energy < NEAR_ENERGY ? NEAR_WINDOW : STALL_WINDOW;
         if (count > window && energy > STALL_RATIO * energies[static_cast<size_t>(count - 1 - window)]) break;
     }
-    return {std::move(q), energy, steps, converged};
+    return {std::move(q), current->last().residuals, energy, steps, converged};
 }
 
 Vector Reach::random_configuration(Random& random) const { return redik::random_configuration(*definition_->robot, random); }
@@ -151,12 +151,15 @@ Solved Reach::solve(Workspaces& workspaces, Vector start, Index max_iter, Index 
             break;
         }
     }
-    std::tie(best.position_error, best.rotation_error) = errors(workspaces.first, best.attempt.q);
+    std::tie(best.position_error, best.rotation_error) = errors(best.attempt.residual);
     return best;
 }
 
 std::pair<double, double> Reach::errors(Workspace& workspace, const Vector& q) const {
-    const Vector& residual = workspace.values(q).residuals;
+    return errors(workspace.values(q).residuals);
+}
+
+std::pair<double, double> Reach::errors(const Vector& residual) {
     if (residual.size() == 3) return {residual.norm(), 0.0};
     // The pose residual log6(T^-1 M) = (v, w): |w| is the rotation angle; the offset is V(w) v, recovered from
     // the placement of the error.

@@ -33,6 +33,7 @@ struct Iterates {
 
 struct Attempt {
     Vector q;
+    Vector residual;  // the primary's at q
     double energy = 0.0;
     Index steps = 0;
     bool converged = false;
@@ -77,8 +78,9 @@ class Reach {
     // every limit) until one converges; with the exact errors where it ends.
     Solved solve(Workspaces& workspaces, Vector start, Index max_iter, Index restarts, std::uint64_t seed,
                  bool keep_iterates) const;
-    // The exact position error (m) and rotation angle error (rad, 0 for a point) at q.
+    // The exact position error (m) and rotation angle error (rad, 0 for a point) at q, or of its residual.
     std::pair<double, double> errors(Workspace& workspace, const Vector& q) const;
+    static std::pair<double, double> errors(const Vector& residual);
     // The secondary walk from q, where the primary is met: predictor steps of `walk` (the stack [primary,
     // *secondary] under the walk's limits), each corrected by descend.
     Walk serve(Workspaces& workspaces, Workspace& walk, Vector q, Index max_iter) const;

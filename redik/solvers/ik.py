@@ -17,7 +17,6 @@ from numpy.typing import ArrayLike
 
 from .. import _checks
 from ..errors import InvalidInput, RedundancyWarning
-from ..lie import rigid_inverse
 from ..limits import Limit, PositionLimit
 from ..model.robot import Robot
 from ..tasks import PoseTask, PositionTask, Task
@@ -230,10 +229,11 @@ def ik(
 
 
 def goal_of(target: pin.SE3 | ArrayLike) -> pin.SE3 | np.ndarray:
-    """Check the target of an IK problem: a proper pose, or a finite point (3,)."""
+    """Check the target of an IK problem: a pose, or a finite point (3,).
+
+    A pose's placement is checked where it is set ([`Reach.aim`][redik.solvers.reach.Reach.aim]).
+    """
     if isinstance(target, pin.SE3):
-        if rigid_inverse(target.homogeneous) is None:
-            raise InvalidInput("target must be a finite SE3 with a proper rotation matrix")
         return target
     if np.shape(target) != (3,):
         raise InvalidInput(

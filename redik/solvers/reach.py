@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from .. import _native
-from ..errors import ChainError
+from ..errors import ChainError, InvalidInput
 from ..limits import Limit
 from ..model.robot import Robot
 from ..tasks import PoseTask, PositionTask
@@ -132,8 +132,16 @@ class Reach:
         self.native = _native.solvers.Reach(self.task.native, [limit.compiled() for limit in limits], tol)
 
     def aim(self, target: pin.SE3 | np.ndarray) -> None:
-        """Set the target of the calls that follow: a pose, or a point (3,)."""
-        self.task.target = target
+        """Set the target of the calls that follow: a pose, or a point (3,).
+
+        Raises:
+            InvalidInput: a pose that is not a finite SE3 with a proper rotation matrix.
+        """
+        # Straight to the compiled task, which checks the placement (the task's Python target reads it back).
+        try:
+            self.task.native.target = target.homogeneous if isinstance(target, pin.SE3) else target
+        except InvalidInput:
+            raise InvalidInput("target must be a finite SE3 with a proper rotation matrix") from None
 
     def descend(self, q: np.ndarray, max_iter: int) -> Attempt:
         """One attempt from q (within the limits): until converged, stuck or ``max_iter`` trial steps."""
