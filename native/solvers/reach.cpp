@@ -89,15 +89,17 @@ Attempt Reach::descend(Workspaces& workspaces, Vector q, Index max_iter, Iterate
     bool converged = within(current->last().residuals);
     double scale = LAMBDA_START;
     std::vector<double> energies{energy};
+    energies.reserve(static_cast<size_t>(max_iter) + 1);
+    Vector increment(nv), candidate(q.size());
     Index steps = 0;
     while (!converged && steps < max_iter) {
-        const StepResult& step = current->trial(std::sqrt(scale * energy));
-        Vector candidate = current->integrate(q, step.resolved.increments.row(0).transpose());
+        increment = current->trial(std::sqrt(scale * energy)).resolved.increments.row(0).transpose();
+        current->integrate(q, increment, candidate);
         const double trial_energy = energy_of(trial->prepare(candidate, rest).residuals);
         ++steps;
         if (trial_energy < energy) {
             std::swap(current, trial);
-            q = std::move(candidate);
+            q.swap(candidate);
             energy = trial_energy;
             converged = within(current->last().residuals);
             if (record) {

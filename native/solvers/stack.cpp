@@ -193,13 +193,14 @@ const StepResult& Workspace::guarded() {
     // The guards: each may shorten the resolved step, every level alike.
     double admitted = 1.0;
     if (limited) {
-        const Vector direction = resolved.increments.row(0).transpose();
-        const Landing landing = [&](double fraction) -> const Vector& {
-            landing_ = integrate(q, (admitted * fraction) * direction);
+        direction_ = resolved.increments.row(0).transpose();
+        // Two pointers of capture, which std::function holds without allocating.
+        const Landing landing = [this, &admitted](double fraction) -> const Vector& {
+            landing_ = integrate(q_, (admitted * fraction) * direction_);
             return landing_;
         };
         for (size_t k = 0; k < d.limits.size(); ++k)
-            admitted *= d.limits[k]->admit(kinematics_, admitted * direction, landing, states_[k].get());
+            admitted *= d.limits[k]->admit(kinematics_, admitted * direction_, landing, states_[k].get());
     }
     if (admitted < 1.0) {
         resolved.increments *= admitted;
@@ -211,9 +212,14 @@ const StepResult& Workspace::guarded() {
 
 Vector Workspace::integrate(const Vector& q, const Vector& dq) {
     Vector out(q.size());
+    integrate(q, dq, out);
+    return out;
+}
+
+void Workspace::integrate(const Vector& q, const Vector& dq, Vector& out) {
+    out.resize(q.size());
     definition_->robot->integrate(q, dq, out);
     for (const LimitPtr& limit : definition_->limits) limit->project(q, out);
-    return out;
 }
 
 void Workspace::check_start(const Vector& q) {

@@ -68,6 +68,7 @@ class Workspace {
     const StepResult& correct(const Vector& q);
     // q (+) dq, brought back within every limit (rounding only).
     Vector integrate(const Vector& q, const Vector& dq);
+    void integrate(const Vector& q, const Vector& dq, Vector& out);
     // Check that a run may start at q (collision margins); throws CollisionError.
     void check_start(const Vector& q);
     // Whether q keeps every limit (every collision pair at its margin).
@@ -91,7 +92,7 @@ class Workspace {
     Box box_;
     RowsBuilder rows_;
     Report report_;
-    Vector landing_, q_;
+    Vector landing_, q_, direction_;
     Resolution* prepared_ = nullptr;  // the resolution that prepare() readied, resolve_prepared() uses
     std::unique_ptr<DampedStep> damped_;  // trial()'s scratch, made at its first use
     Vector trial_step_;
