@@ -57,9 +57,8 @@ void pose_error(const Placement& target_inverse, const Placement& placement, con
 }
 
 Vector6 pose_residual_rate(const Placement& target_inverse, const Placement& placement, const Vector6& velocity) {
-    Vector6 log;
     Matrix6 jlog;
-    log6_and_jacobian(target_inverse * placement, log, jlog);
+    pinocchio::Jlog6(se3(target_inverse * placement), jlog);
     const Vector3 target_position = -(target_inverse.rotation.transpose() * target_inverse.translation);
     const Matrix3 rt = placement.rotation.transpose();
     const Vector3 angular = velocity.tail<3>();

@@ -18,7 +18,9 @@ RankRevealing rank_revealing(const ConstMatrixRef& m, double tol) {
         out.r = Matrix::Zero(cols, rows);
         return out;
     }
-    Eigen::ColPivHouseholderQR<Matrix> qr(m.transpose());
+    // One decomposition per thread, whose storage the next one of the same shape reuses (no allocation).
+    thread_local Eigen::ColPivHouseholderQR<Matrix> qr;
+    qr.compute(m.transpose());
     out.q = qr.householderQ();
     out.r = qr.matrixQR().triangularView<Eigen::Upper>();
     for (Index j = 0; j < rows; ++j) out.perm[static_cast<size_t>(j)] = qr.colsPermutation().indices()[j];
@@ -47,7 +49,8 @@ Vector min_norm_solve(const RankRevealing& f, const ConstVectorRef& b, double da
         Vector rhs = Vector::Zero(height);
         rhs.head(rows) = scale * permuted;
         if (damping != 0.0) augmented.bottomRows(rank).diagonal().setConstant(scale * damping);
-        y = augmented.householderQr().solve(rhs);
+        thread_local Eigen::HouseholderQR<Matrix> damped;
+        y = damped.compute(augmented).solve(rhs);
     }
     return f.q.leftCols(rank) * y;
 }

@@ -20,10 +20,10 @@ void Controller::reset() {
 
 const StepResult& Controller::update_locked(const Vector& q, double t) {
     const Definition& d = *definition_;
-    std::vector<Sample> samples;
-    for (const Followed& f : followed_) {
-        samples.push_back(f.trajectory->at(t));
-        d.tasks[static_cast<size_t>(f.level)]->follow(samples.back());
+    samples_.resize(followed_.size());
+    for (size_t k = 0; k < followed_.size(); ++k) {
+        samples_[k] = followed_[k].trajectory->at(t);
+        d.tasks[static_cast<size_t>(followed_[k].level)]->follow(samples_[k]);
     }
     workspace_.prepare(q, previous_);
     feedforward_.setZero(d.resolution.rows());
@@ -32,7 +32,7 @@ const StepResult& Controller::update_locked(const Vector& q, double t) {
         Index start = 0;
         for (Index above = 0; above < level; ++above) start += d.resolution.dims[static_cast<size_t>(above)];
         const Task& task = *d.tasks[static_cast<size_t>(level)];
-        feedforward_.segment(start, task.dim()) = -dt_ * task.rate(workspace_.kinematics(), samples[k].velocity);
+        feedforward_.segment(start, task.dim()) = -dt_ * task.rate(workspace_.kinematics(), samples_[k].velocity);
     }
     const StepResult& step = workspace_.resolve_prepared(&feedforward_, d.resolution.damping);
     previous_ = step.resolved.increments.row(0).transpose();

@@ -43,6 +43,7 @@ class Controller {
     std::vector<Followed> followed_;
     Workspace workspace_;
     Vector previous_, feedforward_;
+    std::vector<Sample> samples_;  // the followed trajectories' at the last update
     std::mutex mutex_;
 };
 
