@@ -36,7 +36,8 @@ struct Held {
 LevelSteps constrain(const Resolution& s, Levels levels, const Box* box, const Rows& rows, Held& held);
 
 // Levenberg-Marquardt step of a single task, saturated at the box (see damped.py). The object holds the
-// scratch space for n joints, so that the IK loop, which takes one step per trial, allocates nothing.
+// scratch space for n joints, so that the IK loop, which takes one step per trial, allocates nothing for a
+// point or a pose task.
 class DampedStep {
   public:
     explicit DampedStep(Index n);
