@@ -8,7 +8,7 @@
 
 namespace redik {
 
-RankRevealing rank_revealing(const ConstMatrixRef& m, double tol) {
+RankRevealing rank_revealing(const ConstMatrixRef& m, double tol, bool basis) {
     RankRevealing out;
     const Index rows = m.rows(), cols = m.cols();
     out.perm.resize(static_cast<size_t>(rows));
@@ -21,7 +21,12 @@ RankRevealing rank_revealing(const ConstMatrixRef& m, double tol) {
     // One decomposition per thread, whose storage the next one of the same shape reuses (no allocation).
     thread_local Eigen::ColPivHouseholderQR<Matrix> qr;
     qr.compute(m.transpose());
-    out.q = qr.householderQ();
+    if (basis) {
+        out.q = qr.householderQ();
+    } else {
+        out.reflectors = qr.matrixQR();
+        out.coefficients = qr.hCoeffs();
+    }
     out.r = qr.matrixQR().triangularView<Eigen::Upper>();
     for (Index j = 0; j < rows; ++j) out.perm[static_cast<size_t>(j)] = qr.colsPermutation().indices()[j];
     const Index steps = std::min(rows, cols);
@@ -30,7 +35,7 @@ RankRevealing rank_revealing(const ConstMatrixRef& m, double tol) {
 }
 
 Vector min_norm_solve(const RankRevealing& f, const ConstVectorRef& b, double damping) {
-    const Index rank = f.rank, rows = f.r.cols(), cols = f.q.rows();
+    const Index rank = f.rank, rows = f.r.cols(), cols = f.r.rows();
     if (rank == 0) return Vector::Zero(cols);
     // Row perm[j] of m is sum_i R[i, j] Q[:, i] over i < rank, so in the basis Q[:, :rank] the system
     // reads sum_i R[i, j] y_i = b[perm[j]].
@@ -52,12 +57,22 @@ Vector min_norm_solve(const RankRevealing& f, const ConstVectorRef& b, double da
         thread_local Eigen::HouseholderQR<Matrix> damped;
         y = damped.compute(augmented).solve(rhs);
     }
-    return f.q.leftCols(rank) * y;
+    if (f.q.size() > 0) return f.q.leftCols(rank) * y;
+    // Q (y, 0) from the reflectors: Q is never formed.
+    Vector x = Vector::Zero(cols);
+    x.head(rank) = y;
+    Eigen::HouseholderSequence<Matrix, Vector> q(f.reflectors, f.coefficients);
+    q.setLength(f.coefficients.size());
+    x.applyOnTheLeft(q);
+    return x;
 }
 
-LeastSquares least_squares(const ConstMatrixRef& m, const ConstVectorRef& b, double damping, double tol) {
-    const RankRevealing f = rank_revealing(m, tol);
-    return {min_norm_solve(f, b, damping), f.q.rightCols(f.q.cols() - f.rank), f.rank};
+LeastSquares least_squares(const ConstMatrixRef& m, const ConstVectorRef& b, double damping, double tol,
+                           bool basis) {
+    const RankRevealing f = rank_revealing(m, tol, basis);
+    const Index nullity = m.cols() - f.rank;
+    return {min_norm_solve(f, b, damping), basis ? Matrix(f.q.rightCols(nullity)) : Matrix(m.cols(), 0), f.rank,
+            nullity};
 }
 
 Matrix cholesky_solve(const ConstMatrixRef& a, const ConstMatrixRef& b) {

@@ -20,24 +20,26 @@ LeastSquares weighted_pseudoinverse(const ConstMatrixRef& jacobian, const ConstV
 }
 
 LeastSquares best_projection(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, const ConstVectorRef& wanted,
-                             double damping, double tol) {
-    const LeastSquares coordinates = least_squares(jacobian * null, wanted, damping, tol);
-    return {null * coordinates.x, null * coordinates.null, coordinates.rank};
+                             double damping, double tol, bool basis) {
+    const LeastSquares coordinates = least_squares(jacobian * null, wanted, damping, tol, basis);
+    return {null * coordinates.x, basis ? Matrix(null * coordinates.null) : Matrix(null.rows(), 0), coordinates.rank,
+            coordinates.nullity};
 }
 
 Vector gradient_projection(const ConstMatrixRef& jacobian, const ConstMatrixRef& projector,
                            const ConstVectorRef& wanted, double damping, double tol) {
-    return projector * least_squares(jacobian, wanted, damping, tol).x;
+    return projector * least_squares(jacobian, wanted, damping, tol, false).x;
 }
 
 Vector task_priority(const ConstMatrixRef& jacobian, const ConstMatrixRef& projector, const ConstVectorRef& wanted,
                      double damping, double tol) {
-    return projector * least_squares(jacobian * projector, wanted, damping, tol).x;
+    return projector * least_squares(jacobian * projector, wanted, damping, tol, false).x;
 }
 
-LeastSquares reduce_null(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol) {
-    const RankRevealing f = rank_revealing(jacobian * null, tol);
-    return {Vector(), null * f.q.rightCols(f.q.cols() - f.rank), f.rank};
+LeastSquares reduce_null(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol, bool basis) {
+    const RankRevealing f = rank_revealing(jacobian * null, tol, basis);
+    const Index nullity = null.cols() - f.rank;
+    return {Vector(), basis ? Matrix(null * f.q.rightCols(nullity)) : Matrix(null.rows(), 0), f.rank, nullity};
 }
 
 namespace {
@@ -57,7 +59,7 @@ LeastSquares primary_within(const Resolution& s, const Levels& levels, const Con
     const Matrix reduced_weighting = weighted ? Matrix(null.transpose() * levels.weighting * null) : Matrix();
     const LeastSquares coordinates =
         weighted_pseudoinverse(jacobian * null, wanted, reduced_weighting, weighted, s.damping, tol);
-    return {null * coordinates.x, null * coordinates.null, coordinates.rank};
+    return {null * coordinates.x, null * coordinates.null, coordinates.rank, coordinates.nullity};
 }
 
 }  // namespace
@@ -79,13 +81,16 @@ LevelSteps resolve_levels(const Resolution& s, const Levels& levels, const Least
                 jacobian, levels.weighted_residuals->segment(start, rows),
                 level > 0 ? &null : (above ? &above->null : nullptr));
         start += rows;
+        // The last level leaves no motion to a level below: its null space is counted, not spanned.
+        const bool basis = level + 1 < count;
         Vector dq;
-        Index rank = 0;
+        Index rank = 0, nullity = 0;
         if (level == 0 && above) {
             LeastSquares primary = primary_within(s, levels, jacobian, above->null, target - jacobian * total, tol);
             dq = primary.x + above->x;
             null = std::move(primary.null);
             rank = primary.rank;
+            nullity = primary.nullity;
             total.setZero();  // dq_C is now part of dq, added below
         } else if (level == 0) {
             LeastSquares primary =
@@ -93,24 +98,27 @@ LevelSteps resolve_levels(const Resolution& s, const Levels& levels, const Least
             dq = std::move(primary.x);
             null = std::move(primary.null);
             rank = primary.rank;
+            nullity = primary.nullity;
         } else if (s.method == BEST) {
-            LeastSquares lower = best_projection(jacobian, null, target - jacobian * total, s.damping, tol);
+            LeastSquares lower = best_projection(jacobian, null, target - jacobian * total, s.damping, tol, basis);
             dq = std::move(lower.x);
             null = std::move(lower.null);
             rank = lower.rank;
+            nullity = lower.nullity;
         } else {
             const Matrix projector = null_projector(null, levels.weighting, s.weighted());
             dq = s.method == GRADIENT
                      ? gradient_projection(jacobian, projector, target, s.damping, tol)
                      : task_priority(jacobian, projector, target - jacobian * total, s.damping, tol);
-            LeastSquares reduced = reduce_null(jacobian, null, tol);
+            LeastSquares reduced = reduce_null(jacobian, null, tol, basis);
             null = std::move(reduced.null);
             rank = reduced.rank;
+            nullity = reduced.nullity;
         }
         out.increments.row(level) = dq.transpose();
         total += dq;
         out.ranks[level] = static_cast<int>(rank);
-        out.nullities[level] = static_cast<int>(null.cols());
+        out.nullities[level] = static_cast<int>(nullity);
     }
     out.finite = out.increments.allFinite();
     return out;

@@ -13,17 +13,19 @@ Matrix null_projector(const ConstMatrixRef& null, const ConstMatrixRef& weightin
 // The primary increment dq_P = J_PA^+ dp of eqs. (3) and (9), with the null basis of J_P.
 LeastSquares weighted_pseudoinverse(const ConstMatrixRef& jacobian, const ConstVectorRef& wanted,
                                     const ConstMatrixRef& weighting, bool weighted, double damping, double tol);
-// Best projection, eqs. (24), (25), (29): dq_N = Z (J_S Z)^+ wanted, with the null basis left below.
+// Best projection, eqs. (24), (25), (29): dq_N = Z (J_S Z)^+ wanted, with the null basis left below (without
+// `basis`, for the last level, its dimension only).
 LeastSquares best_projection(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, const ConstVectorRef& wanted,
-                             double damping, double tol);
+                             double damping, double tol, bool basis = true);
 // Gradient projection, eq. (28): dq_N = N_PA J_S^+ ds.
 Vector gradient_projection(const ConstMatrixRef& jacobian, const ConstMatrixRef& projector,
                            const ConstVectorRef& wanted, double damping, double tol);
 // Task priority, eq. (16): dq_N = N_PA (J_S N_PA)^+ (ds - J_S dq_P).
 Vector task_priority(const ConstMatrixRef& jacobian, const ConstMatrixRef& projector, const ConstVectorRef& wanted,
                      double damping, double tol);
-// The null space left below a level: a basis of {Z x : J Z x = 0}, and rank(J Z).
-LeastSquares reduce_null(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol);
+// The null space left below a level: a basis of {Z x : J Z x = 0} (without `basis`, its dimension only), and
+// rank(J Z).
+LeastSquares reduce_null(const ConstMatrixRef& jacobian, const ConstMatrixRef& null, double tol, bool basis = true);
 
 // A stack to resolve: the stacked Jacobians with the wanted increments of every level, the weighting A,
 // and, for the stationarity, the weighted residuals W s (L,).

@@ -145,7 +145,7 @@ def test_no_run_ends_below_the_ground_truth(small_study: workspace.WorkspaceStud
 @pytest.mark.xfail(
     strict=True,
     raises=AssertionError,
-    reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.4 % of the starts of the full study; "
+    reason="finding: (a) at kp = 0.5, ks = 0.25 converges from 68.5 % of the starts of the full study; "
     "at 32.5 % of its targets the global minimum is an unstable fixed point of (a) and runs circle",
 )
 def test_a_converges_in_a_modest_number_of_iterations_across_the_workspace(
