@@ -89,7 +89,7 @@ Attempt Reach::descend(Workspaces& workspaces, Vector q, Index max_iter, Iterate
     bool converged = within(current->last().residuals);
     double scale = LAMBDA_START;
     std::vector<double> energies{energy};
-    energies.reserve(static_cast<size_t>(max_iter) + 1);
+    energies.reserve(static_cast<size_t>(std::min<Index>(max_iter, 1024)) + 1);  // max_iter may be any count
     Vector increment(nv), candidate(q.size());
     Index steps = 0;
     while (!converged && steps < max_iter) {

@@ -138,6 +138,17 @@ def test_same_rng_gives_the_same_result(arms) -> None:
     assert first.iterations == second.iterations
 
 
+def test_a_budget_far_beyond_need_gives_the_result_of_a_sufficient_one(arms) -> None:
+    # max_iter is a cap, not a size: a run reserves nothing in proportion to it.
+    xarm = _arm(arms, "xarm7")
+    goal = xarm.frame_placement(xarm.random_configuration(8), "link_eef")
+    seed = xarm.random_configuration(9)
+    sufficient = redik.ik(xarm, "link_eef", goal, seed, rng=5)
+    vast = redik.ik(xarm, "link_eef", goal, seed, max_iter=10**12, rng=5)
+    assert sufficient.success and vast.success
+    assert vast.iterations <= sufficient.iterations
+
+
 def test_unreachable_target_returns_the_best_q_without_raising(arms) -> None:
     panda = _arm(arms, "panda")
     far = pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.5]))  # the Panda reaches about 0.9 m
